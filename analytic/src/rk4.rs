@@ -1,0 +1,90 @@
+//! Fixed-step classical RK4 at the scenario's dt: the analytic model in lock
+//! step with the engines.
+//!
+//! Hand-written rather than ode_solvers' `Rk4`, which integrates a whole
+//! interval and stores every step; the engine interface needs one step at a
+//! time with no allocation. A step that straddles a two-step switch is split
+//! there, so the discontinuous control never sits inside one RK4 step.
+
+use models::{Engine, EngineError, Scenario, Simulation, State};
+
+use crate::reduced::{pack, unpack, Reduced, ReducedSystem};
+
+/// `--engine analytic`: RK4 on eq. (8) at the scenario's dt.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Rk4Engine;
+
+impl Engine for Rk4Engine {
+    fn name(&self) -> &'static str {
+        "analytic"
+    }
+
+    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
+        Ok(Box::new(Rk4Simulation::new(scenario)))
+    }
+}
+
+/// A running RK4 integration.
+pub struct Rk4Simulation {
+    system: ReducedSystem,
+    switches: Vec<f64>,
+    dt: f64,
+    steps_done: u64,
+    t: f64,
+    y: Reduced,
+}
+
+impl Rk4Simulation {
+    pub fn new(scenario: &Scenario) -> Self {
+        let params = scenario.params;
+        Rk4Simulation {
+            system: ReducedSystem {
+                params,
+                control: scenario.control.clone(),
+            },
+            switches: scenario.control.switch_times(),
+            dt: scenario.dt,
+            steps_done: 0,
+            t: 0.0,
+            y: pack(&params, &scenario.initial.state(&params)),
+        }
+    }
+
+    fn step(&mut self) {
+        let t0 = self.t;
+        // Times are i·dt, not accumulated sums, so long runs keep their grid.
+        let t1 = (self.steps_done + 1) as f64 * self.dt;
+        let mut t = t0;
+        for &switch in &self.switches {
+            if switch > t0 && switch < t1 {
+                self.y = rk4_step(&self.system, t, switch - t, &self.y);
+                t = switch;
+            }
+        }
+        self.y = rk4_step(&self.system, t, t1 - t, &self.y);
+        self.t = t1;
+        self.steps_done += 1;
+    }
+}
+
+impl Simulation for Rk4Simulation {
+    fn advance(&mut self, steps: u64) -> Result<(), EngineError> {
+        for _ in 0..steps {
+            self.step();
+        }
+        Ok(())
+    }
+
+    fn state(&self) -> State {
+        unpack(&self.system.params, self.t, &self.y)
+    }
+}
+
+/// One classical fourth-order Runge–Kutta step of size `h` from (t, y).
+pub fn rk4_step(system: &ReducedSystem, t: f64, h: f64, y: &Reduced) -> Reduced {
+    let k1 = system.derivative(t, y);
+    let k2 = system.derivative(t + 0.5 * h, &(y + k1 * (0.5 * h)));
+    let k3 = system.derivative(t + 0.5 * h, &(y + k2 * (0.5 * h)));
+    let k4 = system.derivative(t + h, &(y + k3 * h));
+    y + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
+}

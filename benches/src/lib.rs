@@ -1,0 +1,1 @@
+//! Criterion benchmarks of the landfish engines (issue: performance). Not built yet.

@@ -1,0 +1,175 @@
+//! Hinge controllers: each gives the hinge acceleration α̇ (rad/s²) from the
+//! time and the engine's own current state, so that every engine closes the
+//! loop on its own trajectory (paper, Sections 5–6).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::ModelError;
+
+/// A controller as written in a scenario's `[control]` table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Control {
+    /// The head stays at its initial angle: α̇ = 0 (Section 4).
+    Locked,
+    /// Open-loop gait α̇ = −amplitude·sin(omega·t + phase) (Section 5).
+    Sine {
+        /// rad/s².
+        amplitude: f64,
+        /// rad/s.
+        omega: f64,
+        /// rad.
+        phase: f64,
+    },
+    /// Proportional heading control α̇ = k(θ − θ_d) (eq. 13).
+    Heading {
+        /// Gain k (1/s²).
+        k: f64,
+        /// Desired heading θ_d (rad).
+        theta_d: f64,
+    },
+    /// Heading control whose gain and target change at given times
+    /// (Section 6, Fig. 10).
+    TwoStep { stages: Vec<Stage> },
+}
+
+/// One stage of a [`Control::TwoStep`] controller: active from the previous
+/// stage's `until` (or t = 0) to its own `until` (s); the last stage has none.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stage {
+    pub k: f64,
+    pub theta_d: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub until: Option<f64>,
+}
+
+impl Control {
+    /// The scenario file's name for this kind.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Control::Locked => "locked",
+            Control::Sine { .. } => "sine",
+            Control::Heading { .. } => "heading",
+            Control::TwoStep { .. } => "two_step",
+        }
+    }
+
+    /// Closed-loop controllers feed back the engine's own heading.
+    pub fn is_closed_loop(&self) -> bool {
+        matches!(self, Control::Heading { .. } | Control::TwoStep { .. })
+    }
+
+    /// The hinge acceleration α̇ (rad/s²) at time `t` (s) and heading θ (rad).
+    pub fn alpha_dot(&self, t: f64, theta: f64) -> f64 {
+        match self {
+            Control::Locked => 0.0,
+            Control::Sine {
+                amplitude,
+                omega,
+                phase,
+            } => -amplitude * (omega * t + phase).sin(),
+            Control::Heading { k, theta_d } => k * (theta - theta_d),
+            Control::TwoStep { stages } => {
+                let stage = self.stage_at(t).map_or(&stages[0], |i| &stages[i]);
+                stage.k * (theta - stage.theta_d)
+            }
+        }
+    }
+
+    /// Index of the two-step stage active at `t`: the first whose `until`
+    /// lies after `t`, else the last. `None` for other kinds.
+    pub fn stage_at(&self, t: f64) -> Option<usize> {
+        let Control::TwoStep { stages } = self else {
+            return None;
+        };
+        let active = stages
+            .iter()
+            .position(|s| s.until.is_some_and(|until| t < until));
+        Some(active.unwrap_or(stages.len() - 1))
+    }
+
+    /// The times (s) at which the control law switches: integrators must
+    /// restart there, since α̇ jumps.
+    pub fn switch_times(&self) -> Vec<f64> {
+        match self {
+            Control::TwoStep { stages } => stages.iter().filter_map(|s| s.until).collect(),
+            _ => Vec::new(),
+        }
+    }
+
+    /// Every number finite; two-step stages ordered, each but the last with
+    /// an `until` after the one before, the last without.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        match self {
+            Control::Locked => Ok(()),
+            Control::Sine {
+                amplitude,
+                omega,
+                phase,
+            } => {
+                finite("control.amplitude", *amplitude)?;
+                finite("control.omega", *omega)?;
+                finite("control.phase", *phase)
+            }
+            Control::Heading { k, theta_d } => {
+                finite("control.k", *k)?;
+                finite("control.theta_d", *theta_d)
+            }
+            Control::TwoStep { stages } => validate_stages(stages),
+        }
+    }
+}
+
+fn validate_stages(stages: &[Stage]) -> Result<(), ModelError> {
+    if stages.is_empty() {
+        return Err(ModelError::invalid(
+            "control.stages",
+            "two_step needs at least one [[control.stages]] table",
+        ));
+    }
+    let mut previous_until = 0.0;
+    for (i, stage) in stages.iter().enumerate() {
+        let field = |name: &str| format!("control.stages[{i}].{name}");
+        finite(&field("k"), stage.k)?;
+        finite(&field("theta_d"), stage.theta_d)?;
+        let is_last = i + 1 == stages.len();
+        match (stage.until, is_last) {
+            (Some(_), true) => {
+                return Err(ModelError::invalid(
+                    field("until"),
+                    "the last stage must not have `until`: it runs to the end",
+                ))
+            }
+            (None, false) => {
+                return Err(ModelError::invalid(
+                    field("until"),
+                    "missing: every stage but the last needs `until`",
+                ))
+            }
+            (Some(until), false) => {
+                finite(&field("until"), until)?;
+                if until <= previous_until {
+                    return Err(ModelError::invalid(
+                        field("until"),
+                        format!("{until} must be after {previous_until}"),
+                    ));
+                }
+                previous_until = until;
+            }
+            (None, true) => {}
+        }
+    }
+    Ok(())
+}
+
+fn finite(field: &str, value: f64) -> Result<(), ModelError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(ModelError::invalid(
+            field,
+            format!("{value} must be finite"),
+        ))
+    }
+}

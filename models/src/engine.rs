@@ -1,0 +1,136 @@
+//! The interface every engine implements, and the one sampling loop that
+//! drives any of them, so that the CLI, `compare` and the benches treat the
+//! analytic, rapier and MuJoCo models alike.
+//!
+//! An engine turns a [`Scenario`] into a running [`Simulation`]; the driver
+//! [`run`] advances it from sample to sample and reads its state back in the
+//! common frame of [`State`]. Controllers are evaluated by each engine on its
+//! own state (closed loop), never on another engine's.
+
+use crate::momentum::Momenta;
+use crate::scenario::Scenario;
+use crate::state::State;
+
+/// An engine that can run scenarios.
+pub trait Engine: Send + Sync {
+    /// The name users select it by (`--engine NAME`).
+    fn name(&self) -> &'static str;
+    /// Builds the engine's model of the scenario at its initial state.
+    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError>;
+}
+
+/// One run in progress.
+pub trait Simulation {
+    /// Advances by `steps` engine steps of the scenario's dt.
+    fn advance(&mut self, steps: u64) -> Result<(), EngineError>;
+    /// The current state in the common frame (see [`crate::state`]).
+    fn state(&self) -> State;
+    /// Hinge tracking error φ_engine − φ_commanded (rad): how far the engine's
+    /// hinge is from the angle the controller asked for. Zero for engines that
+    /// impose φ exactly.
+    fn hinge_error(&self) -> f64 {
+        0.0
+    }
+}
+
+/// Why a run stopped early.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EngineError {
+    /// The engine's state turned non-finite, or a monitored quantity passed
+    /// its limit.
+    #[error("{engine}: diverged at t = {t} s: {quantity} = {value}")]
+    Diverged {
+        engine: String,
+        t: f64,
+        quantity: String,
+        value: f64,
+    },
+    /// The engine could not build or step its model.
+    #[error("{engine}: {reason}")]
+    Failed { engine: String, reason: String },
+}
+
+/// One output row: the state, its momenta and the engine's diagnostics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    pub state: State,
+    pub momenta: Momenta,
+    /// Lateral velocity of the wheel's contact point (m/s).
+    pub lateral_slip: f64,
+    /// Kinetic energy (J).
+    pub kinetic_energy: f64,
+    /// φ_engine − φ_commanded (rad).
+    pub hinge_error: f64,
+}
+
+/// A finished run: one sample per sample time, from t = 0 to the duration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    pub engine: String,
+    pub scenario: String,
+    pub samples: Vec<Sample>,
+}
+
+impl Trajectory {
+    pub fn last(&self) -> &Sample {
+        self.samples
+            .last()
+            .expect("a trajectory has its t = 0 sample")
+    }
+}
+
+/// Runs `scenario` on `engine`, sampling every `scenario.sample` seconds and
+/// at the final time.
+pub fn run(engine: &dyn Engine, scenario: &Scenario) -> Result<Trajectory, EngineError> {
+    run_with(engine, scenario, |_| {})
+}
+
+/// As [`run`], calling `progress` with the fraction done after each sample.
+pub fn run_with(
+    engine: &dyn Engine,
+    scenario: &Scenario,
+    mut progress: impl FnMut(f64),
+) -> Result<Trajectory, EngineError> {
+    let mut sim = engine.start(scenario)?;
+    let sample_steps = scenario.sample_steps();
+    let total = scenario.steps() as f64;
+    let mut samples = Vec::with_capacity(sample_steps.len());
+    let mut done = 0;
+    for &step in &sample_steps {
+        sim.advance(step - done)?;
+        done = step;
+        let sample = observe(engine.name(), scenario, sim.as_ref())?;
+        samples.push(sample);
+        progress(step as f64 / total);
+    }
+    Ok(Trajectory {
+        engine: engine.name().to_string(),
+        scenario: scenario.name.clone(),
+        samples,
+    })
+}
+
+fn observe(engine: &str, scenario: &Scenario, sim: &dyn Simulation) -> Result<Sample, EngineError> {
+    let state = sim.state();
+    let hinge_error = sim.hinge_error();
+    let diverged = |quantity: &str, value: f64| EngineError::Diverged {
+        engine: engine.to_string(),
+        t: state.t,
+        quantity: quantity.to_string(),
+        value,
+    };
+    if let Some((name, value)) = state.first_non_finite() {
+        return Err(diverged(name, value));
+    }
+    if !hinge_error.is_finite() {
+        return Err(diverged("hinge_error", hinge_error));
+    }
+    let params = &scenario.params;
+    Ok(Sample {
+        state,
+        momenta: params.momenta(&state),
+        lateral_slip: state.lateral_slip(params),
+        kinetic_energy: state.kinetic_energy(params),
+        hinge_error,
+    })
+}

@@ -1,0 +1,31 @@
+//! The landfish model shared by every engine: the single source of truth.
+//!
+//! The landfish (paper, Section 2) is two rigid links joined by a hinge at
+//! the tail's centre of mass T, with a no-slip wheel a distance `a` behind T.
+//! This crate owns
+//! - [`Params`]: masses, inertias and lengths, with the derived M, I, c1, c2,
+//!   N and D of eqs. (8)–(9);
+//! - [`State`] and [`Momenta`]: configuration, velocities and the
+//!   nonholonomic momenta J_LT, J_RW with the maps both ways (eq. 5);
+//! - [`Control`]: the hinge controllers (locked, sine, heading, two-step);
+//! - [`Scenario`]: the TOML schema and the built-in scenarios;
+//! - [`Engine`] and [`run`]: the interface every engine implements and the
+//!   loop that samples it.
+//!
+//! Engines depend on this crate and on nothing of each other.
+
+pub mod control;
+pub mod engine;
+pub mod error;
+pub mod momentum;
+pub mod params;
+pub mod scenario;
+pub mod state;
+
+pub use control::{Control, Stage};
+pub use engine::{run, run_with, Engine, EngineError, Sample, Simulation, Trajectory};
+pub use error::ModelError;
+pub use momentum::{Momenta, TailVelocity};
+pub use params::Params;
+pub use scenario::{builtin, builtin_names, Initial, Scenario};
+pub use state::State;

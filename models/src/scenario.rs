@@ -1,0 +1,277 @@
+//! Scenarios: a parameter set, initial conditions, a controller and the run's
+//! timing, read from TOML files whose schema outside tools share; and the
+//! built-in scenarios of the paper's figures.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::control::Control;
+use crate::error::ModelError;
+use crate::momentum::Momenta;
+use crate::params::Params;
+use crate::state::State;
+
+/// Relative slack allowed when checking that a time is a whole number of
+/// steps: decimal inputs such as 0.01 / 0.001 are not exact in binary.
+const GRID_SLACK: f64 = 1e-9;
+/// The most engine steps one run may take; beyond it a run would take hours
+/// and its CSV would not fit in memory.
+pub const MAX_STEPS: u64 = 2_000_000_000;
+/// The most output rows one run may produce.
+pub const MAX_SAMPLES: u64 = 50_000_000;
+
+/// A complete, runnable scenario. Times in s.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    pub name: String,
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Engine step (s).
+    pub dt: f64,
+    /// Output interval (s); a whole number of steps.
+    pub sample: f64,
+    pub params: Params,
+    pub initial: Initial,
+    pub control: Control,
+}
+
+/// Initial configuration, hinge rate and momenta; the velocities follow from
+/// the momenta on the constraint surface.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Initial {
+    pub x: f64,
+    pub y: f64,
+    pub theta: f64,
+    pub phi: f64,
+    pub alpha: f64,
+    pub j_lt: f64,
+    pub j_rw: f64,
+}
+
+impl Initial {
+    pub fn momenta(&self) -> Momenta {
+        Momenta {
+            j_lt: self.j_lt,
+            j_rw: self.j_rw,
+        }
+    }
+
+    /// The full state at t = 0: every engine starts from this.
+    pub fn state(&self, params: &Params) -> State {
+        let v = params.tail_velocity(self.momenta(), self.theta, self.phi, self.alpha);
+        State {
+            t: 0.0,
+            x: self.x,
+            y: self.y,
+            theta: self.theta,
+            phi: self.phi,
+            alpha: self.alpha,
+            x_dot: v.x_dot,
+            y_dot: v.y_dot,
+            theta_dot: v.theta_dot,
+        }
+    }
+
+    fn named(&self) -> [(&'static str, f64); 7] {
+        [
+            ("x", self.x),
+            ("y", self.y),
+            ("theta", self.theta),
+            ("phi", self.phi),
+            ("alpha", self.alpha),
+            ("j_lt", self.j_lt),
+            ("j_rw", self.j_rw),
+        ]
+    }
+}
+
+/// The built-in scenarios, shipped as TOML files in `models/scenarios/`.
+const BUILTINS: &[(&str, &str)] = &[
+    ("locked", include_str!("../scenarios/locked.toml")),
+    ("sine", include_str!("../scenarios/sine.toml")),
+    ("heading-k5", include_str!("../scenarios/heading-k5.toml")),
+    ("heading-k10", include_str!("../scenarios/heading-k10.toml")),
+    ("two-step", include_str!("../scenarios/two-step.toml")),
+];
+
+/// Names of the built-in scenarios, in the paper's order.
+pub fn builtin_names() -> Vec<&'static str> {
+    BUILTINS.iter().map(|(name, _)| *name).collect()
+}
+
+/// A built-in scenario by name.
+pub fn builtin(name: &str) -> Option<Scenario> {
+    let (_, text) = BUILTINS.iter().find(|(n, _)| *n == name)?;
+    let origin = format!("built-in scenario `{name}`");
+    Some(Scenario::from_toml(text, &origin).expect("built-in scenarios are valid"))
+}
+
+impl Scenario {
+    /// Parses and validates a scenario from TOML text; `origin` names the
+    /// source in error messages.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Scenario, ModelError> {
+        let scenario: Scenario = toml::from_str(text).map_err(|e| ModelError::Parse {
+            origin: origin.to_string(),
+            reason: one_line_toml_error(text, &e),
+        })?;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// Reads a scenario file.
+    pub fn from_file(path: &Path) -> Result<Scenario, ModelError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ModelError::Read {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        })?;
+        Scenario::from_toml(&text, &path.display().to_string())
+    }
+
+    /// A built-in name, or else a path to a TOML file.
+    pub fn resolve(name_or_path: &str) -> Result<Scenario, ModelError> {
+        if let Some(scenario) = builtin(name_or_path) {
+            return Ok(scenario);
+        }
+        let path = Path::new(name_or_path);
+        if path.exists() {
+            return Scenario::from_file(path);
+        }
+        Err(ModelError::UnknownScenario(
+            name_or_path.to_string(),
+            builtin_names().join(", "),
+        ))
+    }
+
+    /// Serializes back to the shared TOML schema.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a scenario always serializes")
+    }
+
+    /// Checks every rule the schema cannot express.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        if self.name.trim().is_empty() {
+            return Err(ModelError::invalid("name", "must not be empty"));
+        }
+        self.params.validate()?;
+        for (field, value) in self.initial.named() {
+            if !value.is_finite() {
+                return Err(ModelError::invalid(
+                    format!("initial.{field}"),
+                    format!("{value} must be finite"),
+                ));
+            }
+        }
+        self.control.validate()?;
+        if matches!(self.control, Control::Locked) && self.initial.alpha != 0.0 {
+            return Err(ModelError::invalid(
+                "initial.alpha",
+                format!(
+                    "{} must be 0 when control.kind = \"locked\" (the head does not move)",
+                    self.initial.alpha
+                ),
+            ));
+        }
+        self.validate_timing()
+    }
+
+    fn validate_timing(&self) -> Result<(), ModelError> {
+        positive("duration", self.duration)?;
+        positive("dt", self.dt)?;
+        positive("sample", self.sample)?;
+        if self.dt > self.duration {
+            return Err(ModelError::invalid(
+                "dt",
+                format!("{} must not exceed duration {}", self.dt, self.duration),
+            ));
+        }
+        let steps = whole_steps("duration", self.duration, self.dt)?;
+        if steps > MAX_STEPS {
+            return Err(ModelError::invalid(
+                "duration",
+                format!(
+                    "{} s at dt = {} is {steps} steps, more than the limit of {MAX_STEPS}",
+                    self.duration, self.dt
+                ),
+            ));
+        }
+        let per_sample = whole_steps("sample", self.sample, self.dt)?;
+        if per_sample > steps {
+            return Err(ModelError::invalid(
+                "sample",
+                format!("{} must not exceed duration {}", self.sample, self.duration),
+            ));
+        }
+        if steps / per_sample > MAX_SAMPLES {
+            return Err(ModelError::invalid(
+                "sample",
+                format!(
+                    "{} over {} s gives more than {MAX_SAMPLES} rows",
+                    self.sample, self.duration
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Number of engine steps in the run.
+    pub fn steps(&self) -> u64 {
+        (self.duration / self.dt).round() as u64
+    }
+
+    /// Engine steps between output samples.
+    pub fn steps_per_sample(&self) -> u64 {
+        (self.sample / self.dt).round() as u64
+    }
+
+    /// The step indices at which a sample is taken: every `steps_per_sample`
+    /// from 0, and always the last step, so rows run from t = 0 to the
+    /// duration inclusive.
+    pub fn sample_steps(&self) -> Vec<u64> {
+        let (n, every) = (self.steps(), self.steps_per_sample());
+        let mut steps: Vec<u64> = (0..=n).step_by(every as usize).collect();
+        if steps.last() != Some(&n) {
+            steps.push(n);
+        }
+        steps
+    }
+}
+
+fn positive(field: &str, value: f64) -> Result<(), ModelError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(ModelError::invalid(
+            field,
+            format!("{value} must be finite and > 0"),
+        ))
+    }
+}
+
+/// `value / dt` as a whole number of steps, or an error naming `field`.
+fn whole_steps(field: &str, value: f64, dt: f64) -> Result<u64, ModelError> {
+    let ratio = value / dt;
+    let steps = ratio.round();
+    if steps < 1.0 || (ratio - steps).abs() > GRID_SLACK * ratio.max(1.0) {
+        return Err(ModelError::invalid(
+            field,
+            format!("{value} must be a whole number of steps of dt = {dt} (it is {ratio} steps)"),
+        ));
+    }
+    Ok(steps as u64)
+}
+
+/// toml's messages span several lines (a source excerpt with a caret); keep
+/// the line number and the message proper.
+fn one_line_toml_error(text: &str, error: &toml::de::Error) -> String {
+    let message = error.message().trim().replace('\n', " ");
+    match error.span() {
+        Some(span) => {
+            let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
+            format!("line {line}: {message}")
+        }
+        None => message,
+    }
+}
