@@ -1,1 +1,13 @@
-//! compare
+//! Cross-validation of the landfish engines, and the `landfish` CLI.
+//!
+//! The binary's commands live in [`commands`]; [`engines`] names every
+//! engine the harness can run; [`csv`] and [`output`] write results.
+
+pub mod cli;
+pub mod commands;
+pub mod csv;
+pub mod engines;
+pub mod error;
+pub mod output;
+
+pub use error::CliError;

@@ -1,1 +1,7 @@
-fn main() {}
+//! `landfish`: the command-line front door of the harness.
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    compare::cli::main()
+}

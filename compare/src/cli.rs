@@ -1,0 +1,113 @@
+//! Argument parsing and dispatch for `landfish`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+use models::Scenario;
+
+use crate::commands;
+use crate::error::CliError;
+
+/// Cross-validation of the landfish's reduced model against rapier and MuJoCo.
+#[derive(Debug, Parser)]
+#[command(name = "landfish", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run one scenario on one engine and write its time series as CSV.
+    Run(RunArgs),
+    /// List the built-in scenarios.
+    Scenarios,
+}
+
+/// Which scenario to run, with optional overrides of its timing.
+#[derive(Debug, Clone, Args)]
+pub struct ScenarioArgs {
+    /// A built-in scenario's name (see `landfish scenarios`) or a TOML file.
+    #[arg(long)]
+    pub scenario: String,
+    /// Engine step (s), overriding the scenario's `dt`.
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// Simulated time (s), overriding the scenario's `duration`.
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Output interval (s), overriding the scenario's `sample`.
+    #[arg(long)]
+    pub sample: Option<f64>,
+}
+
+impl ScenarioArgs {
+    /// The scenario with the overrides applied, validated as a whole.
+    pub fn load(&self) -> Result<Scenario, CliError> {
+        let mut scenario = Scenario::resolve(&self.scenario)?;
+        if let Some(dt) = self.dt {
+            scenario.dt = dt;
+        }
+        if let Some(duration) = self.duration {
+            scenario.duration = duration;
+        }
+        if let Some(sample) = self.sample {
+            scenario.sample = sample;
+        }
+        scenario.validate()?;
+        Ok(scenario)
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Engine to run (`analytic` is RK4 at dt; `analytic-adaptive` is the DOP853 reference).
+    #[arg(long, default_value = "analytic")]
+    pub engine: String,
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Write the CSV here instead of standard output.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Parses the command line, runs the command, and turns any failure into a
+/// one-line message on stderr and an exit code: 2 for bad input, 1 for a run
+/// that could not finish, 3 for a failed gate.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return clap_exit(e),
+    };
+    let result = match cli.command {
+        Command::Run(args) => commands::run::run(&args),
+        Command::Scenarios => commands::scenarios::list(),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("landfish: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
+
+/// Help and version go to stdout in full; a usage error is cut to its first
+/// line, which names the offending argument.
+fn clap_exit(e: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    match e.kind() {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+            print!("{e}");
+            ExitCode::SUCCESS
+        }
+        _ => {
+            let text = e.to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments");
+            let first = first.strip_prefix("error: ").unwrap_or(first);
+            eprintln!("landfish: {first}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,4 @@
+//! One module per `landfish` command.
+
+pub mod run;
+pub mod scenarios;

@@ -1,0 +1,31 @@
+//! `landfish run`: one scenario on one engine, as CSV.
+
+use std::io::Write;
+
+use crate::cli::RunArgs;
+use crate::error::CliError;
+use crate::output::AtomicFile;
+use crate::{csv, engines};
+
+pub fn run(args: &RunArgs) -> Result<(), CliError> {
+    let engine = engines::by_name(&args.engine)?;
+    let scenario = args.scenario.load()?;
+    // Open the output before running, so an unwritable path fails at once.
+    let out = args.out.as_deref().map(AtomicFile::create).transpose()?;
+    let trajectory = models::run(engine.as_ref(), &scenario)?;
+    let text = csv::to_csv(&trajectory);
+    match out {
+        Some(file) => file.commit(text.as_bytes()),
+        None => write_stdout(text.as_bytes()),
+    }
+}
+
+fn write_stdout(bytes: &[u8]) -> Result<(), CliError> {
+    let mut stdout = std::io::stdout().lock();
+    match stdout.write_all(bytes).and_then(|_| stdout.flush()) {
+        Ok(()) => Ok(()),
+        // A closed pipe (`| head`) is the reader's choice, not a failure.
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(CliError::Run(format!("standard output: {e}"))),
+    }
+}

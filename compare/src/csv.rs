@@ -1,0 +1,53 @@
+//! The CSV time series of a run.
+//!
+//! Columns: t (s), x, y (m), theta, phi (rad), alpha (rad/s), j_lt (kg·m/s),
+//! j_rw (kg·m²/s), x_dot, y_dot (m/s), theta_dot (rad/s), lateral_slip (m/s),
+//! kinetic_energy (J), hinge_error (rad). Values carry 17 significant digits,
+//! enough to read every f64 back exactly.
+
+use std::fmt::Write;
+
+use models::{Sample, Trajectory};
+
+/// The header line; outside tools rely on its first eight columns.
+pub const HEADER: &str =
+    "t,x,y,theta,phi,alpha,j_lt,j_rw,x_dot,y_dot,theta_dot,lateral_slip,kinetic_energy,hinge_error";
+
+/// The whole run as CSV text with a trailing newline.
+pub fn to_csv(trajectory: &Trajectory) -> String {
+    // About 14 columns of 24 characters per row.
+    let mut out = String::with_capacity(HEADER.len() + 340 * trajectory.samples.len());
+    out.push_str(HEADER);
+    out.push('\n');
+    for sample in &trajectory.samples {
+        write_row(&mut out, sample);
+    }
+    out
+}
+
+fn write_row(out: &mut String, s: &Sample) {
+    let st = &s.state;
+    let values = [
+        st.t,
+        st.x,
+        st.y,
+        st.theta,
+        st.phi,
+        st.alpha,
+        s.momenta.j_lt,
+        s.momenta.j_rw,
+        st.x_dot,
+        st.y_dot,
+        st.theta_dot,
+        s.lateral_slip,
+        s.kinetic_energy,
+        s.hinge_error,
+    ];
+    for (i, v) in values.iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        write!(out, "{v:.16e}").expect("writing to a String cannot fail");
+    }
+    out.push('\n');
+}

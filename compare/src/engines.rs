@@ -1,0 +1,28 @@
+//! The engines the CLI can run, by name.
+
+use models::Engine;
+
+use crate::error::CliError;
+
+/// Every engine's name, in the order tables list them.
+pub fn names() -> Vec<&'static str> {
+    all().iter().map(|e| e.name()).collect()
+}
+
+/// Every engine the harness knows.
+pub fn all() -> Vec<Box<dyn Engine>> {
+    vec![
+        Box::new(analytic::AdaptiveEngine::default()),
+        Box::new(analytic::Rk4Engine),
+    ]
+}
+
+/// The engine called `name`, or an input error listing the known ones.
+pub fn by_name(name: &str) -> Result<Box<dyn Engine>, CliError> {
+    all().into_iter().find(|e| e.name() == name).ok_or_else(|| {
+        CliError::Input(format!(
+            "--engine: unknown engine `{name}` (known: {})",
+            names().join(", ")
+        ))
+    })
+}
