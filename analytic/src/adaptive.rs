@@ -7,6 +7,15 @@
 //! time; restarting gives exact output times and puts every discontinuity of
 //! the control on an integration boundary. It caps the step at the sample
 //! interval, which can only make the reference more accurate.
+//!
+//! Time is carried as an eighth state variable and the right-hand side never
+//! reads the solver's own time argument: ode_solvers 0.6.2's DOP853 has the
+//! node c₁₂ = 0 instead of 1 (ode-solvers PR #42, open), which evaluates the
+//! twelfth stage at the step's start and silently corrupts any
+//! time-dependent system. Measured here: the `sine` run was off by 6e-7 in x
+//! at t = 20 s against RK4 at dt = 1e-3 (itself converged to 1e-13), and the
+//! full-coordinate check stopped with a spurious `StiffnessDetected`. An
+//! autonomous system is immune, since the nodes only enter through time.
 
 use models::{Engine, EngineError, Scenario, Simulation, State};
 use nalgebra::SVector;
@@ -67,12 +76,19 @@ struct AdaptiveSimulation {
     y: Reduced,
 }
 
+/// [x, y, θ, φ, α, J_LT, J_RW, t]: the reduced state with time appended,
+/// so that the system DOP853 sees is autonomous (see the module notes).
+type Autonomous = SVector<f64, 8>;
+
 /// Borrows the system so that each restart does not clone the controller.
 struct Rhs<'a>(&'a ReducedSystem);
 
-impl System<f64, SVector<f64, 7>> for Rhs<'_> {
-    fn system(&self, t: f64, y: &SVector<f64, 7>, dy: &mut SVector<f64, 7>) {
-        *dy = self.0.derivative(t, y);
+impl System<f64, Autonomous> for Rhs<'_> {
+    fn system(&self, _solver_time: f64, z: &Autonomous, dz: &mut Autonomous) {
+        let y: Reduced = z.fixed_rows::<7>(0).into_owned();
+        let dy = self.0.derivative(z[7], &y);
+        dz.fixed_rows_mut::<7>(0).copy_from(&dy);
+        dz[7] = 1.0;
     }
 }
 
@@ -83,7 +99,7 @@ impl AdaptiveSimulation {
             self.t,
             t_end,
             0.0,
-            self.y,
+            self.y.push(self.t),
             self.tolerances.rtol,
             self.tolerances.atol,
         );
@@ -92,10 +108,11 @@ impl AdaptiveSimulation {
             engine: "analytic-adaptive".to_string(),
             reason: format!("DOP853 stopped between t = {} s and {t_end} s: {e}", self.t),
         })?;
-        self.y = *solver
+        let z = solver
             .y_out()
             .last()
             .expect("DOP853 outputs its final state");
+        self.y = z.fixed_rows::<7>(0).into_owned();
         self.t = t_end;
         Ok(())
     }
