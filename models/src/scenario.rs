@@ -95,9 +95,14 @@ const BUILTINS: &[(&str, &str)] = &[
     ("heading-k5", include_str!("../scenarios/heading-k5.toml")),
     ("heading-k10", include_str!("../scenarios/heading-k10.toml")),
     ("two-step", include_str!("../scenarios/two-step.toml")),
+    (
+        "locked-c1-negative",
+        include_str!("../scenarios/locked-c1-negative.toml"),
+    ),
 ];
 
-/// Names of the built-in scenarios, in the paper's order.
+/// Names of the built-in scenarios: the paper's figures in order, then the
+/// c1 < 0 case Section 4 describes without a figure.
 pub fn builtin_names() -> Vec<&'static str> {
     BUILTINS.iter().map(|(name, _)| *name).collect()
 }
