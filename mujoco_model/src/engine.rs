@@ -1,0 +1,241 @@
+//! `--engine mujoco`: the generated model stepped by MuJoCo, with the
+//! scenario's controller closed on MuJoCo's own state.
+//!
+//! Each step the harness evaluates α̇ from the controller on MuJoCo's
+//! current θ, integrates it into the commanded hinge angle and rate
+//! (φ_c, α_c), and writes them to the two servos' ctrl. Nothing else is
+//! touched: no applied forces, no writes to qpos/qvel after the keyframe,
+//! so the same MJCF in any MuJoCo behaves the same given the same ctrl.
+
+use mujoco_rs::mujoco_c::{_mjtObjBase, mjtWarning};
+use mujoco_rs::prelude::{MjData, MjModel};
+
+use models::{Control, Engine, EngineError, Params, Scenario, Simulation, State};
+
+use crate::mjcf::{self, names, Keyframe, Layout, MjcfError, Settings};
+
+const ENGINE: &str = "mujoco";
+
+/// `--engine mujoco`. The [`Settings`] default to the measured best.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct MujocoEngine {
+    pub settings: Settings,
+}
+
+impl Engine for MujocoEngine {
+    fn name(&self) -> &'static str {
+        ENGINE
+    }
+
+    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
+        let built = build(scenario, &self.settings).map_err(failed)?;
+        Ok(Box::new(MujocoSimulation::new(scenario, built.model)?))
+    }
+}
+
+fn failed(e: impl std::fmt::Display) -> EngineError {
+    EngineError::Failed {
+        engine: ENGINE.to_string(),
+        reason: e.to_string(),
+    }
+}
+
+/// A generated model: its text and the compiled model.
+pub struct Built {
+    pub mjcf: String,
+    pub model: MjModel,
+    pub layout: Layout,
+    pub keyframe: Keyframe,
+}
+
+/// Generates and compiles the scenario's model. The wheel's depth in the
+/// keyframe is the loaded equilibrium, found on a first compilation (see
+/// note 3 in [`crate::mjcf`]); the second text is the one returned.
+pub fn build(scenario: &Scenario, settings: &Settings) -> Result<Built, MjcfError> {
+    let layout = Layout::new(&scenario.params, scenario.dt, settings)?;
+    let probe_key = mjcf::keyframe(scenario, &layout, 0.0);
+    let probe = load(&mjcf::generate(scenario, settings, &layout, &probe_key))?;
+    let depth = equilibrium_depth(&probe, &probe_key, layout.wheel_radius)?;
+    let keyframe = mjcf::keyframe(scenario, &layout, depth);
+    let text = mjcf::generate(scenario, settings, &layout, &keyframe);
+    let model = load(&text)?;
+    Ok(Built {
+        mjcf: text,
+        model,
+        layout,
+        keyframe,
+    })
+}
+
+fn load(text: &str) -> Result<MjModel, MjcfError> {
+    MjModel::from_xml_string(text).map_err(|e| MjcfError::Load(one_line(&e.to_string())))
+}
+
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// The wheel_z (m, < 0) at which the contact's normal force balances the
+/// preload at rest: qacc of wheel_z is −load/m_w out of contact and grows
+/// monotonically with depth, so bisection on [−r/2, 0] finds its zero.
+/// A fixed number of halvings (to ~1e-19·r) keeps the result, and so the
+/// exported bytes, deterministic.
+fn equilibrium_depth(model: &MjModel, key: &Keyframe, radius: f64) -> Result<f64, MjcfError> {
+    let mut data = MjData::new(model);
+    let z_adr = joint_qpos(model, names::WHEEL_Z)?;
+    let z_dof = joint_dof(model, names::WHEEL_Z)?;
+    let mut qacc_at = |z: f64| {
+        data.qpos_mut().copy_from_slice(&key.qpos);
+        data.qpos_mut()[z_adr] = z;
+        data.qvel_mut().copy_from_slice(&key.qvel);
+        data.qvel_mut()[z_dof] = 0.0;
+        data.ctrl_mut().copy_from_slice(&key.ctrl);
+        data.forward();
+        data.qacc()[z_dof]
+    };
+    let (mut shallow, mut deep) = (0.0, -0.5 * radius);
+    if qacc_at(deep) <= 0.0 {
+        return Err(MjcfError::Infeasible(format!(
+            "the wheel's contact cannot carry its preload within half its radius ({radius} m)"
+        )));
+    }
+    for _ in 0..64 {
+        let mid = 0.5 * (shallow + deep);
+        if qacc_at(mid) > 0.0 {
+            deep = mid;
+        } else {
+            shallow = mid;
+        }
+    }
+    Ok(deep)
+}
+
+fn joint_id(model: &MjModel, name: &str) -> Result<usize, MjcfError> {
+    model
+        .name_to_id(_mjtObjBase::mjOBJ_JOINT, name)
+        .ok_or_else(|| MjcfError::Load(format!("the model has no joint `{name}`")))
+}
+
+fn joint_qpos(model: &MjModel, name: &str) -> Result<usize, MjcfError> {
+    Ok(model.jnt_qposadr()[joint_id(model, name)?] as usize)
+}
+
+fn joint_dof(model: &MjModel, name: &str) -> Result<usize, MjcfError> {
+    Ok(model.jnt_dofadr()[joint_id(model, name)?] as usize)
+}
+
+/// A run in progress.
+pub struct MujocoSimulation {
+    data: MjData<Box<MjModel>>,
+    params: Params,
+    control: Control,
+    dt: f64,
+    steps_done: u64,
+    /// Commanded hinge angle (rad) and rate (rad/s) at the current time.
+    phi_cmd: f64,
+    alpha_cmd: f64,
+    /// qpos and qvel addresses of x, y, θ, φ.
+    qpos: [usize; 4],
+    dof: [usize; 4],
+}
+
+impl MujocoSimulation {
+    /// Starts from the model's keyframe `initial`.
+    pub fn new(scenario: &Scenario, model: MjModel) -> Result<MujocoSimulation, EngineError> {
+        let mut qpos = [0; 4];
+        let mut dof = [0; 4];
+        for (i, name) in names::JOINTS.iter().enumerate() {
+            qpos[i] = joint_qpos(&model, name).map_err(failed)?;
+            dof[i] = joint_dof(&model, name).map_err(failed)?;
+        }
+        let key = model
+            .name_to_id(_mjtObjBase::mjOBJ_KEY, names::KEYFRAME)
+            .ok_or_else(|| failed(format!("the model has no keyframe `{}`", names::KEYFRAME)))?;
+        let mut data = MjData::new(Box::new(model));
+        data.reset_keyframe(key).map_err(failed)?;
+        let phi_cmd = data.ctrl()[0];
+        let alpha_cmd = data.ctrl()[1];
+        Ok(MujocoSimulation {
+            data,
+            params: scenario.params,
+            control: scenario.control.clone(),
+            dt: scenario.dt,
+            steps_done: 0,
+            phi_cmd,
+            alpha_cmd,
+            qpos,
+            dof,
+        })
+    }
+
+    /// The underlying MuJoCo data (for diagnostics such as contact forces).
+    pub fn data(&self) -> &MjData<Box<MjModel>> {
+        &self.data
+    }
+
+    fn step(&mut self) {
+        let t = self.steps_done as f64 * self.dt;
+        let half = 0.5 * self.dt;
+        let theta = self.data.qpos()[self.qpos[2]];
+        let theta_dot = self.data.qvel()[self.dof[2]];
+        // α̇ at the step's midpoint, on MuJoCo's θ extrapolated there: the
+        // commanded φ_c, α_c below are then second-order accurate over the
+        // step. At the step's start instead, the sine gait's α_c would lag
+        // by dt/2·α̇ and φ_c drift by ~1e-2 rad over 20 s.
+        let alpha_dot = self.control.alpha_dot(t + half, theta + theta_dot * half);
+        let ctrl = self.data.ctrl_mut();
+        ctrl[0] = self.phi_cmd;
+        ctrl[1] = self.alpha_cmd;
+        self.data.step();
+        self.phi_cmd += self.dt * (self.alpha_cmd + half * alpha_dot);
+        self.alpha_cmd += self.dt * alpha_dot;
+        self.steps_done += 1;
+    }
+}
+
+impl Simulation for MujocoSimulation {
+    fn advance(&mut self, steps: u64) -> Result<(), EngineError> {
+        for _ in 0..steps {
+            self.step();
+        }
+        // MuJoCo resets the data by itself when qacc turns bad, which would
+        // silently restart the run: report it as divergence instead.
+        let bad = self.data.ffi().warning[mjtWarning::mjWARN_BADQACC as usize].number;
+        if bad > 0 {
+            return Err(EngineError::Diverged {
+                engine: ENGINE.to_string(),
+                t: self.steps_done as f64 * self.dt,
+                quantity: "qacc (MuJoCo reset the simulation)".to_string(),
+                value: f64::NAN,
+            });
+        }
+        Ok(())
+    }
+
+    fn state(&self) -> State {
+        let q = self.data.qpos();
+        let v = self.data.qvel();
+        State {
+            t: self.steps_done as f64 * self.dt,
+            x: q[self.qpos[0]],
+            y: q[self.qpos[1]],
+            theta: q[self.qpos[2]],
+            phi: q[self.qpos[3]],
+            alpha: v[self.dof[3]],
+            x_dot: v[self.dof[0]],
+            y_dot: v[self.dof[1]],
+            theta_dot: v[self.dof[2]],
+        }
+    }
+
+    fn hinge_error(&self) -> f64 {
+        self.data.qpos()[self.qpos[3]] - self.phi_cmd
+    }
+}
+
+impl MujocoSimulation {
+    /// The parameters the run was built from.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+}
