@@ -3,11 +3,13 @@
 //! The binary's commands live in [`commands`]; [`engines`] names every
 //! engine the harness can run; [`csv`] and [`output`] write results.
 
+pub mod claims;
 pub mod cli;
 pub mod commands;
 pub mod csv;
 pub mod engines;
 pub mod error;
 pub mod output;
+pub mod series;
 
 pub use error::CliError;
