@@ -67,11 +67,14 @@ pub struct Verdict {
 }
 
 type Runs = BTreeMap<String, (Scenario, Trajectory)>;
+/// A claim's check: `None` when a run it needs is missing, else whether it
+/// holds and the measured evidence.
+type Check = fn(&Runs) -> Option<(bool, String)>;
 
 /// Every claim judged on one engine's runs of [`claim_runs`]. A claim whose
 /// runs are missing (the engine failed them) is reported as not holding.
 pub fn judge(runs: &Runs) -> Vec<Verdict> {
-    let claims: [(&str, &str, &str, fn(&Runs) -> Option<(bool, String)>); 10] = [
+    let claims: [(&str, &str, &str, Check); 10] = [
         ("j_lt-sign-c1", "4", "With a locked head J_LT ends with the sign of c1", j_lt_takes_sign_of_c1),
         ("theta-dot-decays", "4", "With a locked head θ̇ → 0: the heading becomes constant", theta_dot_decays),
         ("locked-turns-round", "5, Figs 3–4", "`locked` starts moving backward and ends moving forward", locked_turns_round),

@@ -32,13 +32,13 @@ pub struct ScenarioArgs {
     #[arg(long)]
     pub scenario: String,
     /// Engine step (s), overriding the scenario's `dt`.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// Simulated time (s), overriding the scenario's `duration`.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub duration: Option<f64>,
     /// Output interval (s), overriding the scenario's `sample`.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub sample: Option<f64>,
 }
 
@@ -93,8 +93,8 @@ pub fn main() -> ExitCode {
     }
 }
 
-/// Help and version go to stdout in full; a usage error is cut to its first
-/// line, which names the offending argument.
+/// Help and version go to stdout in full; a usage error is cut to its
+/// message, on one line, which names the offending argument.
 fn clap_exit(e: clap::Error) -> ExitCode {
     use clap::error::ErrorKind;
     match e.kind() {
@@ -104,9 +104,14 @@ fn clap_exit(e: clap::Error) -> ExitCode {
         }
         _ => {
             let text = e.to_string();
-            let first = text.lines().next().unwrap_or("invalid arguments");
-            let first = first.strip_prefix("error: ").unwrap_or(first);
-            eprintln!("landfish: {first}");
+            // The message proper ends at the first blank line (before
+            // "Usage:" and the tips); some messages continue on an indented
+            // line, e.g. the list of missing arguments.
+            let message = text.split("\n\n").next().unwrap_or("invalid arguments");
+            let message: Vec<&str> = message.lines().map(str::trim).collect();
+            let message = message.join(" ");
+            let message = message.strip_prefix("error: ").unwrap_or(&message);
+            eprintln!("landfish: {message}");
             ExitCode::from(2)
         }
     }
