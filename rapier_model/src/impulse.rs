@@ -1,0 +1,134 @@
+//! `rapier-impulse`: the two links as separate rigid bodies joined by an
+//! impulse revolute joint at T (maximal coordinates), with the wheel joint
+//! of [`crate::wheel`] on the tail and a velocity motor on the hinge.
+//!
+//! rapier keeps the hinge together by solving the revolute joint's two
+//! linear rows each step (with its default, very stiff position feedback);
+//! the links drift apart only by the solver's residual.
+
+use models::{Engine, EngineError, Scenario, Simulation, State};
+use rapier2d_f64::prelude::*;
+
+use crate::hinge::{HingeCommand, HINGE_MOTOR_DAMPING};
+use crate::model::{self, SolverSettings, Unwrapped};
+use crate::wheel::Wheel;
+
+/// `--engine rapier-impulse`: links joined by an impulse revolute joint.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RapierImpulseEngine {
+    pub settings: SolverSettings,
+}
+
+impl Engine for RapierImpulseEngine {
+    fn name(&self) -> &'static str {
+        "rapier-impulse"
+    }
+
+    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
+        Ok(Box::new(ImpulseSimulation::new(scenario, self.settings)))
+    }
+}
+
+struct ImpulseSimulation {
+    world: PhysicsWorld,
+    dt: f64,
+    tail: RigidBodyHandle,
+    head: RigidBodyHandle,
+    hinge: ImpulseJointHandle,
+    wheel: Wheel,
+    command: HingeCommand,
+    steps_done: u64,
+    /// Tail heading θ, unwrapped (rad).
+    theta: Unwrapped,
+    /// Head angle relative to the tail φ, unwrapped (rad).
+    phi: Unwrapped,
+}
+
+impl ImpulseSimulation {
+    fn new(scenario: &Scenario, settings: SolverSettings) -> Self {
+        let params = scenario.params;
+        let initial = scenario.initial.state(&params);
+        let mut world = model::world(scenario.dt, settings);
+        let tail = world.bodies.insert(model::tail_body(&params, &initial));
+        let head = world.bodies.insert(model::head_body(&params, &initial));
+        let (on_tail, on_head) = model::hinge_anchors(&params);
+        let hinge_joint = RevoluteJointBuilder::new()
+            .local_anchor1(on_tail)
+            .local_anchor2(on_head)
+            .contacts_enabled(false)
+            .build();
+        let hinge = world.impulse_joints.insert(tail, head, hinge_joint, true);
+        let wheel = Wheel::attach(&mut world, &params, tail);
+        ImpulseSimulation {
+            world,
+            dt: scenario.dt,
+            tail,
+            head,
+            hinge,
+            wheel,
+            command: HingeCommand::new(
+                scenario.control.clone(),
+                scenario.dt,
+                initial.phi,
+                initial.alpha,
+            ),
+            steps_done: 0,
+            theta: Unwrapped::new(initial.theta),
+            phi: Unwrapped::new(initial.phi),
+        }
+    }
+
+    fn step(&mut self) {
+        let t = model::time_at(self.steps_done, self.dt);
+        let theta_dot = self.world.bodies[self.tail].angvel();
+        let target = self
+            .command
+            .advance(t, self.theta.get(), theta_dot, self.phi.get());
+        self.world
+            .impulse_joints
+            .get_mut(self.hinge, false)
+            .expect("the hinge joint is never removed")
+            .data
+            .set_motor(JointAxis::AngX, 0.0, target, 0.0, HINGE_MOTOR_DAMPING);
+        self.wheel.reanchor(&mut self.world, self.tail);
+        self.world.step();
+        self.steps_done += 1;
+        let tail = &self.world.bodies[self.tail];
+        let head = &self.world.bodies[self.head];
+        let tail_angle = tail.rotation().angle();
+        self.theta.update(tail_angle);
+        self.phi
+            .update((tail.rotation().inverse() * *head.rotation()).angle());
+    }
+}
+
+impl Simulation for ImpulseSimulation {
+    fn advance(&mut self, steps: u64) -> Result<(), EngineError> {
+        for _ in 0..steps {
+            self.step();
+        }
+        model::check_finite("rapier-impulse", &self.state())
+    }
+
+    fn state(&self) -> State {
+        let tail = &self.world.bodies[self.tail];
+        let head = &self.world.bodies[self.head];
+        let t_pos = tail.translation();
+        let v = tail.linvel();
+        State {
+            t: model::time_at(self.steps_done, self.dt),
+            x: t_pos.x,
+            y: t_pos.y,
+            theta: self.theta.get(),
+            phi: self.phi.get(),
+            alpha: head.angvel() - tail.angvel(),
+            x_dot: v.x,
+            y_dot: v.y,
+            theta_dot: tail.angvel(),
+        }
+    }
+
+    fn hinge_error(&self) -> f64 {
+        self.phi.get() - self.command.phi
+    }
+}

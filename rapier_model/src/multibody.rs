@@ -1,0 +1,232 @@
+//! `rapier`: the two links as one rapier multibody (reduced coordinates),
+//! with the wheel joint of [`crate::wheel`] on the tail and a velocity motor
+//! on the hinge's generalized coordinate.
+//!
+//! The multibody's root is the tail, a dynamic body, so rapier gives it a
+//! free joint; the head hangs from it by a revolute multibody joint at T.
+//! The generalized coordinates are then exactly the landfish's:
+//! q = (x, y, θ, φ), with velocities (ẋ, ẏ, θ̇, α) — the root's linear
+//! velocities are world-frame velocities of T (the tail's origin and centre
+//! of mass), its angular velocity is θ̇, the hinge's is α = φ̇. The hinge
+//! cannot come apart: it is a coordinate, not a constraint.
+//!
+//! Two things must be set up that a plain build gets wrong (both measured;
+//! see the crate docs and `tests/rapier_defects.rs`):
+//! - rapier 0.36.1 (2D) forgets a free root's orientation. The free joint
+//!   keeps the root's angle twice: as a rotation, which it takes from the
+//!   root body at the start of every step, and as an angle coordinate, from
+//!   which its integrator rebuilds the rotation (`joint_rot =
+//!   rotation_from_angle(coords[2])`). Only the rotation is ever taken from
+//!   the body; the angle coordinate starts at 0. So the first substep turns
+//!   the tail from θ0 to θ0·0 + θ̇·dt, keeping its world-frame velocity:
+//!   the landfish is rotated by −θ0 with its velocities left behind. We seed
+//!   the angle coordinate with θ0 through [`Multibody::apply_displacements`],
+//!   after which rotation and coordinate agree for good.
+//! - rapier gives every free angular degree of freedom of a multibody a
+//!   default joint damping of 0.1 (N·m·s/rad; `default_damping`), here the
+//!   tail's θ̇ and the hinge's α. That is a viscous torque on the heading,
+//!   which the landfish does not have. We zero the damping vector.
+
+use models::{Engine, EngineError, Scenario, Simulation, State};
+use rapier2d_f64::prelude::*;
+
+use crate::hinge::{HingeCommand, HINGE_MOTOR_DAMPING};
+use crate::model::{self, SolverSettings};
+use crate::wheel::Wheel;
+
+/// Index of θ̇ (and θ) among the multibody's generalized velocities
+/// (coordinates): after the root's two linear degrees of freedom.
+const THETA_DOF: usize = 2;
+/// Index of the hinge's α (φ): the first degree of freedom after the root's
+/// three.
+const PHI_DOF: usize = 3;
+/// Index of the angle within a joint's spatial coordinates (2D: x, y, angle).
+const ANGLE_COORD: usize = 2;
+
+/// The two set-ups a plain multibody build gets wrong; both on by default.
+/// They exist so that the failure of the naive build can be reproduced and
+/// tested, not as tuning knobs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MultibodyFixes {
+    /// Seed the free root's angle coordinate with θ0.
+    pub seed_root_angle: bool,
+    /// Zero rapier's default joint damping.
+    pub zero_joint_damping: bool,
+}
+
+impl Default for MultibodyFixes {
+    fn default() -> Self {
+        MultibodyFixes {
+            seed_root_angle: true,
+            zero_joint_damping: true,
+        }
+    }
+}
+
+/// `--engine rapier`: the landfish as a rapier multibody.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RapierEngine {
+    pub settings: SolverSettings,
+    pub fixes: MultibodyFixes,
+}
+
+impl Engine for RapierEngine {
+    fn name(&self) -> &'static str {
+        "rapier"
+    }
+
+    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
+        MultibodySimulation::new(scenario, self.settings, self.fixes)
+            .map(|sim| Box::new(sim) as Box<dyn Simulation>)
+    }
+}
+
+struct MultibodySimulation {
+    world: PhysicsWorld,
+    dt: f64,
+    tail: RigidBodyHandle,
+    /// The hinge's multibody joint; also the handle of the multibody.
+    hinge: MultibodyJointHandle,
+    wheel: Wheel,
+    command: HingeCommand,
+    steps_done: u64,
+}
+
+impl MultibodySimulation {
+    fn new(
+        scenario: &Scenario,
+        settings: SolverSettings,
+        fixes: MultibodyFixes,
+    ) -> Result<Self, EngineError> {
+        let params = scenario.params;
+        let initial = scenario.initial.state(&params);
+        let mut world = model::world(scenario.dt, settings);
+        let tail = world.bodies.insert(model::tail_body(&params, &initial));
+        let head = world.bodies.insert(model::head_body(&params, &initial));
+        let (on_tail, on_head) = model::hinge_anchors(&params);
+        let hinge_joint = RevoluteJointBuilder::new()
+            .local_anchor1(on_tail)
+            .local_anchor2(on_head)
+            .contacts_enabled(false)
+            .build();
+        let hinge = world
+            .multibody_joints
+            .insert(tail, head, hinge_joint, true)
+            .ok_or_else(|| EngineError::Failed {
+                engine: "rapier".to_string(),
+                reason: "rapier refused the hinge multibody joint".to_string(),
+            })?;
+        {
+            let PhysicsWorld {
+                bodies,
+                multibody_joints,
+                ..
+            } = &mut world;
+            let (multibody, _) = multibody_joints
+                .get_mut(hinge)
+                .expect("the hinge was just inserted");
+            if fixes.zero_joint_damping {
+                multibody.damping_mut().fill(0.0);
+            }
+            // Generalized coordinates (x, y, θ, φ): x, y and the root's
+            // rotation are read from the tail body; the angle coordinates
+            // start at 0 and are displaced to θ0 (see the module docs) and φ0.
+            let root_angle = if fixes.seed_root_angle {
+                initial.theta
+            } else {
+                0.0
+            };
+            multibody.apply_displacements(&[0.0, 0.0, root_angle, initial.phi]);
+            multibody.forward_kinematics(bodies, true);
+            multibody.update_rigid_bodies(bodies, true);
+            multibody.generalized_velocity_mut().copy_from_slice(&[
+                initial.x_dot,
+                initial.y_dot,
+                initial.theta_dot,
+                initial.alpha,
+            ]);
+        }
+        let wheel = Wheel::attach(&mut world, &params, tail);
+        Ok(MultibodySimulation {
+            world,
+            dt: scenario.dt,
+            tail,
+            hinge,
+            wheel,
+            command: HingeCommand::new(
+                scenario.control.clone(),
+                scenario.dt,
+                initial.phi,
+                initial.alpha,
+            ),
+            steps_done: 0,
+        })
+    }
+
+    fn multibody(&self) -> &Multibody {
+        self.world
+            .multibody_joints
+            .get(self.hinge)
+            .expect("the hinge multibody is never removed")
+            .0
+    }
+
+    /// Generalized coordinates (θ, φ), unwrapped (rad).
+    fn angles(&self) -> (f64, f64) {
+        let multibody = self.multibody();
+        let theta = multibody.root().joint().coords()[ANGLE_COORD];
+        let head = multibody.link(1).expect("the head is link 1");
+        (theta, head.joint().coords()[ANGLE_COORD])
+    }
+
+    fn step(&mut self) {
+        let t = model::time_at(self.steps_done, self.dt);
+        let (theta, phi) = self.angles();
+        let theta_dot = self.multibody().generalized_velocity()[THETA_DOF];
+        let target = self.command.advance(t, theta, theta_dot, phi);
+        let (multibody, head_link) = self
+            .world
+            .multibody_joints
+            .get_mut(self.hinge)
+            .expect("the hinge multibody is never removed");
+        multibody
+            .link_mut(head_link)
+            .expect("the hinge's link")
+            .joint
+            .data
+            .set_motor(JointAxis::AngX, 0.0, target, 0.0, HINGE_MOTOR_DAMPING);
+        self.wheel.reanchor(&mut self.world, self.tail);
+        self.world.step();
+        self.steps_done += 1;
+    }
+}
+
+impl Simulation for MultibodySimulation {
+    fn advance(&mut self, steps: u64) -> Result<(), EngineError> {
+        for _ in 0..steps {
+            self.step();
+        }
+        model::check_finite("rapier", &self.state())
+    }
+
+    fn state(&self) -> State {
+        let multibody = self.multibody();
+        let root = multibody.root().joint().coords();
+        let v = multibody.generalized_velocity();
+        State {
+            t: model::time_at(self.steps_done, self.dt),
+            x: root[0],
+            y: root[1],
+            theta: root[ANGLE_COORD],
+            phi: self.angles().1,
+            alpha: v[PHI_DOF],
+            x_dot: v[0],
+            y_dot: v[1],
+            theta_dot: v[THETA_DOF],
+        }
+    }
+
+    fn hinge_error(&self) -> f64 {
+        self.angles().1 - self.command.phi
+    }
+}
