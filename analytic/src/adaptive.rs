@@ -17,7 +17,7 @@
 //! full-coordinate check stopped with a spurious `StiffnessDetected`. An
 //! autonomous system is immune, since the nodes only enter through time.
 
-use models::{Engine, EngineError, Scenario, Simulation, State};
+use models::{Control, Engine, EngineError, Scenario, Simulation, State};
 use nalgebra::SVector;
 use ode_solvers::dop853::Dop853;
 use ode_solvers::System;
@@ -54,8 +54,9 @@ impl Engine for AdaptiveEngine {
         Ok(Box::new(AdaptiveSimulation {
             system: ReducedSystem {
                 params,
-                control: scenario.control.clone(),
+                law: scenario.control.law_at(0.0),
             },
+            control: scenario.control.clone(),
             switches: scenario.control.switch_times(),
             tolerances: *self,
             dt: scenario.dt,
@@ -68,6 +69,7 @@ impl Engine for AdaptiveEngine {
 
 struct AdaptiveSimulation {
     system: ReducedSystem,
+    control: Control,
     switches: Vec<f64>,
     tolerances: AdaptiveEngine,
     dt: f64,
@@ -80,7 +82,7 @@ struct AdaptiveSimulation {
 /// so that the system DOP853 sees is autonomous (see the module notes).
 type Autonomous = SVector<f64, 8>;
 
-/// Borrows the system so that each restart does not clone the controller.
+/// Borrows the system for one DOP853 run.
 struct Rhs<'a>(&'a ReducedSystem);
 
 impl System<f64, Autonomous> for Rhs<'_> {
@@ -93,7 +95,10 @@ impl System<f64, Autonomous> for Rhs<'_> {
 }
 
 impl AdaptiveSimulation {
+    /// Integrates from the current time to `t_end`, which must not lie
+    /// beyond the next switch.
     fn integrate_to(&mut self, t_end: f64) -> Result<(), EngineError> {
+        self.system.law = self.control.law_at(self.t);
         let mut solver = Dop853::new(
             Rhs(&self.system),
             self.t,

@@ -2,20 +2,24 @@
 //!
 //! The state vector is [x, y, θ, φ, α, J_LT, J_RW] (units as in
 //! [`models::state`] and [`models::momentum`]); the hinge acceleration α̇
-//! comes from the scenario's controller evaluated on this state.
+//! comes from the control law of the current segment evaluated on this
+//! state. Integrators set the law at the start of each segment between
+//! switch times, so that a step ending exactly on a switch still uses the
+//! law of the stage it belongs to (evaluating `Control` at the step's end
+//! would apply the next stage's law there: an O(dt) error).
 
-use models::{Control, Momenta, Params, State};
+use models::{Law, Momenta, Params, State};
 use nalgebra::SVector;
 use ode_solvers::System;
 
 /// The ODE state [x, y, θ, φ, α, J_LT, J_RW].
 pub type Reduced = SVector<f64, 7>;
 
-/// The right-hand side of eq. (8) for one parameter set and controller.
-#[derive(Debug, Clone)]
+/// The right-hand side of eq. (8) for one parameter set and control law.
+#[derive(Debug, Clone, Copy)]
 pub struct ReducedSystem {
     pub params: Params,
-    pub control: Control,
+    pub law: Law,
 }
 
 impl ReducedSystem {
@@ -43,7 +47,7 @@ impl ReducedSystem {
             v * sin_theta + w * cos_theta,
             theta_dot,
             alpha,
-            self.control.alpha_dot(t, theta),
+            self.law.alpha_dot(t, theta),
             theta_dot * turning,
             -turning * forward_momentum / m,
         ])

@@ -6,7 +6,7 @@
 //! time with no allocation. A step that straddles a two-step switch is split
 //! there, so the discontinuous control never sits inside one RK4 step.
 
-use models::{Engine, EngineError, Scenario, Simulation, State};
+use models::{Control, Engine, EngineError, Scenario, Simulation, State};
 
 use crate::reduced::{pack, unpack, Reduced, ReducedSystem};
 
@@ -27,6 +27,7 @@ impl Engine for Rk4Engine {
 /// A running RK4 integration.
 pub struct Rk4Simulation {
     system: ReducedSystem,
+    control: Control,
     switches: Vec<f64>,
     dt: f64,
     steps_done: u64,
@@ -40,8 +41,9 @@ impl Rk4Simulation {
         Rk4Simulation {
             system: ReducedSystem {
                 params,
-                control: scenario.control.clone(),
+                law: scenario.control.law_at(0.0),
             },
+            control: scenario.control.clone(),
             switches: scenario.control.switch_times(),
             dt: scenario.dt,
             steps_done: 0,
@@ -57,10 +59,12 @@ impl Rk4Simulation {
         let mut t = t0;
         for &switch in &self.switches {
             if switch > t0 && switch < t1 {
+                self.system.law = self.control.law_at(t);
                 self.y = rk4_step(&self.system, t, switch - t, &self.y);
                 t = switch;
             }
         }
+        self.system.law = self.control.law_at(t);
         self.y = rk4_step(&self.system, t, t1 - t, &self.y);
         self.t = t1;
         self.steps_done += 1;

@@ -17,7 +17,7 @@
 mod common;
 
 use analytic::AdaptiveEngine;
-use models::{Control, Params, Scenario, State};
+use models::{Law, Params, Scenario, State};
 use nalgebra::{Matrix4, SVector, Vector4};
 use ode_solvers::dop853::Dop853;
 use ode_solvers::dop_shared::OutputType;
@@ -38,7 +38,7 @@ const AGREEMENT: f64 = 1e-9;
 
 struct FullSystem {
     params: Params,
-    control: Control,
+    law: Law,
 }
 
 impl FullSystem {
@@ -47,7 +47,7 @@ impl FullSystem {
         let t = z[8];
         let (theta, phi) = (z[2], z[3]);
         let (x_dot, y_dot, theta_dot, alpha) = (z[4], z[5], z[6], z[7]);
-        let u = self.control.alpha_dot(t, theta);
+        let u = self.law.alpha_dot(t, theta);
         let psi = theta + phi;
         let psi_dot = theta_dot + alpha;
         let (s, c) = psi.sin_cos();
@@ -113,7 +113,7 @@ fn full_states(scenario: &Scenario) -> Vec<State> {
         for stop in stops {
             let system = FullSystem {
                 params: scenario.params,
-                control: scenario.control.clone(),
+                law: scenario.control.law_at(t),
             };
             let mut solver = Dop853::new(system, t, stop, 0.0, z, TIGHT, TIGHT);
             solver.set_output(OutputType::Sparse);

@@ -36,9 +36,12 @@ fn rk4_is_fourth_order() {
     // enough that the error (≥ 1e-9) stands far above the reference's
     // (≈ 1e-12) and small enough to be in the asymptotic range. A band of
     // ±0.4 on the observed order separates fourth order from third or fifth.
-    for name in ["sine", "heading-k5"] {
+    // `two-step` runs 30 s so that its switch at t = 20 s, where α̇ jumps,
+    // is inside: each step must use the law of the stage it belongs to, or
+    // the order falls to one.
+    for (name, duration) in [("sine", 10.0), ("heading-k5", 10.0), ("two-step", 30.0)] {
         let mut scenario = models::builtin(name).unwrap();
-        scenario.duration = 10.0;
+        scenario.duration = duration;
         let dts = [0.04, 0.02, 0.01];
         let errors: Vec<f64> = dts
             .iter()

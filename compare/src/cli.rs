@@ -23,6 +23,9 @@ enum Command {
     Run(RunArgs),
     /// List the built-in scenarios.
     Scenarios,
+    /// Run one scenario on every engine and measure each against the
+    /// reference; exit 0 when every gate passes, 3 when one fails.
+    Compare(CompareArgs),
 }
 
 /// Which scenario to run, with optional overrides of its timing.
@@ -72,6 +75,18 @@ pub struct RunArgs {
     pub out: Option<PathBuf>,
 }
 
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Comma-separated engines to compare (default: every engine but the reference).
+    #[arg(long)]
+    pub engines: Option<String>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
 /// Parses the command line, runs the command, and turns any failure into a
 /// one-line message on stderr and an exit code: 2 for bad input, 1 for a run
 /// that could not finish, 3 for a failed gate.
@@ -83,6 +98,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(args) => commands::run::run(&args),
         Command::Scenarios => commands::scenarios::list(),
+        Command::Compare(args) => commands::compare::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

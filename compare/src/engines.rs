@@ -26,3 +26,18 @@ pub fn by_name(name: &str) -> Result<Box<dyn Engine>, CliError> {
         ))
     })
 }
+
+/// The engines a comparison runs: those named in a comma-separated list, or
+/// every engine but the reference.
+pub fn selected(list: Option<&str>) -> Result<Vec<Box<dyn Engine>>, CliError> {
+    match list {
+        Some(list) => list.split(',').map(|name| by_name(name.trim())).collect(),
+        None => Ok(all()
+            .into_iter()
+            .filter(|e| e.name() != REFERENCE)
+            .collect()),
+    }
+}
+
+/// The engine every other is measured against.
+pub const REFERENCE: &str = "analytic-adaptive";

@@ -6,10 +6,16 @@
 pub mod claims;
 pub mod cli;
 pub mod commands;
+pub mod comparison;
 pub mod csv;
 pub mod engines;
 pub mod error;
+pub mod gates;
+pub mod json;
+pub mod metrics;
 pub mod output;
+pub mod sensitivity;
 pub mod series;
+pub mod table;
 
 pub use error::CliError;

@@ -44,6 +44,39 @@ pub struct Stage {
     pub until: Option<f64>,
 }
 
+/// The control law in force between two switch times: what an integrator
+/// evaluates on one segment. A two-step controller is a different law on
+/// each stage; holding the law fixed over a segment keeps an integrator's
+/// evaluations at the segment's end on the stage that segment belongs to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Law {
+    /// α̇ = 0.
+    Zero,
+    /// α̇ = −amplitude·sin(omega·t + phase).
+    Sine {
+        amplitude: f64,
+        omega: f64,
+        phase: f64,
+    },
+    /// α̇ = k(θ − θ_d).
+    Proportional { k: f64, theta_d: f64 },
+}
+
+impl Law {
+    /// The hinge acceleration α̇ (rad/s²) at time `t` (s) and heading θ (rad).
+    pub fn alpha_dot(&self, t: f64, theta: f64) -> f64 {
+        match *self {
+            Law::Zero => 0.0,
+            Law::Sine {
+                amplitude,
+                omega,
+                phase,
+            } => -amplitude * (omega * t + phase).sin(),
+            Law::Proportional { k, theta_d } => k * (theta - theta_d),
+        }
+    }
+}
+
 impl Control {
     /// The scenario file's name for this kind.
     pub fn kind(&self) -> &'static str {
@@ -60,21 +93,38 @@ impl Control {
         matches!(self, Control::Heading { .. } | Control::TwoStep { .. })
     }
 
-    /// The hinge acceleration α̇ (rad/s²) at time `t` (s) and heading θ (rad).
-    pub fn alpha_dot(&self, t: f64, theta: f64) -> f64 {
+    /// The law in force from `t` (s) up to the next switch time.
+    pub fn law_at(&self, t: f64) -> Law {
         match self {
-            Control::Locked => 0.0,
+            Control::Locked => Law::Zero,
             Control::Sine {
                 amplitude,
                 omega,
                 phase,
-            } => -amplitude * (omega * t + phase).sin(),
-            Control::Heading { k, theta_d } => k * (theta - theta_d),
+            } => Law::Sine {
+                amplitude: *amplitude,
+                omega: *omega,
+                phase: *phase,
+            },
+            Control::Heading { k, theta_d } => Law::Proportional {
+                k: *k,
+                theta_d: *theta_d,
+            },
             Control::TwoStep { stages } => {
-                let stage = self.stage_at(t).map_or(&stages[0], |i| &stages[i]);
-                stage.k * (theta - stage.theta_d)
+                let stage = &stages[self.stage_at(t).unwrap_or(0)];
+                Law::Proportional {
+                    k: stage.k,
+                    theta_d: stage.theta_d,
+                }
             }
         }
+    }
+
+    /// The hinge acceleration α̇ (rad/s²) at time `t` (s) and heading θ
+    /// (rad), with the law in force from `t` on: what a fixed-step engine
+    /// applies over the step that starts at `t`.
+    pub fn alpha_dot(&self, t: f64, theta: f64) -> f64 {
+        self.law_at(t).alpha_dot(t, theta)
     }
 
     /// Index of the two-step stage active at `t`: the first whose `until`

@@ -22,7 +22,7 @@ pub mod params;
 pub mod scenario;
 pub mod state;
 
-pub use control::{Control, Stage};
+pub use control::{Control, Law, Stage};
 pub use engine::{run, run_with, Engine, EngineError, Sample, Simulation, Trajectory};
 pub use error::ModelError;
 pub use momentum::{Momenta, TailVelocity};

@@ -1,0 +1,100 @@
+//! `landfish compare`: one scenario on every engine, measured against the
+//! reference; exit 0 when every gate passes, 3 when one fails.
+
+use crate::cli::CompareArgs;
+use crate::comparison::{self, ScenarioComparison};
+use crate::error::CliError;
+use crate::table::{render, sci};
+use crate::{engines, json};
+
+pub fn run(args: &CompareArgs) -> Result<(), CliError> {
+    let scenario = args.scenario.load()?;
+    let engines = engines::selected(args.engines.as_deref())?;
+    let result = comparison::compare(&scenario, &engines)?;
+    if args.json {
+        println!("{}", json::comparison(&result));
+    } else {
+        print!("{}", text(&result));
+    }
+    if result.all_gates_passed() {
+        Ok(())
+    } else {
+        Err(CliError::GateFailed(format!(
+            "{}: a gate failed",
+            scenario.name
+        )))
+    }
+}
+
+/// The comparison as a table, one row per engine, then the gates.
+pub fn text(c: &ScenarioComparison) -> String {
+    let header = [
+        "engine", "|ΔJ_LT|", "|ΔJ_RW|", "|Δθ|", "|Δx|", "|Δy|", "|Δφ|", "slip", "hinge", "ΔT/T0",
+        "wall s", "steps/s", "gates",
+    ];
+    let rows: Vec<Vec<String>> = c
+        .engines
+        .iter()
+        .map(|e| match &e.metrics {
+            Some(m) => {
+                let q = &m.max_abs_error;
+                vec![
+                    e.engine.clone(),
+                    sci(Some(q.j_lt)),
+                    sci(Some(q.j_rw)),
+                    sci(Some(q.theta)),
+                    sci(Some(q.x)),
+                    sci(Some(q.y)),
+                    sci(Some(q.phi)),
+                    sci(Some(m.lateral_slip.max)),
+                    sci(Some(m.hinge_error.max)),
+                    sci(m.energy_drift),
+                    format!("{:.3}", m.wall_time),
+                    format!("{:.3e}", m.steps_per_second),
+                    verdict(e.gates_passed, e.gates.is_empty()),
+                ]
+            }
+            None => {
+                let mut row = vec![e.engine.clone()];
+                row.extend(std::iter::repeat_n("-".to_string(), 11));
+                row.push("FAILED".to_string());
+                row
+            }
+        })
+        .collect();
+    let mut out = format!(
+        "{}: max abs error against analytic-adaptive over {} s, dt = {} s\n",
+        c.scenario.name, c.scenario.duration, c.scenario.dt
+    );
+    if let Some(a) = c.amplification {
+        out.push_str(&format!(
+            "closed loop: a change of θ0 grows {a:.3e}-fold (max |ΔJ|, |Δθ| per rad)\n"
+        ));
+    }
+    out.push_str(&render(&header, &rows));
+    for e in &c.engines {
+        if let Some(reason) = &e.failure {
+            out.push_str(&format!("{}: run failed: {reason}\n", e.engine));
+        }
+        for g in &e.gates {
+            out.push_str(&format!(
+                "{}: {} = {:.3e} {} {:.1e} ({})\n",
+                e.engine,
+                g.quantity.label(),
+                g.value,
+                if g.passed { "<=" } else { "EXCEEDS" },
+                g.limit,
+                g.basis
+            ));
+        }
+    }
+    out
+}
+
+fn verdict(passed: bool, none: bool) -> String {
+    match (passed, none) {
+        (_, true) => "none".to_string(),
+        (true, false) => "pass".to_string(),
+        (false, false) => "FAIL".to_string(),
+    }
+}
