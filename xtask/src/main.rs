@@ -52,9 +52,14 @@ fn setup(root: &Path) -> Result<()> {
     mujoco_runtime::ensure(root)
 }
 
-/// The workspace root: xtask's own manifest directory's parent.
+/// The workspace root: xtask's own manifest directory's parent. `cargo run`
+/// passes the manifest directory at run time; the compile-time one is only
+/// the fallback, since it goes stale when the checkout is moved.
 fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
+    let manifest_dir = std::env::var_os("CARGO_MANIFEST_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")));
+    manifest_dir
         .parent()
         .expect("xtask lives one level below the workspace root")
         .to_path_buf()

@@ -42,9 +42,12 @@ pub fn ensure(root: &Path) -> Result<()> {
     let lib_dir = cache.join("lib");
     let versioned = lib_dir.join(versioned_name());
 
+    // `cargo xtask` itself runs under .cargo/config.toml's [env], which sets
+    // the variable to our own cache when the user has not: only a different
+    // directory is the user's.
     if let Some(user_dir) = std::env::var_os(LINK_DIR_VAR).filter(|v| !v.is_empty()) {
         let user_dir = PathBuf::from(user_dir);
-        if user_dir != lib_dir {
+        if !same_dir(&user_dir, &lib_dir) {
             return adopt_user_library(&user_dir, &lib_dir);
         }
     }
@@ -68,6 +71,10 @@ pub fn ensure(root: &Path) -> Result<()> {
         lib_dir.display()
     );
     Ok(())
+}
+
+fn same_dir(a: &Path, b: &Path) -> bool {
+    a == b || matches!((fs::canonicalize(a), fs::canonicalize(b)), (Ok(x), Ok(y)) if x == y)
 }
 
 /// The user's own MuJoCo: check it, then link it into the workspace cache so

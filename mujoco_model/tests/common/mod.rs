@@ -74,7 +74,7 @@ pub fn random_open_loop(seed: u64) -> Scenario {
     s.initial.phi = rng.gen_range(-1.0..1.0);
     s.initial.j_lt = rng.gen_range(-1.0..1.0);
     s.initial.j_rw = rng.gen_range(-1.0..1.0);
-    if seed % 2 == 0 {
+    if seed.is_multiple_of(2) {
         s.control = models::Control::Locked;
         s.initial.alpha = 0.0;
     } else {
