@@ -26,6 +26,13 @@ enum Command {
     /// Run one scenario on every engine and measure each against the
     /// reference; exit 0 when every gate passes, 3 when one fails.
     Compare(CompareArgs),
+    /// Error against dt for each engine: observed order and the dt below
+    /// which an engine stops converging.
+    Converge(ConvergeArgs),
+    /// The main job: every built-in on every engine, the paper's claims,
+    /// convergence and speed–accuracy, as an HTML report with metrics.json
+    /// and CSVs.
+    Report(ReportArgs),
 }
 
 /// Which scenario to run, with optional overrides of its timing.
@@ -87,6 +94,35 @@ pub struct CompareArgs {
     pub json: bool,
 }
 
+#[derive(Debug, Args)]
+pub struct ConvergeArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Comma-separated engines (default: every engine but the reference).
+    #[arg(long)]
+    pub engines: Option<String>,
+    /// Comma-separated steps to try (s).
+    #[arg(long, default_value = "4e-3,2e-3,1e-3,5e-4,2.5e-4")]
+    pub dts: Option<String>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Directory to write into (default: target/landfish-report).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Comma-separated engines (default: every engine but the reference).
+    #[arg(long)]
+    pub engines: Option<String>,
+    /// Exit 3 when a gate fails (by default the report is written and the
+    /// failures are findings in it).
+    #[arg(long)]
+    pub strict: bool,
+}
+
 /// Parses the command line, runs the command, and turns any failure into a
 /// one-line message on stderr and an exit code: 2 for bad input, 1 for a run
 /// that could not finish, 3 for a failed gate.
@@ -99,6 +135,8 @@ pub fn main() -> ExitCode {
         Command::Run(args) => commands::run::run(&args),
         Command::Scenarios => commands::scenarios::list(),
         Command::Compare(args) => commands::compare::run(&args),
+        Command::Converge(args) => commands::converge::run(&args),
+        Command::Report(args) => commands::report::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

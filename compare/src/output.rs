@@ -31,7 +31,7 @@ impl AtomicFile {
         if !dir.is_dir() {
             return Err(cannot(format!("no directory {}", dir.display())));
         }
-        let temp = NamedTempFile::new_in(dir).map_err(|e| cannot(e.to_string()))?;
+        let temp = temp_file_in(dir).map_err(|e| cannot(e.to_string()))?;
         Ok(AtomicFile {
             path: path.to_path_buf(),
             temp,
@@ -57,4 +57,17 @@ impl AtomicFile {
 /// Writes `contents` to `path` atomically.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), CliError> {
     AtomicFile::create(path)?.commit(contents)
+}
+
+/// A temporary file in `dir`, readable by all like any file the user would
+/// create (tempfile's default is owner-only, which would follow the rename).
+fn temp_file_in(dir: &Path) -> std::io::Result<NamedTempFile> {
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".landfish-");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o644));
+    }
+    builder.tempfile_in(dir)
 }

@@ -1,5 +1,7 @@
 //! One module per `landfish` command.
 
 pub mod compare;
+pub mod converge;
+pub mod report;
 pub mod run;
 pub mod scenarios;

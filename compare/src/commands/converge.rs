@@ -1,0 +1,98 @@
+//! `landfish converge`: error against dt per engine.
+
+use crate::cli::ConvergeArgs;
+use crate::convergence::{self, Study};
+use crate::engines;
+use crate::error::CliError;
+use crate::table::{render, sci};
+
+pub fn run(args: &ConvergeArgs) -> Result<(), CliError> {
+    let scenario = args.scenario.load()?;
+    let engines = engines::selected(args.engines.as_deref())?;
+    let mut dts = match &args.dts {
+        Some(list) => parse_dts(list)?,
+        None => convergence::DEFAULT_DTS.to_vec(),
+    };
+    dts.sort_by(|a, b| b.total_cmp(a));
+    let studies = engines
+        .iter()
+        .map(|e| convergence::study(e.as_ref(), &scenario, &dts))
+        .collect::<Result<Vec<_>, _>>()?;
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&studies).expect("studies serialize")
+        );
+    } else {
+        print!("{}", text(&scenario.name, &studies));
+    }
+    Ok(())
+}
+
+fn parse_dts(list: &str) -> Result<Vec<f64>, CliError> {
+    let dts: Vec<f64> = list
+        .split(',')
+        .map(|v| {
+            v.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|d| d.is_finite() && *d > 0.0)
+                .ok_or_else(|| {
+                    CliError::Input(format!("--dts: `{v}` is not a positive number of seconds"))
+                })
+        })
+        .collect::<Result<_, _>>()?;
+    if dts.len() < 2 {
+        return Err(CliError::Input(
+            "--dts: give at least two steps to see convergence".to_string(),
+        ));
+    }
+    Ok(dts)
+}
+
+/// The studies as a table, then each engine's order and floor.
+pub fn text(name: &str, studies: &[Study]) -> String {
+    let header = ["engine", "dt", "max |ΔJ|,|Δθ|", "order", "wall s per sim s"];
+    let rows: Vec<Vec<String>> = studies
+        .iter()
+        .flat_map(|s| {
+            s.points.iter().map(move |p| {
+                vec![
+                    s.engine.clone(),
+                    format!("{:e}", p.dt),
+                    p.failure
+                        .as_ref()
+                        .map_or(sci(p.error), |_| "FAILED".to_string()),
+                    p.order.map_or("-".to_string(), |o| format!("{o:.2}")),
+                    sci(p.cost),
+                ]
+            })
+        })
+        .collect();
+    let mut out = format!("{name}: error against analytic-adaptive as dt falls\n");
+    out.push_str(&render(&header, &rows));
+    for s in studies {
+        out.push_str(&format!(
+            "{}: fitted order {}; {}\n",
+            s.engine,
+            s.fitted_order
+                .map_or("-".to_string(), |o| format!("{o:.2}")),
+            match s.floor_dt {
+                Some(dt) => format!(
+                    "stops converging below dt = {dt:e} (error {})",
+                    sci(s.floor_error)
+                ),
+                None => "converges over every dt tried".to_string(),
+            }
+        ));
+        for p in s.points.iter().filter(|p| p.failure.is_some()) {
+            out.push_str(&format!(
+                "{} at dt = {}: {}\n",
+                s.engine,
+                p.dt,
+                p.failure.as_deref().unwrap_or("")
+            ));
+        }
+    }
+    out
+}

@@ -1,0 +1,40 @@
+//! `landfish report`: the main job.
+
+use std::time::Instant;
+
+use crate::cli::ReportArgs;
+use crate::error::CliError;
+use crate::{engines, report};
+
+pub fn run(args: &ReportArgs) -> Result<(), CliError> {
+    let dir = report::out_dir(args.out.as_deref());
+    report::prepare(&dir)?;
+    let compared = engines::selected(args.engines.as_deref())?;
+    let start = Instant::now();
+    let bar = report::progress_bar();
+    let results = report::collect(&compared, &bar)?;
+    bar.finish_and_clear();
+    report::write(&dir, &results)?;
+    let failed_gates = results
+        .comparisons
+        .iter()
+        .flat_map(|c| &c.engines)
+        .filter(|e| !e.gates_passed && (e.failure.is_some() || !e.gates.is_empty()))
+        .count();
+    let not_holding: usize = results
+        .claims
+        .iter()
+        .map(|(_, v)| v.iter().filter(|c| !c.holds).count())
+        .sum();
+    eprintln!(
+        "report written to {} in {:.1} s: {failed_gates} engine runs failed a gate or did not finish; {not_holding} claim verdicts do not hold (see index.html)",
+        dir.join("index.html").display(),
+        start.elapsed().as_secs_f64()
+    );
+    if args.strict && failed_gates > 0 {
+        return Err(CliError::GateFailed(format!(
+            "{failed_gates} engine runs failed a gate"
+        )));
+    }
+    Ok(())
+}

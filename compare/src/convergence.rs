@@ -1,0 +1,196 @@
+//! Error against dt: each engine run at several steps, measured against the
+//! reference at common sample times, with the observed order of accuracy
+//! and the dt below which an engine stops converging.
+
+use models::{Engine, Scenario};
+use serde::Serialize;
+
+use crate::error::CliError;
+use crate::metrics::{max_momentum_heading_error, timed_run};
+
+/// The dts of a convergence study unless the user gives others (s).
+pub const DEFAULT_DTS: [f64; 5] = [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4];
+/// An engine "stops converging" where halving dt shrinks its error by less
+/// than this factor (order below 0.5); first order gives 2, RK4 16.
+pub const STALL_RATIO: f64 = std::f64::consts::SQRT_2;
+
+/// One engine at one dt.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Point {
+    pub dt: f64,
+    /// Largest |ΔJ_LT|, |ΔJ_RW|, |Δθ| over the run; `None` if the run failed.
+    pub error: Option<f64>,
+    /// Observed order between the previous (larger) dt and this one.
+    pub order: Option<f64>,
+    /// Wall time per simulated second (s/s).
+    pub cost: Option<f64>,
+    pub failure: Option<String>,
+}
+
+/// One engine's convergence study.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Study {
+    pub engine: String,
+    pub points: Vec<Point>,
+    /// Least-squares order over the points that still converge.
+    pub fitted_order: Option<f64>,
+    /// The first dt at which halving stopped paying (error ratio below
+    /// √2): the engine's floor sets in at or below it.
+    pub floor_dt: Option<f64>,
+    pub floor_error: Option<f64>,
+}
+
+/// A sample interval that is a whole number of steps of every dt and at
+/// least `wanted` (s), or an error naming a dt that is not a whole number
+/// of nanoseconds.
+pub fn common_sample(dts: &[f64], wanted: f64) -> Result<f64, CliError> {
+    const UNIT: f64 = 1e-9;
+    let mut lcm: u64 = 1;
+    for &dt in dts {
+        let units = (dt / UNIT).round();
+        if !(dt > 0.0 && dt.is_finite()) || units < 1.0 || ((units * UNIT - dt) / dt).abs() > 1e-9 {
+            return Err(CliError::Input(format!(
+                "--dts: {dt} must be a positive whole number of nanoseconds"
+            )));
+        }
+        let units = units as u64;
+        lcm = lcm / gcd(lcm, units) * units;
+    }
+    let step = lcm as f64 * UNIT;
+    Ok((wanted / step).ceil().max(1.0) * step)
+}
+
+fn gcd(a: u64, b: u64) -> u64 {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
+}
+
+/// Runs `engine` at every dt of `dts` (largest first) on `scenario`.
+pub fn study(engine: &dyn Engine, scenario: &Scenario, dts: &[f64]) -> Result<Study, CliError> {
+    let sample = common_sample(dts, scenario.sample)?;
+    let at = |dt: f64| -> Result<Scenario, CliError> {
+        let mut s = scenario.clone();
+        s.dt = dt;
+        s.sample = sample;
+        s.validate()?;
+        Ok(s)
+    };
+    let reference = models::run(&analytic::AdaptiveEngine::default(), &at(dts[0])?)?;
+    let mut points: Vec<Point> = Vec::new();
+    for &dt in dts {
+        let s = at(dt)?;
+        let run = timed_run(engine, &s);
+        let point = match run.result {
+            Ok(trajectory) => {
+                let error = max_momentum_heading_error(&trajectory, &reference);
+                let order = points
+                    .last()
+                    .and_then(|p| p.error)
+                    .map(|prev| order(prev, error, points.last().unwrap().dt, dt));
+                Point {
+                    dt,
+                    error: Some(error),
+                    order,
+                    cost: Some(run.wall_time.as_secs_f64() / s.duration),
+                    failure: None,
+                }
+            }
+            Err(e) => Point {
+                dt,
+                error: None,
+                order: None,
+                cost: None,
+                failure: Some(e.to_string()),
+            },
+        };
+        points.push(point);
+    }
+    Ok(summarize(engine.name(), points))
+}
+
+fn order(e_coarse: f64, e_fine: f64, dt_coarse: f64, dt_fine: f64) -> f64 {
+    (e_coarse / e_fine).ln() / (dt_coarse / dt_fine).ln()
+}
+
+fn summarize(engine: &str, points: Vec<Point>) -> Study {
+    // The floor: the first point whose error fell by less than STALL_RATIO
+    // per halving of dt, judged from the previous point.
+    let floor = points
+        .windows(2)
+        .find_map(|w| match (w[0].error, w[1].error) {
+            (Some(a), Some(b)) => {
+                let halvings = (w[0].dt / w[1].dt).log2();
+                (a / b < STALL_RATIO.powf(halvings)).then_some(&w[0])
+            }
+            _ => None,
+        });
+    let converging: Vec<(f64, f64)> = points
+        .iter()
+        .take_while(|p| floor.is_none_or(|f| p.dt >= f.dt))
+        .filter_map(|p| p.error.filter(|e| *e > 0.0).map(|e| (p.dt.ln(), e.ln())))
+        .collect();
+    Study {
+        engine: engine.to_string(),
+        fitted_order: fit_slope(&converging),
+        floor_dt: floor.map(|p| p.dt),
+        floor_error: floor.and_then(|p| p.error),
+        points,
+    }
+}
+
+/// Least-squares slope of y against x, for at least two points.
+fn fit_slope(xy: &[(f64, f64)]) -> Option<f64> {
+    if xy.len() < 2 {
+        return None;
+    }
+    let n = xy.len() as f64;
+    let mx = xy.iter().map(|p| p.0).sum::<f64>() / n;
+    let my = xy.iter().map(|p| p.1).sum::<f64>() / n;
+    let sxy: f64 = xy.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = xy.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    Some(sxy / sxx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn common_sample_is_a_multiple_of_every_dt() {
+        let s = common_sample(&DEFAULT_DTS, 0.01).unwrap();
+        assert!((s - 0.012).abs() < 1e-15, "{s}");
+        assert!(common_sample(&[1e-3], 0.01).unwrap() - 0.01 < 1e-15);
+        assert!(common_sample(&[1e-3, 1.5e-12], 0.01).is_err());
+    }
+
+    fn point(dt: f64, error: f64) -> Point {
+        Point {
+            dt,
+            error: Some(error),
+            order: None,
+            cost: None,
+            failure: None,
+        }
+    }
+
+    #[test]
+    fn a_floor_is_found_where_halving_stops_paying() {
+        let s = summarize(
+            "x",
+            vec![
+                point(4e-3, 4e-3),
+                point(2e-3, 2e-3),
+                point(1e-3, 1.1e-3),
+                point(5e-4, 1e-3),
+            ],
+        );
+        assert_eq!(s.floor_dt, Some(2e-3));
+        assert!((s.fitted_order.unwrap() - 1.0).abs() < 1e-12);
+        let s = summarize("y", vec![point(2e-3, 16e-8), point(1e-3, 1e-8)]);
+        assert_eq!(s.floor_dt, None);
+        assert!((s.fitted_order.unwrap() - 4.0).abs() < 1e-12);
+    }
+}

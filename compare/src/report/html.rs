@@ -1,0 +1,334 @@
+//! The report page: one self-contained HTML file with its SVG figures
+//! inline, no scripts, no external fonts or styles.
+
+use std::fmt::Write;
+
+use models::Trajectory;
+
+use super::plots;
+use super::Results;
+use crate::claims::Verdict;
+use crate::comparison::{EngineOutcome, ScenarioComparison};
+use crate::convergence::Study;
+use crate::table::sci;
+
+/// Evenly timed snapshots of the landfish in trajectory plots.
+const SNAPSHOTS: usize = 8;
+
+/// Every figure of the report as (file stem, SVG text).
+pub fn figures(results: &Results) -> Result<Vec<(String, String)>, String> {
+    let mut out = Vec::new();
+    for c in &results.comparisons {
+        let name = &c.scenario.name;
+        let runs = runs_of(c);
+        out.push((
+            format!("{name}-trajectory"),
+            plots::trajectory(&c.scenario.params, &runs, SNAPSHOTS)?,
+        ));
+        out.push((
+            format!("{name}-j_lt"),
+            plots::against_time("J_LT", "J_LT (kg·m/s)", &runs, |s| s.momenta.j_lt)?,
+        ));
+        out.push((
+            format!("{name}-j_rw"),
+            plots::against_time("J_RW", "J_RW (kg·m²/s)", &runs, |s| s.momenta.j_rw)?,
+        ));
+        out.push((
+            format!("{name}-error"),
+            plots::error_against_time(&c.reference, &runs[1..])?,
+        ));
+    }
+    for (name, studies) in &results.studies {
+        out.push((
+            format!("{name}-convergence"),
+            plots::log_log(
+                &format!("{name}: error against dt"),
+                "dt (s)",
+                studies,
+                |p| p.error.map(|e| (p.dt, e)),
+            )?,
+        ));
+        out.push((
+            format!("{name}-speed-accuracy"),
+            plots::log_log(
+                &format!("{name}: error against cost"),
+                "wall time per simulated second (s/s)",
+                studies,
+                |p| Some((p.cost?, p.error?)),
+            )?,
+        ));
+    }
+    Ok(out)
+}
+
+/// The reference first, then every engine's finished run.
+fn runs_of(c: &ScenarioComparison) -> Vec<&Trajectory> {
+    let mut runs = vec![&c.reference];
+    runs.extend(c.engines.iter().filter_map(|e| e.trajectory.as_ref()));
+    runs
+}
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+fn figure<'a>(figures: &'a [(String, String)], name: &str) -> &'a str {
+    figures
+        .iter()
+        .find(|(n, _)| n == name)
+        .map(|(_, svg)| svg.trim_start_matches(|c| c != '<'))
+        .unwrap_or("")
+}
+
+const STYLE: &str = "body{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;color:#222}
+table{border-collapse:collapse;margin:1em 0;font-size:0.9em}th,td{border:1px solid #bbb;padding:0.25em 0.5em;text-align:left;vertical-align:top}
+th{background:#eee}.pass{background:#d8f0d8}.fail{background:#f6d0d0}.none{color:#888}
+svg{max-width:100%;height:auto}code{background:#f3f3f3;padding:0 0.2em}h2{border-bottom:1px solid #ccc;margin-top:2em}";
+
+/// The whole page.
+pub fn page(results: &Results, figures: &[(String, String)]) -> String {
+    let mut h = String::new();
+    let _ = write!(
+        h,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>landfish cross-validation report</title><style>{STYLE}</style></head><body>\n"
+    );
+    h.push_str("<h1>landfish: reduced model against full physics</h1>\n");
+    let _ = writeln!(
+        h,
+        "<p>Every built-in scenario run on every engine and measured against <code>analytic-adaptive</code> \
+         (the paper's reduced equations (8), DOP853 at rtol = atol = 1e-12). Errors are absolute: J_LT in kg·m/s, \
+         J_RW in kg·m²/s, θ and φ in rad, x and y in m; slip in m/s. Machine: {}.</p>",
+        escape(&machine())
+    );
+    gates_section(&mut h, results);
+    claims_section(&mut h, &results.claims);
+    for c in &results.comparisons {
+        scenario_section(&mut h, c, figures);
+    }
+    convergence_section(&mut h, &results.studies, figures);
+    h.push_str("</body></html>\n");
+    h
+}
+
+fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".to_string());
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    format!("{cpu}, {cores} cores")
+}
+
+fn gates_section(h: &mut String, results: &Results) {
+    h.push_str("<h2>Gates</h2>\n<p>Each gate's limit and the measurement it comes from are in <code>compare/src/gates.rs</code>; \
+                closed-loop limits are scaled by the scenario's measured amplification A of a change of θ0.</p>\n<table><tr><th>scenario</th>");
+    let engines: Vec<String> = results
+        .comparisons
+        .first()
+        .map(|c| c.engines.iter().map(|e| e.engine.clone()).collect())
+        .unwrap_or_default();
+    for e in &engines {
+        let _ = write!(h, "<th>{}</th>", escape(e));
+    }
+    h.push_str("</tr>\n");
+    for c in &results.comparisons {
+        let _ = write!(h, "<tr><td>{}</td>", escape(&c.scenario.name));
+        for e in &c.engines {
+            h.push_str(&gate_cell(e));
+        }
+        h.push_str("</tr>\n");
+    }
+    h.push_str("</table>\n");
+}
+
+fn gate_cell(e: &EngineOutcome) -> String {
+    if let Some(reason) = &e.failure {
+        return format!("<td class=\"fail\">run failed: {}</td>", escape(reason));
+    }
+    if e.gates.is_empty() {
+        return "<td class=\"none\">no gate</td>".to_string();
+    }
+    let lines: Vec<String> = e
+        .gates
+        .iter()
+        .map(|g| {
+            format!(
+                "{} {:.2e} {} {:.1e}",
+                escape(g.quantity.label()),
+                g.value,
+                if g.passed { "≤" } else { "&gt;" },
+                g.limit
+            )
+        })
+        .collect();
+    let class = if e.gates_passed { "pass" } else { "fail" };
+    format!("<td class=\"{class}\">{}</td>", lines.join("<br>"))
+}
+
+fn claims_section(h: &mut String, claims: &[(String, Vec<Verdict>)]) {
+    h.push_str("<h2>The paper's claims</h2>\n<p>Each claim checked on each engine with the numbers it rests on \
+                (<code>compare/src/claims.rs</code>). A claim that does not hold is a finding.</p>\n");
+    h.push_str("<table><tr><th>claim</th><th>section</th>");
+    for (engine, _) in claims {
+        let _ = write!(h, "<th>{}</th>", escape(engine));
+    }
+    h.push_str("</tr>\n");
+    let Some((_, first)) = claims.first() else {
+        h.push_str("</table>\n");
+        return;
+    };
+    for (i, v) in first.iter().enumerate() {
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td>{}</td>",
+            escape(v.claim),
+            escape(v.section)
+        );
+        for (_, verdicts) in claims {
+            let v = &verdicts[i];
+            let (class, word) = if v.holds {
+                ("pass", "holds")
+            } else {
+                ("fail", "does not hold")
+            };
+            let _ = write!(
+                h,
+                "<td class=\"{class}\"><b>{word}</b><br>{}</td>",
+                escape(&v.evidence)
+            );
+        }
+        h.push_str("</tr>\n");
+    }
+    h.push_str("</table>\n");
+}
+
+fn scenario_section(h: &mut String, c: &ScenarioComparison, figures: &[(String, String)]) {
+    let s = &c.scenario;
+    let name = escape(&s.name);
+    let _ = write!(
+        h,
+        "<h2 id=\"{name}\">{name}</h2>\n<p>Control <code>{}</code>, {} s at dt = {} s; θ0 = {}, φ0 = {}, α0 = {}, J_LT0 = {}, J_RW0 = {}.",
+        s.control.kind(),
+        s.duration,
+        s.dt,
+        s.initial.theta,
+        s.initial.phi,
+        s.initial.alpha,
+        s.initial.j_lt,
+        s.initial.j_rw
+    );
+    if let Some(a) = c.amplification {
+        let _ = write!(
+            h,
+            " Closed loop: a change of θ0 grows {a:.3e}-fold over the run."
+        );
+    }
+    h.push_str("</p>\n");
+    metrics_table(h, c);
+    for kind in ["trajectory", "j_lt", "j_rw", "error"] {
+        let _ = writeln!(
+            h,
+            "<figure>{}</figure>",
+            figure(figures, &format!("{}-{kind}", s.name))
+        );
+    }
+}
+
+fn metrics_table(h: &mut String, c: &ScenarioComparison) {
+    h.push_str("<table><tr><th>engine</th><th>max |ΔJ_LT|</th><th>max |ΔJ_RW|</th><th>max |Δθ|</th><th>max |Δx|</th>\
+                <th>max |Δy|</th><th>RMS |ΔJ_LT|</th><th>final |ΔJ_LT|</th><th>max slip</th><th>max hinge error</th><th>ΔT/T0</th>\
+                <th>final θ</th><th>settling (s)</th><th>wall (s)</th><th>steps/s</th></tr>\n");
+    for e in &c.engines {
+        let _ = write!(h, "<tr><td>{}</td>", escape(&e.engine));
+        match &e.metrics {
+            Some(m) => {
+                let q = &m.max_abs_error;
+                let cells = [
+                    sci(Some(q.j_lt)),
+                    sci(Some(q.j_rw)),
+                    sci(Some(q.theta)),
+                    sci(Some(q.x)),
+                    sci(Some(q.y)),
+                    sci(Some(m.rms_error.j_lt)),
+                    sci(Some(m.final_error.j_lt)),
+                    sci(Some(m.lateral_slip.max)),
+                    sci(Some(m.hinge_error.max)),
+                    sci(m.energy_drift),
+                    m.outcomes
+                        .map_or("-".to_string(), |o| format!("{:.4}", o.final_heading)),
+                    m.outcomes
+                        .and_then(|o| o.settling_time)
+                        .map_or("-".to_string(), |t| format!("{t:.2}")),
+                    format!("{:.3}", m.wall_time),
+                    format!("{:.2e}", m.steps_per_second),
+                ];
+                for cell in cells {
+                    let _ = write!(h, "<td>{cell}</td>");
+                }
+            }
+            None => {
+                let _ = write!(
+                    h,
+                    "<td colspan=\"14\" class=\"fail\">run failed: {}</td>",
+                    escape(e.failure.as_deref().unwrap_or(""))
+                );
+            }
+        }
+        h.push_str("</tr>\n");
+    }
+    h.push_str("</table>\n");
+}
+
+fn convergence_section(
+    h: &mut String,
+    studies: &[(String, Vec<Study>)],
+    figures: &[(String, String)],
+) {
+    h.push_str("<h2>Convergence and speed–accuracy</h2>\n<p>Each engine at dt = 4e-3 … 2.5e-4 s against the reference. \
+                The order is fitted over the points that still converge; an engine \"stops converging\" where halving dt \
+                shrinks its error by less than √2. Cost is wall time per simulated second on the machine above.</p>\n");
+    for (name, list) in studies {
+        let _ = write!(h, "<h3>{}</h3>\n<table><tr><th>engine</th><th>fitted order</th><th>stops converging below</th>", escape(name));
+        if let Some(s) = list.first() {
+            for p in &s.points {
+                let _ = write!(h, "<th>dt = {:e}</th>", p.dt);
+            }
+        }
+        h.push_str("</tr>\n");
+        for s in list {
+            let _ = write!(
+                h,
+                "<tr><td>{}</td><td>{}</td><td>{}</td>",
+                escape(&s.engine),
+                s.fitted_order
+                    .map_or("-".to_string(), |o| format!("{o:.2}")),
+                s.floor_dt.map_or("-".to_string(), |d| format!(
+                    "{d:e} (error {})",
+                    sci(s.floor_error)
+                ))
+            );
+            for p in &s.points {
+                let _ = write!(
+                    h,
+                    "<td>{}</td>",
+                    p.failure.as_ref().map_or(sci(p.error), |f| escape(f))
+                );
+            }
+            h.push_str("</tr>\n");
+        }
+        h.push_str("</table>\n");
+        for kind in ["convergence", "speed-accuracy"] {
+            let _ = writeln!(
+                h,
+                "<figure>{}</figure>",
+                figure(figures, &format!("{name}-{kind}"))
+            );
+        }
+    }
+}

@@ -1,0 +1,216 @@
+//! `landfish report`: every built-in scenario on every engine, the paper's
+//! claims on every engine, convergence and speed–accuracy studies, written
+//! as a self-contained `index.html` with SVG plots, `metrics.json`, and the
+//! CSV of every comparison run.
+//!
+//! Stages: [`collect`] runs everything (in parallel, with a progress bar),
+//! [`write`] lays the results out on disk; `plots` draws, `html` composes.
+
+mod html;
+mod plots;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use indicatif::{ProgressBar, ProgressStyle};
+use models::{Engine, Scenario, Trajectory};
+use rayon::prelude::*;
+use serde_json::json;
+
+use crate::claims::{self, Verdict};
+use crate::comparison::{self, ScenarioComparison};
+use crate::convergence::{self, Study};
+use crate::error::CliError;
+use crate::output::write_atomic;
+use crate::{csv, engines, json};
+
+/// The scenarios whose convergence the report studies: one of each regime
+/// (locked head, open-loop gait, closed loop).
+pub const CONVERGENCE_SCENARIOS: [&str; 3] = ["locked", "sine", "heading-k5"];
+
+/// Everything a report shows.
+pub struct Results {
+    pub comparisons: Vec<ScenarioComparison>,
+    /// Per engine, the verdict on every claim.
+    pub claims: Vec<(String, Vec<Verdict>)>,
+    /// Per convergence scenario, one study per engine.
+    pub studies: Vec<(String, Vec<Study>)>,
+}
+
+/// Runs everything the report needs: `compared` are the engines measured
+/// against the reference; the claims are judged on the reference too.
+pub fn collect(compared: &[Box<dyn Engine>], progress: &ProgressBar) -> Result<Results, CliError> {
+    let scenarios: Vec<Scenario> = models::builtin_names()
+        .into_iter()
+        .map(|n| models::builtin(n).expect("listed built-ins exist"))
+        .collect();
+    let reference = analytic::AdaptiveEngine::default();
+    let mut judged: Vec<&dyn Engine> = vec![&reference];
+    judged.extend(compared.iter().map(|e| e.as_ref()));
+    let total = scenarios.len() * (compared.len() + 3)
+        + judged.len() * claims::claim_runs().len()
+        + CONVERGENCE_SCENARIOS.len() * compared.len() * (convergence::DEFAULT_DTS.len() + 1);
+    progress.set_length(total as u64);
+    let ((comparisons, claims), studies) = rayon::join(
+        || {
+            rayon::join(
+                || run_comparisons(&scenarios, compared, progress),
+                || run_claims(&judged, progress),
+            )
+        },
+        || run_studies(compared, progress),
+    );
+    Ok(Results {
+        comparisons: comparisons?,
+        claims,
+        studies: studies?,
+    })
+}
+
+fn run_comparisons(
+    scenarios: &[Scenario],
+    engines: &[Box<dyn Engine>],
+    progress: &ProgressBar,
+) -> Result<Vec<ScenarioComparison>, CliError> {
+    scenarios
+        .par_iter()
+        .map(|s| {
+            let c = comparison::compare(s, engines);
+            progress.inc((engines.len() + 3) as u64);
+            c
+        })
+        .collect()
+}
+
+fn run_claims(engines: &[&dyn Engine], progress: &ProgressBar) -> Vec<(String, Vec<Verdict>)> {
+    engines
+        .par_iter()
+        .map(|engine| {
+            let runs: BTreeMap<String, (Scenario, Trajectory)> = claims::claim_runs()
+                .into_par_iter()
+                .filter_map(|(key, scenario)| {
+                    let run = models::run(*engine, &scenario);
+                    progress.inc(1);
+                    run.ok().map(|t| (key.to_string(), (scenario, t)))
+                })
+                .collect();
+            (engine.name().to_string(), claims::judge(&runs))
+        })
+        .collect()
+}
+
+fn run_studies(
+    engines: &[Box<dyn Engine>],
+    progress: &ProgressBar,
+) -> Result<Vec<(String, Vec<Study>)>, CliError> {
+    CONVERGENCE_SCENARIOS
+        .par_iter()
+        .map(|name| {
+            let scenario = models::builtin(name).expect("convergence scenarios are built-ins");
+            let studies = engines
+                .par_iter()
+                .map(|e| {
+                    let s = convergence::study(e.as_ref(), &scenario, &convergence::DEFAULT_DTS);
+                    progress.inc((convergence::DEFAULT_DTS.len() + 1) as u64);
+                    s
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            Ok((name.to_string(), studies))
+        })
+        .collect()
+}
+
+/// Writes the report into `dir`: every file atomically, so that an
+/// interrupted run leaves whole files or none.
+pub fn write(dir: &Path, results: &Results) -> Result<(), CliError> {
+    for c in &results.comparisons {
+        let runs_dir = dir.join("runs").join(&c.scenario.name);
+        create_dir(&runs_dir)?;
+        write_atomic(
+            &runs_dir.join(format!("{}.csv", engines::REFERENCE)),
+            csv::to_csv(&c.reference).as_bytes(),
+        )?;
+        for e in &c.engines {
+            if let Some(t) = &e.trajectory {
+                write_atomic(
+                    &runs_dir.join(format!("{}.csv", e.engine)),
+                    csv::to_csv(t).as_bytes(),
+                )?;
+            }
+        }
+    }
+    let figures = html::figures(results).map_err(CliError::Run)?;
+    let plots_dir = dir.join("plots");
+    create_dir(&plots_dir)?;
+    for (name, svg) in &figures {
+        write_atomic(&plots_dir.join(format!("{name}.svg")), svg.as_bytes())?;
+    }
+    write_atomic(&dir.join("metrics.json"), metrics_json(results).as_bytes())?;
+    write_atomic(
+        &dir.join("index.html"),
+        html::page(results, &figures).as_bytes(),
+    )?;
+    Ok(())
+}
+
+fn create_dir(dir: &Path) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| CliError::Input(format!("{}: cannot create directory: {e}", dir.display())))
+}
+
+/// `{"scenarios": [{"name", "engines": {"<engine>": {...}}}], "claims": …, "convergence": …}`.
+pub fn metrics_json(results: &Results) -> String {
+    let scenarios: Vec<_> = results
+        .comparisons
+        .iter()
+        .map(json::scenario_value)
+        .collect();
+    let claims: BTreeMap<_, _> = results
+        .claims
+        .iter()
+        .map(|(e, v)| (e.clone(), v.clone()))
+        .collect();
+    let convergence: BTreeMap<_, _> = results
+        .studies
+        .iter()
+        .map(|(s, v)| (s.clone(), v.clone()))
+        .collect();
+    let value = json!({
+        "reference": engines::REFERENCE,
+        "scenarios": scenarios,
+        "claims": claims,
+        "convergence": convergence,
+    });
+    serde_json::to_string_pretty(&value).expect("JSON values serialize")
+}
+
+/// The report's directory: `--out`, or `target/landfish-report/` in the
+/// current directory.
+pub fn out_dir(out: Option<&Path>) -> PathBuf {
+    out.map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("target").join("landfish-report"))
+}
+
+/// Checks before any run that `dir` can be created and written.
+pub fn prepare(dir: &Path) -> Result<(), CliError> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(CliError::Input(format!(
+            "{}: --out must be a directory, and this is a file",
+            dir.display()
+        )));
+    }
+    create_dir(dir)?;
+    tempfile::NamedTempFile::new_in(dir)
+        .map(drop)
+        .map_err(|e| CliError::Input(format!("{}: cannot write: {e}", dir.display())))
+}
+
+/// A progress bar on stderr (hidden when stderr is not a terminal).
+pub fn progress_bar() -> ProgressBar {
+    let bar = ProgressBar::new(0);
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} runs")
+            .expect("the template is valid"),
+    );
+    bar
+}

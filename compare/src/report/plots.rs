@@ -1,0 +1,352 @@
+//! SVG plots of a report, drawn with plotters into strings so that the page
+//! can inline them.
+
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+
+use models::{Params, Sample, Trajectory};
+
+use crate::convergence::Study;
+
+const WIDTH: u32 = 900;
+const HEIGHT: u32 = 420;
+/// Lines are thinned to about this many points: enough for a smooth curve
+/// at this width, and it keeps each inline SVG small.
+const MAX_POINTS: usize = 1500;
+/// Errors below this are drawn at it on log axes (exact zeros occur).
+const LOG_FLOOR: f64 = 1e-16;
+
+/// A stable colour for each engine, so every plot reads alike.
+pub fn engine_color(engine: &str) -> RGBColor {
+    match engine {
+        "analytic-adaptive" => RGBColor(0, 0, 0),
+        "analytic" => RGBColor(31, 119, 180),
+        "rapier" => RGBColor(214, 39, 40),
+        "rapier-impulse" => RGBColor(255, 127, 14),
+        "mujoco" => RGBColor(44, 160, 44),
+        _ => RGBColor(148, 103, 189),
+    }
+}
+
+type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+type LogChart<'a, 'b> = ChartContext<
+    'a,
+    SVGBackend<'b>,
+    Cartesian2d<
+        plotters::coord::combinators::LogCoord<f64>,
+        plotters::coord::combinators::LogCoord<f64>,
+    >,
+>;
+
+fn thin(samples: &[Sample]) -> impl Iterator<Item = &Sample> {
+    let every = samples.len().div_ceil(MAX_POINTS).max(1);
+    samples
+        .iter()
+        .enumerate()
+        .filter(move |(i, _)| i % every == 0 || *i + 1 == samples.len())
+        .map(|(_, s)| s)
+}
+
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (-1.0, 1.0);
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-9);
+    (lo - pad, hi + pad)
+}
+
+fn draw_err(e: impl std::fmt::Debug) -> String {
+    format!("plotting failed: {e:?}")
+}
+
+/// The tail's path for every engine, and the landfish drawn from the
+/// reference at evenly timed snapshots (as in the paper's Figs 3, 5, 7, 10).
+pub fn trajectory(
+    params: &Params,
+    runs: &[&Trajectory],
+    snapshots: usize,
+) -> Result<String, String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, WIDTH * 2 / 3)).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err)?;
+        let points = runs.iter().flat_map(|t| {
+            t.samples.iter().flat_map(|s| {
+                let (hx, hy) = s.state.head_position(params);
+                let (wx, wy) = s.state.wheel_position(params);
+                [(s.state.x, s.state.y), (hx, hy), (wx, wy)]
+            })
+        });
+        let pts: Vec<(f64, f64)> = points.collect();
+        let (x0, x1) = range(pts.iter().map(|p| p.0));
+        let (y0, y1) = range(pts.iter().map(|p| p.1));
+        // Equal scales on both axes, so the landfish is not distorted.
+        let aspect = (WIDTH as f64 - 80.0) / (WIDTH as f64 * 2.0 / 3.0 - 60.0);
+        let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+        let half_h = ((y1 - y0) / 2.0).max((x1 - x0) / 2.0 / aspect);
+        let half_w = half_h * aspect;
+        let mut chart = ChartBuilder::on(&root)
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(50)
+            .build_cartesian_2d(cx - half_w..cx + half_w, cy - half_h..cy + half_h)
+            .map_err(draw_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("x (m)")
+            .y_desc("y (m)")
+            .draw()
+            .map_err(draw_err)?;
+        for t in runs {
+            let color = engine_color(&t.engine);
+            chart
+                .draw_series(LineSeries::new(
+                    thin(&t.samples).map(|s| (s.state.x, s.state.y)),
+                    color.stroke_width(2),
+                ))
+                .map_err(draw_err)?
+                .label(t.engine.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+        }
+        if let Some(reference) = runs.first() {
+            draw_snapshots(&mut chart, params, reference, snapshots)?;
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(draw_err)?;
+        root.present().map_err(draw_err)?;
+    }
+    Ok(svg)
+}
+
+fn draw_snapshots(
+    chart: &mut Chart,
+    params: &Params,
+    run: &Trajectory,
+    count: usize,
+) -> Result<(), String> {
+    let n = run.samples.len();
+    for k in 0..count {
+        let s = &run.samples[(k * (n - 1)) / (count - 1).max(1)].state;
+        let shade = RGBColor(90, 90, 90).mix(0.35 + 0.65 * k as f64 / (count - 1).max(1) as f64);
+        let tail = (s.x, s.y);
+        let head = s.head_position(params);
+        let wheel = s.wheel_position(params);
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![wheel, tail],
+                shade.stroke_width(4),
+            )))
+            .map_err(draw_err)?;
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![tail, head],
+                shade.stroke_width(2),
+            )))
+            .map_err(draw_err)?;
+        chart
+            .draw_series([
+                Circle::new(head, 4, shade.filled()),
+                Circle::new(wheel, 3, RED.mix(0.7).filled()),
+            ])
+            .map_err(draw_err)?;
+    }
+    Ok(())
+}
+
+/// One quantity against t with every engine overlaid.
+pub fn against_time(
+    title: &str,
+    y_label: &str,
+    runs: &[&Trajectory],
+    value: impl Fn(&Sample) -> f64 + Copy,
+) -> Result<String, String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err)?;
+        let t_end = runs.iter().map(|t| t.last().state.t).fold(0.0, f64::max);
+        let (y0, y1) = range(runs.iter().flat_map(|t| t.samples.iter().map(value)));
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..t_end.max(1e-9), y0..y1)
+            .map_err(draw_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("t (s)")
+            .y_desc(y_label)
+            .draw()
+            .map_err(draw_err)?;
+        for t in runs {
+            let color = engine_color(&t.engine);
+            chart
+                .draw_series(LineSeries::new(
+                    thin(&t.samples).map(|s| (s.state.t, value(s))),
+                    color.stroke_width(2),
+                ))
+                .map_err(draw_err)?
+                .label(t.engine.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(draw_err)?;
+        root.present().map_err(draw_err)?;
+    }
+    Ok(svg)
+}
+
+/// Error against the reference over time, on a log axis: max of |ΔJ_LT|,
+/// |ΔJ_RW|, |Δθ| at each sample.
+pub fn error_against_time(reference: &Trajectory, runs: &[&Trajectory]) -> Result<String, String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err)?;
+        let series: Vec<(String, Vec<(f64, f64)>)> = runs
+            .iter()
+            .map(|t| {
+                let pts = t
+                    .samples
+                    .iter()
+                    .zip(&reference.samples)
+                    .map(|(a, b)| {
+                        let e = (a.momenta.j_lt - b.momenta.j_lt)
+                            .abs()
+                            .max((a.momenta.j_rw - b.momenta.j_rw).abs())
+                            .max((a.state.theta - b.state.theta).abs());
+                        (a.state.t, e.max(LOG_FLOOR))
+                    })
+                    .collect();
+                (t.engine.clone(), pts)
+            })
+            .collect();
+        let t_end = reference.last().state.t.max(1e-9);
+        let (lo, hi) = log_range(series.iter().flat_map(|(_, p)| p.iter().map(|q| q.1)));
+        let mut chart = ChartBuilder::on(&root)
+            .caption("error against the reference", ("sans-serif", 18))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..t_end, (lo..hi).log_scale())
+            .map_err(draw_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("t (s)")
+            .y_desc("max |ΔJ_LT|, |ΔJ_RW|, |Δθ|")
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .draw()
+            .map_err(draw_err)?;
+        for (engine, pts) in &series {
+            let color = engine_color(engine);
+            let every = pts.len().div_ceil(MAX_POINTS).max(1);
+            chart
+                .draw_series(LineSeries::new(
+                    pts.iter().step_by(every).copied(),
+                    color.stroke_width(2),
+                ))
+                .map_err(draw_err)?
+                .label(engine.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(draw_err)?;
+        root.present().map_err(draw_err)?;
+    }
+    Ok(svg)
+}
+
+fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    if lo > hi {
+        return (1e-16, 1.0);
+    }
+    (lo / 3.0, hi * 3.0)
+}
+
+/// Log–log plot of one pair of study values per engine: error against dt,
+/// or error against cost.
+pub fn log_log(
+    title: &str,
+    x_label: &str,
+    studies: &[Study],
+    point: impl Fn(&crate::convergence::Point) -> Option<(f64, f64)> + Copy,
+) -> Result<String, String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err)?;
+        let all: Vec<(f64, f64)> = studies
+            .iter()
+            .flat_map(|s| s.points.iter().filter_map(point))
+            .map(|(x, y)| (x, y.max(LOG_FLOOR)))
+            .collect();
+        let (x0, x1) = log_range(all.iter().map(|p| p.0));
+        let (y0, y1) = log_range(all.iter().map(|p| p.1));
+        let mut chart: LogChart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(60)
+            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+            .map_err(draw_err)?;
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc("max |ΔJ_LT|, |ΔJ_RW|, |Δθ|")
+            .x_label_formatter(&|v| format!("{v:.0e}"))
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .draw()
+            .map_err(draw_err)?;
+        for s in studies {
+            let color = engine_color(&s.engine);
+            let pts: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .filter_map(point)
+                .map(|(x, y)| (x, y.max(LOG_FLOOR)))
+                .collect();
+            chart
+                .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
+                .map_err(draw_err)?
+                .label(s.engine.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+            chart
+                .draw_series(pts.into_iter().map(|p| Circle::new(p, 4, color.filled())))
+                .map_err(draw_err)?;
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(draw_err)?;
+        root.present().map_err(draw_err)?;
+    }
+    Ok(svg)
+}
