@@ -5,6 +5,7 @@
 //!
 //! ```text
 //! cargo run --release -p rapier_model --example agreement [scenario...] [--dt DT]
+//!     [--substeps N] [--pgs N] [--naive] [--repeat N]
 //! ```
 
 use std::time::Instant;
@@ -17,6 +18,7 @@ fn main() {
     let mut names: Vec<String> = Vec::new();
     let mut dt: Option<f64> = None;
     let mut naive = false;
+    let mut repeat = 1;
     let mut pgs: Option<usize> = None;
     let mut substeps: Option<usize> = None;
     let mut args = std::env::args().skip(1);
@@ -28,6 +30,7 @@ fn main() {
                 substeps = Some(args.next().expect("--substeps N").parse().expect("a count"))
             }
             "--naive" => naive = true,
+            "--repeat" => repeat = args.next().expect("--repeat N").parse().expect("a count"),
             _ => names.push(arg),
         }
     }
@@ -65,9 +68,18 @@ fn main() {
         let reference = run(&AdaptiveEngine::default(), &scenario).expect("reference runs");
         let engines: [&dyn Engine; 2] = [&multibody, &impulse];
         for engine in engines {
-            let start = Instant::now();
-            let result = run(engine, &scenario);
-            let elapsed = start.elapsed().as_secs_f64();
+            // The fastest of `repeat` runs: the machine is shared, and the
+            // minimum is the least disturbed measurement of the step cost.
+            let mut elapsed = f64::INFINITY;
+            let mut result = run(engine, &scenario);
+            for i in 0..repeat {
+                let start = Instant::now();
+                let again = run(engine, &scenario);
+                elapsed = elapsed.min(start.elapsed().as_secs_f64());
+                if i == 0 {
+                    result = again;
+                }
+            }
             let traj = match result {
                 Ok(traj) => traj,
                 Err(e) => {

@@ -25,16 +25,27 @@ impl Engine for RapierImpulseEngine {
     }
 
     fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
-        Ok(Box::new(ImpulseSimulation::new(scenario, self.settings)))
+        Ok(Box::new(self.simulation(scenario)))
     }
 }
 
-struct ImpulseSimulation {
+impl RapierImpulseEngine {
+    /// The running simulation itself, for diagnostics the [`Simulation`]
+    /// interface does not carry ([`ImpulseSimulation::hinge_separation`]).
+    pub fn simulation(&self, scenario: &Scenario) -> ImpulseSimulation {
+        ImpulseSimulation::new(scenario, self.settings)
+    }
+}
+
+/// A running `rapier-impulse` simulation.
+pub struct ImpulseSimulation {
     world: PhysicsWorld,
     dt: f64,
     tail: RigidBodyHandle,
     head: RigidBodyHandle,
     hinge: ImpulseJointHandle,
+    /// The hinge's anchors on the tail and on the head (local, m).
+    hinge_anchors: (Vector, Vector),
     wheel: Wheel,
     command: HingeCommand,
     steps_done: u64,
@@ -65,6 +76,7 @@ impl ImpulseSimulation {
             tail,
             head,
             hinge,
+            hinge_anchors: (on_tail, on_head),
             wheel,
             command: HingeCommand::new(
                 scenario.control.clone(),
@@ -76,6 +88,21 @@ impl ImpulseSimulation {
             theta: Unwrapped::new(initial.theta),
             phi: Unwrapped::new(initial.phi),
         }
+    }
+
+    /// How far apart the hinge's two anchors are (m): the head's anchor at
+    /// local (−b, 0) from the tail's origin T. Zero for an exact hinge; the
+    /// impulse joint holds it by its position feedback, so it measures the
+    /// joint solver's residual.
+    pub fn hinge_separation(&self) -> f64 {
+        let (on_tail, on_head) = self.hinge_anchors;
+        let tail = self.world.bodies[self.tail]
+            .position()
+            .transform_point(on_tail);
+        let head = self.world.bodies[self.head]
+            .position()
+            .transform_point(on_head);
+        (tail - head).length()
     }
 
     fn step(&mut self) {

@@ -23,6 +23,6 @@ pub mod model;
 pub mod multibody;
 pub mod wheel;
 
-pub use impulse::RapierImpulseEngine;
+pub use impulse::{ImpulseSimulation, RapierImpulseEngine};
 pub use model::SolverSettings;
 pub use multibody::{MultibodyFixes, RapierEngine};

@@ -121,3 +121,30 @@ fn kinetic_energy_is_conserved_with_the_head_locked() {
         }
     }
 }
+
+/// Bound on how far the impulse hinge comes apart (m). rapier holds the two
+/// anchors together with the joint's default position feedback (1e6 Hz,
+/// critically damped: the whole error is corrected within each substep),
+/// so what remains is one substep's residual of the one-sweep PGS.
+/// Measured at most 1.6e-6 (two-step), 1.0e-6 (heading-k10), 2.9e-8
+/// (sine), 2.8e-9 (locked); the bound allows 2× the largest.
+const IMPULSE_HINGE_SEPARATION: f64 = 3e-6;
+
+#[test]
+fn impulse_hinge_stays_together() {
+    for scenario in builtins() {
+        let mut sim = rapier_model::RapierImpulseEngine::default().simulation(&scenario);
+        let mut separation: f64 = 0.0;
+        let every = scenario.steps_per_sample();
+        for _ in 0..scenario.steps() / every {
+            models::Simulation::advance(&mut sim, every).expect("runs");
+            separation = separation.max(sim.hinge_separation());
+        }
+        println!("{}: max hinge separation {separation:.2e} m", scenario.name);
+        assert!(
+            separation <= IMPULSE_HINGE_SEPARATION,
+            "{}: hinge separation {separation:.3e} m",
+            scenario.name
+        );
+    }
+}
