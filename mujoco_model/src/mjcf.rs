@@ -46,23 +46,30 @@
 //!    v·θ̇ (m/s²). The friction then holds a steady lateral slip ≈ v·θ̇/b, a
 //!    continuous-time error proportional to timeconst that no dt and no
 //!    noslip iteration count removes (the noslip pass targets the same
-//!    a_ref). With the default timeconst 0.02 s this gives |ΔJ_LT| ≈ 3e-3;
+//!    a_ref). With the default timeconst 0.02 s this gives |ΔJ_LT| ≈ 3e-3
+//!    (3.14e-3 at dt = 1e-3, 3.19e-3 at dt = 5e-4: the issue's floor);
 //!    |ΔJ| and the slip scale with timeconst (0.01: 1.5e-3, 0.004: 5e-4,
 //!    0.002: 2.2e-4). The smallest useful timeconst is 2·dt: MuJoCo's
 //!    `refsafe` clamps below it, and at 2·dt the correction b·dt ≈ 1 is
 //!    already dead-beat, removing each step's drift in the next step. So
 //!    solref = "2·dt 1" here: the slip becomes O(dt) and the whole error
-//!    first order in dt (2.2e-4, 1.2e-4, 6.6e-5 at dt = 1e-3, 5e-4,
-//!    2.5e-4), whereas a fixed timeconst 0.002 with dt halved stays at
-//!    2.7e-4 (the issue's floor that "halving dt left in place").
-//! 2. **The soft-constraint leak, impratio / noslip.** Without noslip a
-//!    fraction R/(A+R) of the unconstrained lateral acceleration leaks into
-//!    slip, with R = (1 − d)/d·A_normal/impratio. A_normal ≈ 1/m_w is the
+//!    first order in dt (locked: 2.15e-4, 1.11e-4, 5.96e-5 at dt = 1e-3,
+//!    5e-4, 2.5e-4). What is left at 2·dt is MuJoCo's first-order Euler
+//!    step, not slip: a 1.5× faster correction (refsafe off) cut the slip
+//!    by 1.5 and left |ΔJ| unchanged. The test
+//!    `the_floor_is_set_by_the_friction_timeconst_not_by_dt` keeps this.
+//! 2. **The soft-constraint leak: noslip.** Without noslip a fraction
+//!    R/(A+R) of the unconstrained lateral acceleration leaks into slip,
+//!    with R = (1 − d)/d·A_normal/impratio. A_normal ≈ 1/m_w is the
 //!    wheel's, far larger than the lateral A ≈ 1/M, so a light wheel makes
-//!    the friction very soft. The noslip pass (friction rows solved again
-//!    without R) removes that leak; impratio = 1e4 does nearly the same in
-//!    the main solve. Both are set, so neither the solimp impedance nor the
-//!    wheel mass matter for the friction (solimp 0.9 → 0.9999: no change).
+//!    the friction soft (locked: |ΔJ_LT| 2.8e-4 instead of 2.2e-4 with
+//!    m_w = 0.1 kg). The noslip pass solves the friction rows again without
+//!    R and removes the leak; 30 iterations converge (more change nothing,
+//!    as the issue found). With noslip on, impratio 1e4 and solimp
+//!    d = 0.99–0.999 give the same numbers as MuJoCo's defaults at
+//!    timeconst 2·dt, so both stay at their defaults: impratio 1e4 even
+//!    destabilised the wheel's normal direction at timeconst 0.02 s
+//!    (the wheel bounced off the ground at dt = 1e-3).
 //! 3. **The start: a wheel dropped onto the ground.** A wheel starting
 //!    exactly at contact (distance 0, not yet an active constraint) falls
 //!    freely for one step under its preload, to a depth load·dt²/m_w, and
@@ -122,9 +129,9 @@ pub struct Settings {
     /// solref time constant as a multiple of dt (note 1): 2 is MuJoCo's
     /// smallest safe value and dead-beat.
     pub timeconst_steps: f64,
-    /// solimp (d0, d_width, width) of the contact.
+    /// solimp (d0, d_width, width) of the contact: MuJoCo's default (note 2).
     pub solimp: [f64; 3],
-    /// impratio (note 2).
+    /// impratio: MuJoCo's default (note 2).
     pub impratio: f64,
     /// Noslip iterations and tolerance (note 2).
     pub noslip_iterations: u32,
@@ -152,8 +159,8 @@ impl Default for Settings {
             load_per_wheel_mass: 1e4,
             friction: 1.0,
             timeconst_steps: 2.0,
-            solimp: [0.99, 0.999, 0.001],
-            impratio: 1e4,
+            solimp: [0.9, 0.95, 0.001],
+            impratio: 1.0,
             noslip_iterations: 30,
             noslip_tolerance: 1e-10,
             tolerance: 1e-12,

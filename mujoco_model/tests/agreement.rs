@@ -8,7 +8,8 @@ use models::Scenario;
 
 /// The open-loop target for max |ΔJ_LT| (kg·m/s), |ΔJ_RW|
 /// (kg·m²/s) and |Δθ| (rad). Measured at dt = 1e-3 (see the report):
-/// locked 2.3e-4 / 1.3e-4 / 2.0e-4, sine 4.8e-4 / 2.5e-4 / 8.8e-5.
+/// locked 2.2e-4 / 1.2e-4 / 1.8e-4, sine 4.8e-4 / 2.5e-4 / 8.5e-5,
+/// locked-c1-negative 2.1e-4 / 1.5e-4 / 3.8e-4.
 const OPEN_LOOP_TOLERANCE: f64 = 1e-3;
 
 #[test]
@@ -142,15 +143,19 @@ fn random_locked_scenarios_agree_to_1e3() {
 #[test]
 #[ignore = "fails at dt = 1e-3: measured max |ΔJ| up to 2.9e-3 on fast random gaits (first-order integration error)"]
 fn random_sine_scenarios_agree_to_1e3() {
-    for seed in SINE_SEEDS {
-        let s = random_open_loop(seed);
-        let a = agreement(&s);
-        println!("{}: {a:?}", s.name);
-        assert!(
-            a.j_lt.max(a.j_rw).max(a.theta) <= OPEN_LOOP_TOLERANCE,
-            "{}: {a:?}",
-            s.name
-        );
+    // Every seed is run and printed before any assertion, so one run reports
+    // all the measured values.
+    let worst: Vec<(String, f64)> = SINE_SEEDS
+        .iter()
+        .map(|&seed| {
+            let s = random_open_loop(seed);
+            let a = agreement(&s);
+            println!("{}: {a:?}", s.name);
+            (s.name, a.j_lt.max(a.j_rw).max(a.theta))
+        })
+        .collect();
+    for (name, w) in worst {
+        assert!(w <= OPEN_LOOP_TOLERANCE, "{name}: max difference {w:e}");
     }
 }
 

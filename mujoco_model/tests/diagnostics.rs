@@ -10,12 +10,12 @@ use common::{agreement, builtin};
 
 /// (scenario, measured max |slip| (m/s), measured max |φ − φ_c| (rad)).
 const MEASURED: &[(&str, f64, f64)] = &[
-    ("locked", 2.56e-5, 3.09e-8),
-    ("sine", 2.22e-4, 1.81e-6),
-    ("heading-k5", 1.08e-3, 1.56e-5),
-    ("heading-k10", 2.15e-3, 3.11e-5),
-    ("two-step", 3.14e-3, 5.05e-5),
-    ("locked-c1-negative", 5.05e-5, 4.51e-7),
+    ("locked", 2.43e-5, 3.09e-8),
+    ("sine", 2.12e-4, 1.81e-6),
+    ("heading-k5", 1.02e-3, 1.56e-5),
+    ("heading-k10", 2.04e-3, 3.11e-5),
+    ("two-step", 2.99e-3, 5.05e-5),
+    ("locked-c1-negative", 4.80e-5, 4.53e-7),
 ];
 const HEADROOM: f64 = 1.25;
 
@@ -73,4 +73,90 @@ fn errors_are_first_order_and_hinge_error_second_order_in_dt() {
         }
         assert!((3.6..4.4).contains(&hinge), "{name}: hinge ratio {hinge}");
     }
+}
+
+/// The wheel never leaves the ground, its load does not chatter, and its
+/// friction stays far inside the cone (μ = 1), so the no-slip condition is
+/// the contact's sticking regime throughout. Measured at dt = 1e-3, every
+/// step: max |f_t|/f_n 2.4e-5 (locked), 5.2e-4 (sine), 5.8e-3 (heading-k5),
+/// 1.16e-2 (heading-k10), 1.96e-2 (two-step), 1.9e-4 (locked-c1-negative);
+/// f_n = 999.16 N constant to 2.3e-14 relative (the keyframe starts the
+/// wheel at its loaded equilibrium; bound 1e-10).
+#[test]
+fn the_wheel_stays_in_contact_well_inside_its_friction_cone() {
+    use models::Simulation;
+    for name in models::builtin_names() {
+        let s = builtin(name);
+        let model = mujoco_model::engine::build(&s, &Default::default())
+            .unwrap()
+            .model;
+        let mut sim = mujoco_model::MujocoSimulation::new(&s, model).unwrap();
+        let (mut worst_ratio, mut min_normal, mut max_normal) = (0.0f64, f64::INFINITY, 0.0f64);
+        for _ in 0..s.steps() {
+            sim.advance(1).unwrap();
+            let data = sim.data();
+            assert_eq!(
+                data.ffi().ncon,
+                1,
+                "{name}: contact lost at t = {}",
+                sim.state().t
+            );
+            let f = data.contact_force(0);
+            worst_ratio = worst_ratio.max(f[1].hypot(f[2]) / f[0]);
+            min_normal = min_normal.min(f[0]);
+            max_normal = max_normal.max(f[0]);
+        }
+        println!("{name}: max |f_t|/f_n {worst_ratio:.3e}, f_n in [{min_normal}, {max_normal}] N");
+        assert!(
+            worst_ratio <= 1.96e-2 * HEADROOM,
+            "{name}: |f_t|/f_n reached {worst_ratio}"
+        );
+        assert!(
+            (max_normal - min_normal) <= 1e-10 * max_normal,
+            "{name}: the normal load varied over [{min_normal}, {max_normal}] N"
+        );
+    }
+}
+
+/// What sets the floor the issue saw: the friction rows' velocity
+/// stabilisation time constant, not dt (mjcf.rs, note 1). With MuJoCo's
+/// default timeconst 0.02 s the locked run is off by ~3e-3 whatever dt;
+/// tied to 2·dt it is 10× smaller. (At timeconst 0.02 s MuJoCo's default
+/// solimp lets the 1000 N preload sink the wheel beyond half its radius, so
+/// this comparison uses the stiffer d = 0.99–0.999, which at 2·dt gives the
+/// same agreement as the default, 2.30e-4 against 2.15e-4.) Measured
+/// max |ΔJ_LT| on locked: 3.14e-3 (dt = 1e-3) and 3.19e-3 (dt = 5e-4) at
+/// 0.02 s, 2.30e-4 at 2·dt.
+#[test]
+fn the_floor_is_set_by_the_friction_timeconst_not_by_dt() {
+    let run = |dt: f64, timeconst: f64| {
+        let mut s = builtin("locked");
+        s.dt = dt;
+        let settings = mujoco_model::Settings {
+            timeconst_steps: timeconst / dt,
+            solimp: [0.99, 0.999, 0.001],
+            ..Default::default()
+        };
+        let engine = mujoco_model::MujocoEngine { settings };
+        let mj = models::run(&engine, &s).unwrap();
+        common::differences(&mj, &common::reference(&s))
+    };
+    let floor = run(1e-3, 0.02);
+    let floor_half_dt = run(5e-4, 0.02);
+    let tied = run(1e-3, 2e-3);
+    println!("timeconst 0.02 s: {floor:?}\n  at dt/2: {floor_half_dt:?}\ntimeconst 2·dt: {tied:?}");
+    // Halving dt leaves the floor (measured ratio 0.98)...
+    let ratio = floor.j_lt / floor_half_dt.j_lt;
+    assert!(
+        (0.9..1.1).contains(&ratio),
+        "halving dt changed the floor by {ratio}"
+    );
+    assert!(floor.j_lt > 2e-3, "floor {:e}", floor.j_lt);
+    // ...the time constant sets it (measured 13.7x).
+    assert!(
+        floor.j_lt > 10.0 * tied.j_lt,
+        "{:e} vs {:e}",
+        floor.j_lt,
+        tied.j_lt
+    );
 }
