@@ -14,6 +14,9 @@ pub fn all() -> Vec<Box<dyn Engine>> {
     vec![
         Box::new(analytic::AdaptiveEngine::default()),
         Box::new(analytic::Rk4Engine),
+        Box::new(rapier_model::RapierEngine::default()),
+        Box::new(rapier_model::RapierImpulseEngine::default()),
+        Box::new(mujoco_model::MujocoEngine::default()),
     ]
 }
 
