@@ -5,19 +5,20 @@
 //!
 //! ```text
 //! cargo run --release -p rapier_model --example agreement [scenario...] [--dt DT]
-//!     [--substeps N] [--pgs N] [--naive] [--repeat N]
+//!     [--substeps N] [--pgs N] [--naive] [--chain] [--repeat N]
 //! ```
 
 use std::time::Instant;
 
 use analytic::AdaptiveEngine;
 use models::{run, Engine, Scenario};
-use rapier_model::{MultibodyFixes, RapierEngine, RapierImpulseEngine};
+use rapier_model::{MultibodyFixes, MultibodyRoot, RapierEngine, RapierImpulseEngine};
 
 fn main() {
     let mut names: Vec<String> = Vec::new();
     let mut dt: Option<f64> = None;
     let mut naive = false;
+    let mut chain = false;
     let mut repeat = 1;
     let mut pgs: Option<usize> = None;
     let mut substeps: Option<usize> = None;
@@ -30,6 +31,7 @@ fn main() {
                 substeps = Some(args.next().expect("--substeps N").parse().expect("a count"))
             }
             "--naive" => naive = true,
+            "--chain" => chain = true,
             "--repeat" => repeat = args.next().expect("--repeat N").parse().expect("a count"),
             _ => names.push(arg),
         }
@@ -47,6 +49,9 @@ fn main() {
             seed_root_angle: false,
             zero_joint_damping: false,
         };
+    }
+    if chain {
+        multibody.root = MultibodyRoot::GroundChain;
     }
     for settings in [&mut multibody.settings, &mut impulse.settings] {
         if let Some(p) = pgs {

@@ -25,4 +25,4 @@ pub mod wheel;
 
 pub use impulse::{ImpulseSimulation, RapierImpulseEngine};
 pub use model::SolverSettings;
-pub use multibody::{MultibodyFixes, RapierEngine};
+pub use multibody::{MultibodyFixes, MultibodyRoot, RapierEngine};

@@ -3,7 +3,14 @@
 //! on the hinge's generalized coordinate.
 //!
 //! The multibody's root is the tail, a dynamic body, so rapier gives it a
-//! free joint; the head hangs from it by a revolute multibody joint at T.
+//! free joint; the head hangs from it by a revolute multibody joint at T
+//! ([`MultibodyRoot::FreeTail`], the default). The alternative
+//! [`MultibodyRoot::GroundChain`] roots the tree at a fixed ground body, as
+//! MuJoCo's tree is: two massless sliders (world x, then world y), the tail
+//! on a revolute joint, the head on the hinge. Both have the same four
+//! degrees of freedom and agree to the solver's residual (measured in the
+//! tests); the chain avoids rapier's free joint altogether but costs two
+//! more links.
 //! The generalized coordinates are then exactly the landfish's:
 //! q = (x, y, θ, φ), with velocities (ẋ, ẏ, θ̇, α) — the root's linear
 //! velocities are world-frame velocities of T (the tail's origin and centre
@@ -34,11 +41,12 @@ use crate::hinge::{HingeCommand, HINGE_MOTOR_DAMPING};
 use crate::model::{self, SolverSettings};
 use crate::wheel::Wheel;
 
-/// Index of θ̇ (and θ) among the multibody's generalized velocities
-/// (coordinates): after the root's two linear degrees of freedom.
+/// Index of θ̇ among the multibody's generalized velocities (ẋ, ẏ, θ̇, α),
+/// the same in both trees: after the free root's two linear degrees of
+/// freedom, or after the two sliders of the chain (whose fixed root has
+/// none).
 const THETA_DOF: usize = 2;
-/// Index of the hinge's α (φ): the first degree of freedom after the root's
-/// three.
+/// Index of the hinge rate α among the generalized velocities.
 const PHI_DOF: usize = 3;
 /// Index of the angle within a joint's spatial coordinates (2D: x, y, angle).
 const ANGLE_COORD: usize = 2;
@@ -63,11 +71,23 @@ impl Default for MultibodyFixes {
     }
 }
 
+/// What the multibody tree hangs from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MultibodyRoot {
+    /// The tail is the root, on rapier's free joint.
+    #[default]
+    FreeTail,
+    /// A fixed ground body is the root; prismatic x, prismatic y and
+    /// revolute θ joints carry the tail.
+    GroundChain,
+}
+
 /// `--engine rapier`: the landfish as a rapier multibody.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RapierEngine {
     pub settings: SolverSettings,
     pub fixes: MultibodyFixes,
+    pub root: MultibodyRoot,
 }
 
 impl Engine for RapierEngine {
@@ -76,8 +96,7 @@ impl Engine for RapierEngine {
     }
 
     fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
-        MultibodySimulation::new(scenario, self.settings, self.fixes)
-            .map(|sim| Box::new(sim) as Box<dyn Simulation>)
+        MultibodySimulation::new(scenario, self).map(|sim| Box::new(sim) as Box<dyn Simulation>)
     }
 }
 
@@ -87,22 +106,66 @@ struct MultibodySimulation {
     tail: RigidBodyHandle,
     /// The hinge's multibody joint; also the handle of the multibody.
     hinge: MultibodyJointHandle,
+    /// The tail's link in the multibody (its joint's angle coordinate is θ).
+    tail_link: usize,
     wheel: Wheel,
     command: HingeCommand,
     steps_done: u64,
 }
 
 impl MultibodySimulation {
-    fn new(
-        scenario: &Scenario,
-        settings: SolverSettings,
-        fixes: MultibodyFixes,
-    ) -> Result<Self, EngineError> {
+    fn new(scenario: &Scenario, engine: &RapierEngine) -> Result<Self, EngineError> {
         let params = scenario.params;
         let initial = scenario.initial.state(&params);
-        let mut world = model::world(scenario.dt, settings);
+        let mut world = model::world(scenario.dt, engine.settings);
         let tail = world.bodies.insert(model::tail_body(&params, &initial));
         let head = world.bodies.insert(model::head_body(&params, &initial));
+        let refused = |what: &str| EngineError::Failed {
+            engine: "rapier".to_string(),
+            reason: format!("rapier refused the {what} multibody joint"),
+        };
+        // Generalized coordinates (x, y, θ, φ), velocities (ẋ, ẏ, θ̇, α) in
+        // either tree. A free root takes x, y and its rotation from the tail
+        // body, its angle coordinate starts at 0 and is displaced to θ0 (see
+        // the module docs); the chain's coordinates all start at 0.
+        let displacement = match engine.root {
+            MultibodyRoot::FreeTail => {
+                let root_angle = if engine.fixes.seed_root_angle {
+                    initial.theta
+                } else {
+                    0.0
+                };
+                [0.0, 0.0, root_angle, initial.phi]
+            }
+            MultibodyRoot::GroundChain => {
+                let ground = world.bodies.insert(RigidBodyBuilder::fixed().build());
+                // Massless links: the sliders only carry coordinates.
+                let slider = || RigidBodyBuilder::dynamic().can_sleep(false).build();
+                let slider_x = world.bodies.insert(slider());
+                let slider_y = world.bodies.insert(slider());
+                let joints = &mut world.multibody_joints;
+                joints
+                    .insert(
+                        ground,
+                        slider_x,
+                        PrismaticJointBuilder::new(Vector::X),
+                        true,
+                    )
+                    .ok_or_else(|| refused("x slider"))?;
+                joints
+                    .insert(
+                        slider_x,
+                        slider_y,
+                        PrismaticJointBuilder::new(Vector::Y),
+                        true,
+                    )
+                    .ok_or_else(|| refused("y slider"))?;
+                joints
+                    .insert(slider_y, tail, RevoluteJointBuilder::new(), true)
+                    .ok_or_else(|| refused("heading"))?;
+                [initial.x, initial.y, initial.theta, initial.phi]
+            }
+        };
         let (on_tail, on_head) = model::hinge_anchors(&params);
         let hinge_joint = RevoluteJointBuilder::new()
             .local_anchor1(on_tail)
@@ -112,10 +175,12 @@ impl MultibodySimulation {
         let hinge = world
             .multibody_joints
             .insert(tail, head, hinge_joint, true)
-            .ok_or_else(|| EngineError::Failed {
-                engine: "rapier".to_string(),
-                reason: "rapier refused the hinge multibody joint".to_string(),
-            })?;
+            .ok_or_else(|| refused("hinge"))?;
+        let tail_link = world
+            .multibody_joints
+            .rigid_body_link(tail)
+            .expect("the tail is a link")
+            .id;
         {
             let PhysicsWorld {
                 bodies,
@@ -125,18 +190,14 @@ impl MultibodySimulation {
             let (multibody, _) = multibody_joints
                 .get_mut(hinge)
                 .expect("the hinge was just inserted");
-            if fixes.zero_joint_damping {
+            // A new multibody's root starts as a free joint; the first
+            // forward kinematics makes the chain's fixed ground root
+            // degree-of-freedom-less, so the four coordinates below exist.
+            multibody.forward_kinematics(bodies, true);
+            if engine.fixes.zero_joint_damping {
                 multibody.damping_mut().fill(0.0);
             }
-            // Generalized coordinates (x, y, θ, φ): x, y and the root's
-            // rotation are read from the tail body; the angle coordinates
-            // start at 0 and are displaced to θ0 (see the module docs) and φ0.
-            let root_angle = if fixes.seed_root_angle {
-                initial.theta
-            } else {
-                0.0
-            };
-            multibody.apply_displacements(&[0.0, 0.0, root_angle, initial.phi]);
+            multibody.apply_displacements(&displacement);
             multibody.forward_kinematics(bodies, true);
             multibody.update_rigid_bodies(bodies, true);
             multibody.generalized_velocity_mut().copy_from_slice(&[
@@ -152,6 +213,7 @@ impl MultibodySimulation {
             dt: scenario.dt,
             tail,
             hinge,
+            tail_link,
             wheel,
             command: HingeCommand::new(
                 scenario.control.clone(),
@@ -174,9 +236,20 @@ impl MultibodySimulation {
     /// Generalized coordinates (θ, φ), unwrapped (rad).
     fn angles(&self) -> (f64, f64) {
         let multibody = self.multibody();
-        let theta = multibody.root().joint().coords()[ANGLE_COORD];
-        let head = multibody.link(1).expect("the head is link 1");
-        (theta, head.joint().coords()[ANGLE_COORD])
+        let angle = |link: usize| {
+            multibody
+                .link(link)
+                .expect("a link of the landfish")
+                .joint()
+                .coords()[ANGLE_COORD]
+        };
+        let head_link = self
+            .world
+            .multibody_joints
+            .get(self.hinge)
+            .expect("the hinge multibody is never removed")
+            .1;
+        (angle(self.tail_link), angle(head_link))
     }
 
     fn step(&mut self) {
@@ -210,15 +283,16 @@ impl Simulation for MultibodySimulation {
     }
 
     fn state(&self) -> State {
-        let multibody = self.multibody();
-        let root = multibody.root().joint().coords();
-        let v = multibody.generalized_velocity();
+        let v = self.multibody().generalized_velocity();
+        // T is the tail's origin, placed by rapier's forward kinematics.
+        let t_pos = self.world.bodies[self.tail].translation();
+        let (theta, phi) = self.angles();
         State {
             t: model::time_at(self.steps_done, self.dt),
-            x: root[0],
-            y: root[1],
-            theta: root[ANGLE_COORD],
-            phi: self.angles().1,
+            x: t_pos.x,
+            y: t_pos.y,
+            theta,
+            phi,
             alpha: v[PHI_DOF],
             x_dot: v[0],
             y_dot: v[1],
