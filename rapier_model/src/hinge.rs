@@ -1,9 +1,10 @@
 //! The commanded hinge: the controller's α̇ integrated by the harness, and
 //! the velocity target that makes rapier's hinge land on it.
 //!
-//! Each step n, from t_n to t_n + dt, the controller is evaluated once on
-//! rapier's own state at the start of the step, at mid-step: at time
-//! t_n + dt/2 with the heading extrapolated there from rapier's θ_n and θ̇_n,
+//! Each step n, from t_n to t_n + dt, the controller's law in force at t_n
+//! is evaluated once on rapier's own state at the start of the step, at
+//! mid-step: at time t_n + dt/2 with the heading extrapolated there from
+//! rapier's θ_n and θ̇_n,
 //!
 //! ```text
 //! α̇_n = α̇(t_n + dt/2, θ_n + θ̇_n·dt/2),
@@ -72,8 +73,12 @@ impl HingeCommand {
     /// angle `phi` (rad); returns the hinge rate target (rad/s) of the step.
     pub(crate) fn advance(&mut self, t: f64, theta: f64, theta_dot: f64, phi: f64) -> f64 {
         let half_step = 0.5 * self.dt;
+        // The law in force over the step is the one from its start
+        // (`Control::law_at`): a two-step switch inside the step takes
+        // effect at the next step, never half-way.
         let alpha_dot = self
             .control
+            .law_at(t)
             .alpha_dot(t + half_step, theta + half_step * theta_dot);
         let alpha_start = self.alpha;
         self.alpha += self.dt * alpha_dot;

@@ -2,33 +2,36 @@
 //! with the wheel joint of [`crate::wheel`] on the tail and a velocity motor
 //! on the hinge's generalized coordinate.
 //!
-//! The multibody's root is the tail, a dynamic body, so rapier gives it a
-//! free joint; the head hangs from it by a revolute multibody joint at T
-//! ([`MultibodyRoot::FreeTail`], the default). The alternative
-//! [`MultibodyRoot::GroundChain`] roots the tree at a fixed ground body, as
-//! MuJoCo's tree is: two massless sliders (world x, then world y), the tail
-//! on a revolute joint, the head on the hinge. Both have the same four
-//! degrees of freedom and agree to the solver's residual (measured in the
-//! tests); the chain avoids rapier's free joint altogether but costs two
-//! more links.
-//! The generalized coordinates are then exactly the landfish's:
-//! q = (x, y, θ, φ), with velocities (ẋ, ẏ, θ̇, α) — the root's linear
-//! velocities are world-frame velocities of T (the tail's origin and centre
-//! of mass), its angular velocity is θ̇, the hinge's is α = φ̇. The hinge
-//! cannot come apart: it is a coordinate, not a constraint.
+//! The generalized coordinates are exactly the landfish's: q = (x, y, θ, φ)
+//! with velocities (ẋ, ẏ, θ̇, α) — world-frame velocity of T (the tail's
+//! origin and centre of mass), the tail's turning rate, the hinge rate
+//! α = φ̇. The hinge cannot come apart: it is a coordinate, not a
+//! constraint.
+//!
+//! Two trees give these coordinates ([`MultibodyRoot`]):
+//! - `FreeTail` (the default): the tail is the root, a dynamic body, so
+//!   rapier gives it a free joint (x, y, θ); the head hangs from it by a
+//!   revolute multibody joint at T;
+//! - `GroundChain`: a fixed ground body is the root, as in MuJoCo's tree:
+//!   two massless sliders (world x, then world y), the tail on a revolute
+//!   joint (θ), the head on the hinge (φ). It never uses rapier's free
+//!   joint, costs two more links (about twice the time per step), and
+//!   reproduces `FreeTail`'s runs bit for bit (`tests/multibody_designs.rs`).
 //!
 //! Two things must be set up that a plain build gets wrong (both measured;
-//! see the crate docs and `tests/rapier_defects.rs`):
+//! see `tests/rapier_defects.rs`):
 //! - rapier 0.36.1 (2D) forgets a free root's orientation. The free joint
 //!   keeps the root's angle twice: as a rotation, which it takes from the
 //!   root body at the start of every step, and as an angle coordinate, from
 //!   which its integrator rebuilds the rotation (`joint_rot =
 //!   rotation_from_angle(coords[2])`). Only the rotation is ever taken from
 //!   the body; the angle coordinate starts at 0. So the first substep turns
-//!   the tail from θ0 to θ0·0 + θ̇·dt, keeping its world-frame velocity:
-//!   the landfish is rotated by −θ0 with its velocities left behind. We seed
-//!   the angle coordinate with θ0 through [`Multibody::apply_displacements`],
-//!   after which rotation and coordinate agree for good.
+//!   the tail from θ0 to θ̇·dt/4, keeping its world-frame velocity: the
+//!   landfish is rotated by about −θ0 with its velocities left behind. We
+//!   seed the angle coordinate with θ0 through
+//!   [`Multibody::apply_displacements`], after which rotation and
+//!   coordinate agree for good. (The chain needs its coordinates set the
+//!   same way, there being nothing else to pose a chain by.)
 //! - rapier gives every free angular degree of freedom of a multibody a
 //!   default joint damping of 0.1 (N·m·s/rad; `default_damping`), here the
 //!   tail's θ̇ and the hinge's α. That is a viscous torque on the heading,
