@@ -29,7 +29,7 @@ use rapier2d_f64::prelude::*;
 /// Coriolis terms and every body's position are then updated once per step
 /// instead of four times; more PGS sweeps changed the open-loop errors by
 /// less than 2× and only moved the hinge residual of `rapier-impulse`,
-/// already below 2e-6 rad with one sweep.
+/// already below 6e-6 rad with one sweep.
 ///
 /// Substeps interact with the wheel's re-anchoring (see [`crate::wheel`]):
 /// the anchor is placed once per step, and rapier applies the wheel's
