@@ -16,6 +16,21 @@
 //! momenta through [`models::Params::tail_velocity`], and rapier's bodies are
 //! read back into [`models::State`] (x, y, θ of the tail at T, φ of the head
 //! relative to the tail, and their rates).
+//!
+//! The two variants are kept side by side because comparing them is itself
+//! a result: reduced coordinates against maximal coordinates held together
+//! by rapier's joint solver, with the same wheel and the same hinge command.
+//! A plain multibody build fails (|ΔJ_LT| ≈ 2 on `locked`): rapier 0.36.1
+//! drops a free 2D root's initial rotation on the first step and damps
+//! multibody angular degrees of freedom by default; [`multibody`] explains
+//! both and how they are worked around, `tests/rapier_defects.rs`
+//! reproduces them.
+//!
+//! Measured at dt = 1e-3 (rapier's default 4 substeps × 1 PGS sweep), both
+//! variants agree with the adaptive reference to ≤ 2.8e-4 in J_LT, J_RW and
+//! θ over every open-loop built-in; the error is first order in dt, and the
+//! wheel's lateral slip is ≤ dt·|v|(|θ̇| + |α|)/2 (see the tests for the
+//! closed-loop bounds and every number).
 
 pub mod hinge;
 pub mod impulse;
