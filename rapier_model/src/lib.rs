@@ -27,10 +27,10 @@
 //! reproduces them.
 //!
 //! Measured at dt = 1e-3 (rapier's default 4 substeps × 1 PGS sweep), both
-//! variants agree with the adaptive reference to ≤ 2.8e-4 in J_LT, J_RW and
+//! variants agree with the adaptive reference to ≤ 3e-4 in J_LT, J_RW and
 //! θ over every open-loop built-in; the error is first order in dt, and the
-//! wheel's lateral slip is ≤ dt·|v|(|θ̇| + |α|)/2 (see the tests for the
-//! closed-loop bounds and every number).
+//! wheel's largest lateral slip is at most dt·max|v|(|θ̇| + |α|)/2 (see the
+//! tests for the closed-loop bounds and every number).
 
 pub mod hinge;
 pub mod impulse;
