@@ -33,6 +33,9 @@ enum Command {
     /// convergence and speed–accuracy, as an HTML report with metrics.json
     /// and CSVs.
     Report(ReportArgs),
+    /// Write the scenario's landfish as a standalone MJCF file, with its
+    /// initial state as the keyframe `initial`.
+    ExportMjcf(ExportArgs),
 }
 
 /// Which scenario to run, with optional overrides of its timing.
@@ -123,6 +126,15 @@ pub struct ReportArgs {
     pub strict: bool,
 }
 
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// The MJCF file to write (.xml).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
 /// Parses the command line, runs the command, and turns any failure into a
 /// one-line message on stderr and an exit code: 2 for bad input, 1 for a run
 /// that could not finish, 3 for a failed gate.
@@ -137,6 +149,7 @@ pub fn main() -> ExitCode {
         Command::Compare(args) => commands::compare::run(&args),
         Command::Converge(args) => commands::converge::run(&args),
         Command::Report(args) => commands::report::run(&args),
+        Command::ExportMjcf(args) => commands::export::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

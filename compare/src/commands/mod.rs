@@ -2,6 +2,7 @@
 
 pub mod compare;
 pub mod converge;
+pub mod export;
 pub mod report;
 pub mod run;
 pub mod scenarios;

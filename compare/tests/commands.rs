@@ -1,0 +1,210 @@
+//! `compare`, `converge`, `report` and `export-mjcf` as a user runs them,
+//! on the real engines.
+
+use std::process::{Command, Output};
+
+fn landfish(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_landfish"))
+        .args(args)
+        .output()
+        .expect("the landfish binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn compare_passes_its_gates_on_locked_and_prints_json() {
+    let o = landfish(&["compare", "--scenario", "locked", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
+    assert_eq!(v["name"], "locked");
+    for engine in ["analytic", "rapier", "rapier-impulse", "mujoco"] {
+        let e = &v["engines"][engine];
+        assert_eq!(e["gates_passed"], true, "{engine}: {e}");
+        assert!(
+            e["max_abs_error"]["j_lt"].as_f64().unwrap() >= 0.0,
+            "{engine}"
+        );
+    }
+}
+
+#[test]
+fn compare_exits_3_when_a_gate_fails() {
+    // RK4 at dt = 0.1 errs by ≈1e-5, far above its 1e-9 gate for dt = 1e-3.
+    let o = landfish(&[
+        "compare",
+        "--scenario",
+        "locked",
+        "--engines",
+        "analytic",
+        "--dt",
+        "0.1",
+        "--sample",
+        "0.1",
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(stdout(&o).contains("EXCEEDS"));
+    assert_eq!(stderr(&o).trim().lines().count(), 1);
+}
+
+#[test]
+fn compare_and_converge_refuse_bad_input_with_exit_2() {
+    for args in [
+        vec![
+            "compare",
+            "--scenario",
+            "locked",
+            "--engines",
+            "analytic,bullet",
+        ],
+        vec!["compare", "--scenario", "nothing"],
+        vec!["converge", "--scenario", "locked", "--dts", "1e-3,zero"],
+        vec!["converge", "--scenario", "locked", "--dts", "1e-3"],
+        vec!["converge", "--scenario", "locked", "--dts", "1e-3,1.5e-12"],
+    ] {
+        let o = landfish(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert_eq!(
+            stderr(&o).trim().lines().count(),
+            1,
+            "{args:?}: {}",
+            stderr(&o)
+        );
+    }
+}
+
+#[test]
+fn converge_reports_fourth_order_for_rk4() {
+    let o = landfish(&[
+        "converge",
+        "--scenario",
+        "heading-k5",
+        "--engines",
+        "analytic",
+        "--dts",
+        "0.02,0.01,0.005",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let order = v[0]["fitted_order"].as_f64().unwrap();
+    // Measured 3.96–3.98 per halving on heading-k5 (analytic/tests/integrators.rs).
+    assert!((3.6..4.4).contains(&order), "order {order}");
+}
+
+#[test]
+fn export_mjcf_writes_a_deterministic_file_and_refuses_bad_targets() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = dir.path().join("a.xml");
+    let b = dir.path().join("b.xml");
+    for path in [&a, &b] {
+        let o = landfish(&[
+            "export-mjcf",
+            "--scenario",
+            "sine",
+            "--out",
+            path.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let text = std::fs::read(&a).unwrap();
+    assert_eq!(
+        text,
+        std::fs::read(&b).unwrap(),
+        "export is not byte-deterministic"
+    );
+    let text = String::from_utf8(text).unwrap();
+    assert!(text.contains("<key name=\"initial\""), "no keyframe");
+    for args in [
+        vec![
+            "export-mjcf",
+            "--scenario",
+            "sine",
+            "--out",
+            "/no/such/dir/a.xml",
+        ],
+        vec![
+            "export-mjcf",
+            "--scenario",
+            "sine",
+            "--out",
+            dir.path().to_str().unwrap(),
+        ],
+        vec!["export-mjcf", "--scenario", "sine", "--out", "model.txt"],
+        vec!["export-mjcf", "--scenario", "nothing", "--out", "model.xml"],
+    ] {
+        let o = landfish(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert_eq!(stderr(&o).trim().lines().count(), 1, "{args:?}");
+    }
+}
+
+#[test]
+fn report_refuses_an_output_that_is_a_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("taken");
+    std::fs::write(&file, "x").unwrap();
+    let o = landfish(&["report", "--out", file.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--out"));
+}
+
+#[test]
+fn report_covers_every_builtin_on_every_engine() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = landfish(&["report", "--out", dir.path().to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let metrics: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("metrics.json")).unwrap())
+            .unwrap();
+    let scenarios = metrics["scenarios"].as_array().unwrap();
+    let names: Vec<&str> = scenarios
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, models::builtin_names());
+    for s in scenarios {
+        for engine in ["analytic", "rapier", "rapier-impulse", "mujoco"] {
+            let e = &s["engines"][engine];
+            assert!(
+                e["max_abs_error"]["j_lt"].is_number(),
+                "{} {engine}: {e}",
+                s["name"]
+            );
+            assert!(e["gates_passed"].is_boolean());
+            let csv = dir
+                .path()
+                .join("runs")
+                .join(s["name"].as_str().unwrap())
+                .join(format!("{engine}.csv"));
+            assert!(csv.is_file(), "{}", csv.display());
+        }
+    }
+    assert_eq!(
+        metrics["claims"].as_object().unwrap().len(),
+        5,
+        "claims on every engine and the reference"
+    );
+    let html = std::fs::read_to_string(dir.path().join("index.html")).unwrap();
+    // Self-contained: no scripts, nothing fetched from elsewhere. The SVG
+    // namespace is a name, not an address that is fetched.
+    let html = html.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
+    for banned in [
+        "<script", "http://", "https://", "<link", "@import", "src=\"",
+    ] {
+        assert!(!html.contains(banned), "index.html contains {banned}");
+    }
+    assert!(
+        html.matches("<svg").count() >= 4 * names.len() + 6,
+        "figures missing"
+    );
+    assert!(html.ends_with("</html>\n"), "index.html is not complete");
+    let raw = std::fs::read_to_string(dir.path().join("index.html")).unwrap();
+    assert!(raw.contains("<svg"));
+}
