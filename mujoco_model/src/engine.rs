@@ -197,17 +197,17 @@ impl Simulation for MujocoSimulation {
     fn advance(&mut self, steps: u64) -> Result<(), EngineError> {
         for _ in 0..steps {
             self.step();
-        }
-        // MuJoCo resets the data by itself when qacc turns bad, which would
-        // silently restart the run: report it as divergence instead.
-        let bad = self.data.ffi().warning[mjtWarning::mjWARN_BADQACC as usize].number;
-        if bad > 0 {
-            return Err(EngineError::Diverged {
-                engine: ENGINE.to_string(),
-                t: self.steps_done as f64 * self.dt,
-                quantity: "qacc (MuJoCo reset the simulation)".to_string(),
-                value: f64::NAN,
-            });
+            // MuJoCo resets the data by itself when qacc turns bad, which
+            // would silently restart the run: stop and report it instead.
+            let bad = &self.data.ffi().warning[mjtWarning::mjWARN_BADQACC as usize];
+            if bad.number > 0 {
+                return Err(EngineError::Diverged {
+                    engine: ENGINE.to_string(),
+                    t: self.steps_done as f64 * self.dt,
+                    quantity: format!("qacc at DOF {} (MuJoCo reset the simulation)", bad.lastinfo),
+                    value: f64::NAN,
+                });
+            }
         }
         Ok(())
     }
