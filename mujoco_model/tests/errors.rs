@@ -36,7 +36,7 @@ fn a_diverging_run_is_an_error_not_a_silent_reset() {
     };
     let mut s = builtin("sine");
     s.duration = 2.0;
-    let err = models::run(&engine, &s).err().expect("the run must fail");
+    let err = models::run(&engine, &s).expect_err("the run must fail");
     assert!(matches!(err, EngineError::Diverged { .. }), "{err:?}");
     let text = err.to_string();
     assert!(
