@@ -208,3 +208,38 @@ fn report_covers_every_builtin_on_every_engine() {
     let raw = std::fs::read_to_string(dir.path().join("index.html")).unwrap();
     assert!(raw.contains("<svg"));
 }
+
+#[test]
+fn a_failed_engine_run_is_marked_and_the_others_go_on() {
+    // At dt = 0.01 MuJoCo's wheel contact cannot carry its preload, so its
+    // model refuses to build; rapier and RK4 still run.
+    let o = landfish(&[
+        "compare",
+        "--scenario",
+        "locked",
+        "--dt",
+        "0.01",
+        "--sample",
+        "0.01",
+        "--duration",
+        "2",
+        "--json",
+        "--engines",
+        "analytic,rapier,mujoco",
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let mujoco = &v["engines"]["mujoco"];
+    assert_eq!(mujoco["gates_passed"], false);
+    assert!(
+        mujoco["failure"].as_str().unwrap().contains("mujoco"),
+        "{mujoco}"
+    );
+    for engine in ["analytic", "rapier"] {
+        assert!(
+            v["engines"][engine]["max_abs_error"]["j_lt"].is_number(),
+            "{engine} lost"
+        );
+        assert!(v["engines"][engine]["failure"].is_null());
+    }
+}

@@ -11,6 +11,18 @@ use crate::momentum::Momenta;
 use crate::scenario::Scenario;
 use crate::state::State;
 
+/// Largest |lateral slip| (m/s) a run may show before it is stopped as
+/// diverged: the wheel's constraint has then failed, not just drifted. The
+/// worst slip measured on the built-ins is 1e-3 m/s at dt = 1e-3 (MuJoCo,
+/// heading-k5) and 0.05 m/s at dt = 0.05 (rapier-impulse, heading-k10),
+/// where it grows with dt; 0.5 m/s is ten times that and as fast as the
+/// landfish's own forward speed (0.3–1 m/s).
+pub const SLIP_LIMIT: f64 = 0.5;
+/// Largest |hinge tracking error| (rad) before a run is stopped as diverged:
+/// about 30°, where the head is no longer where the controller put it. The
+/// worst measured is 9.4e-3 rad (rapier-impulse, heading-k10, dt = 0.05).
+pub const HINGE_LIMIT: f64 = 0.5;
+
 /// An engine that can run scenarios.
 pub trait Engine: Send + Sync {
     /// The name users select it by (`--engine NAME`).
@@ -37,7 +49,7 @@ pub trait Simulation {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EngineError {
     /// The engine's state turned non-finite, or a monitored quantity passed
-    /// its limit.
+    /// its limit ([`SLIP_LIMIT`], [`HINGE_LIMIT`]).
     #[error("{engine}: diverged at t = {t} s: {quantity} = {value}")]
     Diverged {
         engine: String,
@@ -112,25 +124,78 @@ pub fn run_with(
 
 fn observe(engine: &str, scenario: &Scenario, sim: &dyn Simulation) -> Result<Sample, EngineError> {
     let state = sim.state();
-    let hinge_error = sim.hinge_error();
-    let diverged = |quantity: &str, value: f64| EngineError::Diverged {
-        engine: engine.to_string(),
-        t: state.t,
-        quantity: quantity.to_string(),
-        value,
-    };
-    if let Some((name, value)) = state.first_non_finite() {
-        return Err(diverged(name, value));
-    }
-    if !hinge_error.is_finite() {
-        return Err(diverged("hinge_error", hinge_error));
-    }
     let params = &scenario.params;
-    Ok(Sample {
+    let sample = Sample {
         state,
         momenta: params.momenta(&state),
         lateral_slip: state.lateral_slip(params),
         kinetic_energy: state.kinetic_energy(params),
-        hinge_error,
-    })
+        hinge_error: sim.hinge_error(),
+    };
+    check_limits(engine, &sample)?;
+    Ok(sample)
+}
+
+/// Stops a run whose state is non-finite or whose slip or hinge error
+/// passed its limit, naming the engine, the time and the quantity.
+pub fn check_limits(engine: &str, sample: &Sample) -> Result<(), EngineError> {
+    let diverged = |quantity: String, value: f64| EngineError::Diverged {
+        engine: engine.to_string(),
+        t: sample.state.t,
+        quantity,
+        value,
+    };
+    if let Some((name, value)) = sample.state.first_non_finite() {
+        return Err(diverged(name.to_string(), value));
+    }
+    let limited = [
+        ("hinge_error", sample.hinge_error, HINGE_LIMIT, "rad"),
+        ("lateral_slip", sample.lateral_slip, SLIP_LIMIT, "m/s"),
+    ];
+    for (name, value, limit, unit) in limited {
+        // `!(a <= b)` so that NaN is caught too.
+        if !(value.abs() <= limit) {
+            return Err(diverged(format!("{name} (limit {limit} {unit})"), value));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::state::State;
+
+    fn sample(slip: f64, hinge: f64) -> Sample {
+        Sample {
+            state: State {
+                t: 2.5,
+                ..State::default()
+            },
+            momenta: Momenta::default(),
+            lateral_slip: slip,
+            kinetic_energy: 0.0,
+            hinge_error: hinge,
+        }
+    }
+
+    #[test]
+    fn limits_stop_a_run_and_name_the_quantity() {
+        assert!(check_limits("e", &sample(0.49, -0.49)).is_ok());
+        let e = check_limits("e", &sample(-0.6, 0.0))
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "e: diverged at t = 2.5 s: lateral_slip (limit 0.5 m/s) = -0.6"
+        );
+        let e = check_limits("e", &sample(0.0, f64::NAN))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("hinge_error") && e.contains("NaN"), "{e}");
+        let mut s = sample(0.0, 0.0);
+        s.state.theta = f64::INFINITY;
+        let e = check_limits("e", &s).unwrap_err().to_string();
+        assert_eq!(e, "e: diverged at t = 2.5 s: theta = inf");
+    }
 }

@@ -23,7 +23,10 @@ pub mod scenario;
 pub mod state;
 
 pub use control::{Control, Law, Stage};
-pub use engine::{run, run_with, Engine, EngineError, Sample, Simulation, Trajectory};
+pub use engine::{
+    check_limits, run, run_with, Engine, EngineError, Sample, Simulation, Trajectory, HINGE_LIMIT,
+    SLIP_LIMIT,
+};
 pub use error::ModelError;
 pub use momentum::{Momenta, TailVelocity};
 pub use params::Params;
