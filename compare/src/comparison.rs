@@ -6,7 +6,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::error::CliError;
-use crate::gates::{self, GateResult, Kind};
+use crate::gates::{self, GateResult, Kind, ReferenceFacts};
 use crate::metrics::{self, EngineMetrics};
 use crate::sensitivity;
 
@@ -76,7 +76,13 @@ fn outcome(
     match run.result {
         Ok(trajectory) => {
             let m = metrics::measure(scenario, &trajectory, reference, run.wall_time);
-            let gates = gates::evaluate(engine.name(), scenario, &m, amplification);
+            let gates = gates::evaluate(
+                engine.name(),
+                scenario,
+                &m,
+                amplification,
+                &facts(scenario, reference),
+            );
             EngineOutcome {
                 engine: engine.name().to_string(),
                 gates_passed: gates.iter().all(|g| g.passed),
@@ -95,4 +101,23 @@ fn outcome(
             trajectory: None,
         },
     }
+}
+
+/// Whether the reference ends within the settling band of the final θ_d,
+/// and the range its momenta and heading sweep.
+fn facts(scenario: &Scenario, reference: &Trajectory) -> ReferenceFacts {
+    let settles = crate::metrics::final_theta_d(&scenario.control)
+        .is_some_and(|d| (reference.last().state.theta - d).abs() < crate::claims::HEADING_BAND);
+    let range = |f: fn(&models::Sample) -> f64| {
+        let (lo, hi) = reference
+            .samples
+            .iter()
+            .map(f)
+            .fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        hi - lo
+    };
+    let range = range(|s| s.momenta.j_lt)
+        .max(range(|s| s.momenta.j_rw))
+        .max(range(|s| s.state.theta));
+    ReferenceFacts { settles, range }
 }

@@ -95,6 +95,9 @@ pub struct EngineMetrics {
     pub final_error: PerQuantity,
     /// Lateral velocity of the wheel's contact point (m/s).
     pub lateral_slip: MaxRms,
+    /// dt·max_t |v|(|θ̇| + |α|) (m/s): the scale of the slip a velocity-level
+    /// constraint leaves after one step's rotation of the wheel's axis.
+    pub slip_scale: f64,
     /// Largest |T − T₀| / T₀ over the run, for a locked head only.
     pub energy_drift: Option<f64>,
     /// φ_engine − φ_commanded (rad).
@@ -160,6 +163,14 @@ pub fn measure(
         rms_error,
         final_error: *diffs.last().expect("a run has samples"),
         lateral_slip: max_rms(run.samples.iter().map(|s| s.lateral_slip)),
+        slip_scale: scenario.dt
+            * run
+                .samples
+                .iter()
+                .map(|s| {
+                    s.state.forward_speed().abs() * (s.state.theta_dot.abs() + s.state.alpha.abs())
+                })
+                .fold(0.0, f64::max),
         energy_drift,
         hinge_error: max_rms(run.samples.iter().map(|s| s.hinge_error)),
         outcomes: outcomes(scenario, run),
