@@ -153,8 +153,8 @@ pub fn check_limits(engine: &str, sample: &Sample) -> Result<(), EngineError> {
         ("lateral_slip", sample.lateral_slip, SLIP_LIMIT, "m/s"),
     ];
     for (name, value, limit, unit) in limited {
-        // `!(a <= b)` so that NaN is caught too.
-        if !(value.abs() <= limit) {
+        // NaN is caught too: it is not finite.
+        if !value.is_finite() || value.abs() > limit {
             return Err(diverged(format!("{name} (limit {limit} {unit})"), value));
         }
     }

@@ -1,0 +1,366 @@
+//! Property tests of scenario validation: what it rejects is named, what it
+//! accepts survives the shared TOML schema, and the timing rules accept
+//! exactly the whole-step cases.
+//!
+//! Every scenario here goes through its TOML text (`to_toml`, then
+//! `from_toml`), the path a user's file takes.
+
+use models::scenario::{MAX_SAMPLES, MAX_STEPS};
+use models::{Control, Initial, ModelError, Params, Scenario, Stage};
+use proptest::prelude::*;
+
+const PARAM_NAMES: [&str; 6] = ["m_t", "m_h", "i_t", "i_h", "a", "b"];
+
+fn set_param(p: &mut Params, index: usize, value: f64) {
+    match index {
+        0 => p.m_t = value,
+        1 => p.m_h = value,
+        2 => p.i_t = value,
+        3 => p.i_h = value,
+        4 => p.a = value,
+        _ => p.b = value,
+    }
+}
+
+/// A positive value over twelve decades, 1e-6 to 1e6.
+fn positive() -> impl Strategy<Value = f64> {
+    (-6.0..6.0f64).prop_map(|e| 10f64.powf(e))
+}
+
+fn valid_params() -> impl Strategy<Value = Params> {
+    [positive(), positive(), positive(), positive(), positive(), positive()].prop_map(|v| Params {
+        m_t: v[0],
+        m_h: v[1],
+        i_t: v[2],
+        i_h: v[3],
+        a: v[4],
+        b: v[5],
+    })
+}
+
+/// A value that is not finite and > 0.
+fn not_positive() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        Just(0.0),
+        Just(-0.0),
+        Just(f64::NAN),
+        Just(f64::INFINITY),
+        Just(f64::NEG_INFINITY),
+        Just(f64::MIN),
+        Just(-f64::MIN_POSITIVE),
+        -1e6..-1e-6f64,
+    ]
+}
+
+fn not_finite() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        Just(f64::NAN),
+        Just(f64::INFINITY),
+        Just(f64::NEG_INFINITY)
+    ]
+}
+
+/// Any finite value, from subnormals to f64::MAX, either sign.
+fn finite() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        -1e3..1e3f64,
+        proptest::num::f64::NORMAL | proptest::num::f64::SUBNORMAL | proptest::num::f64::ZERO,
+    ]
+}
+
+fn initial(alpha_zero: bool) -> impl Strategy<Value = Initial> {
+    (
+        [finite(), finite(), finite(), finite(), finite(), finite()],
+        finite(),
+    )
+        .prop_map(move |(v, alpha)| Initial {
+            x: v[0],
+            y: v[1],
+            theta: v[2],
+            phi: v[3],
+            j_lt: v[4],
+            j_rw: v[5],
+            alpha: if alpha_zero { 0.0 } else { alpha },
+        })
+}
+
+/// `n` stages whose `until`s increase from above 0; the last has none.
+fn stages() -> impl Strategy<Value = Vec<Stage>> {
+    prop::collection::vec((finite(), finite(), 1e-6..100.0f64), 1..6).prop_map(|raw| {
+        let mut until = 0.0;
+        let n = raw.len();
+        raw.into_iter()
+            .enumerate()
+            .map(|(i, (k, theta_d, gap))| {
+                until += gap;
+                Stage {
+                    k,
+                    theta_d,
+                    until: (i + 1 < n).then_some(until),
+                }
+            })
+            .collect()
+    })
+}
+
+fn control() -> impl Strategy<Value = Control> {
+    prop_oneof![
+        Just(Control::Locked),
+        (finite(), finite(), finite()).prop_map(|(amplitude, omega, phase)| Control::Sine {
+            amplitude,
+            omega,
+            phase
+        }),
+        (finite(), finite()).prop_map(|(k, theta_d)| Control::Heading { k, theta_d }),
+        stages().prop_map(|stages| Control::TwoStep { stages }),
+    ]
+}
+
+/// Steps the users write: decimal steps, and one that is not a decimal.
+fn dt() -> impl Strategy<Value = f64> {
+    prop::sample::select(vec![1e-5, 1e-4, 2.5e-4, 5e-4, 1e-3, 2e-3, 0.01, 0.1, 1.0 / 3.0])
+}
+
+/// (dt, steps, steps per sample) of a valid run.
+fn timing() -> impl Strategy<Value = (f64, u64, u64)> {
+    (dt(), 1..100_000u64).prop_flat_map(|(dt, n)| (Just(dt), Just(n), 1..=n))
+}
+
+/// A scenario that validation must accept.
+fn valid_scenario() -> impl Strategy<Value = Scenario> {
+    (
+        "[a-zA-Z0-9_ \"\\\\é-]{0,12}[a-z]",
+        valid_params(),
+        control(),
+        timing(),
+    )
+        .prop_flat_map(|(name, params, control, (dt, n, every))| {
+            let locked = matches!(control, Control::Locked);
+            initial(locked).prop_map(move |initial| Scenario {
+                name: name.clone(),
+                duration: n as f64 * dt,
+                dt,
+                sample: every as f64 * dt,
+                params,
+                initial,
+                control: control.clone(),
+            })
+        })
+}
+
+fn base() -> Scenario {
+    models::builtin("sine").unwrap()
+}
+
+/// The scenario as a user's file would give it: written out, read back.
+fn through_toml(s: &Scenario) -> Result<Scenario, ModelError> {
+    Scenario::from_toml(&s.to_toml(), "prop.toml")
+}
+
+/// The scenario must be rejected with one line that starts with `field: `.
+fn assert_rejected(s: &Scenario, field: &str) -> Result<(), TestCaseError> {
+    let e = through_toml(s).expect_err("must be rejected").to_string();
+    prop_assert!(!e.contains('\n'), "not one line: {}", e);
+    prop_assert!(e.starts_with(&format!("{field}: ")), "`{}` not named: {}", field, e);
+    Ok(())
+}
+
+proptest! {
+    #[test]
+    fn a_bad_parameter_is_rejected_by_name(
+        p in valid_params(), index in 0..6usize, bad in not_positive()
+    ) {
+        prop_assert!(p.validate().is_ok());
+        let mut bad_params = p;
+        set_param(&mut bad_params, index, bad);
+        let field = format!("params.{}", PARAM_NAMES[index]);
+        match bad_params.validate() {
+            Err(ModelError::Invalid { field: f, .. }) => prop_assert_eq!(f, field.clone()),
+            other => prop_assert!(false, "{} = {} gave {:?}", field, bad, other),
+        }
+        let mut s = base();
+        s.params = bad_params;
+        assert_rejected(&s, &field)?;
+    }
+
+    #[test]
+    fn a_non_finite_initial_value_is_rejected_by_name(
+        index in 0..7usize, bad in not_finite()
+    ) {
+        let mut s = base();
+        let (field, slot) = match index {
+            0 => ("x", &mut s.initial.x),
+            1 => ("y", &mut s.initial.y),
+            2 => ("theta", &mut s.initial.theta),
+            3 => ("phi", &mut s.initial.phi),
+            4 => ("alpha", &mut s.initial.alpha),
+            5 => ("j_lt", &mut s.initial.j_lt),
+            _ => ("j_rw", &mut s.initial.j_rw),
+        };
+        *slot = bad;
+        assert_rejected(&s, &format!("initial.{field}"))?;
+    }
+
+    #[test]
+    fn a_non_finite_control_value_is_rejected_by_name(
+        index in 0..5usize, bad in not_finite()
+    ) {
+        let mut s = base();
+        let (control, field) = match index {
+            0 => (Control::Sine { amplitude: bad, omega: 1.0, phase: 0.0 }, "control.amplitude"),
+            1 => (Control::Sine { amplitude: 1.0, omega: bad, phase: 0.0 }, "control.omega"),
+            2 => (Control::Sine { amplitude: 1.0, omega: 1.0, phase: bad }, "control.phase"),
+            3 => (Control::Heading { k: bad, theta_d: 0.0 }, "control.k"),
+            _ => (Control::Heading { k: 1.0, theta_d: bad }, "control.theta_d"),
+        };
+        s.control = control;
+        assert_rejected(&s, field)?;
+    }
+
+    #[test]
+    fn a_valid_scenario_round_trips(s in valid_scenario()) {
+        prop_assert!(s.validate().is_ok(), "{:?}", s.validate());
+        let text = s.to_toml();
+        let again = Scenario::from_toml(&text, "prop.toml");
+        prop_assert!(again.is_ok(), "{:?}\n{}", again, text);
+        let again = again.unwrap();
+        prop_assert_eq!(&again, &s);
+        // Bit for bit, signs of zero included: the text is a fixed point.
+        prop_assert_eq!(again.to_toml(), text);
+    }
+
+    #[test]
+    fn whole_step_timing_is_accepted_and_counted((dt, n, every) in timing()) {
+        let mut s = base();
+        s.dt = dt;
+        s.duration = n as f64 * dt;
+        s.sample = every as f64 * dt;
+        let s = through_toml(&s);
+        prop_assert!(s.is_ok(), "{:?}", s);
+        let s = s.unwrap();
+        prop_assert_eq!(s.steps(), n);
+        prop_assert_eq!(s.steps_per_sample(), every);
+        let at = s.sample_steps();
+        prop_assert_eq!(at.len() as u64, n.div_ceil(every) + 1);
+        prop_assert_eq!(at[0], 0);
+        prop_assert_eq!(*at.last().unwrap(), n);
+        prop_assert!(at.windows(2).all(|w| w[0] < w[1] && w[1] - w[0] <= every));
+        // Every row but the last is a whole sample interval from the one before.
+        prop_assert!(at[..at.len() - 1].iter().all(|k| k % every == 0));
+    }
+
+    #[test]
+    fn a_duration_between_steps_is_rejected(
+        (dt, n, _) in timing(), fraction in 0.01..0.99f64
+    ) {
+        let mut s = base();
+        s.dt = dt;
+        s.sample = dt;
+        s.duration = (n as f64 + fraction) * dt;
+        assert_rejected(&s, "duration")?;
+    }
+
+    #[test]
+    fn a_sample_between_steps_or_past_the_end_is_rejected(
+        (dt, n, every) in timing(), fraction in 0.01..0.99f64, past in 1..1000u64
+    ) {
+        let mut s = base();
+        s.dt = dt;
+        s.duration = n as f64 * dt;
+        s.sample = (every as f64 + fraction) * dt;
+        assert_rejected(&s, "sample")?;
+        s.sample = (n + past) as f64 * dt;
+        assert_rejected(&s, "sample")?;
+    }
+
+    #[test]
+    fn a_step_longer_than_the_run_is_rejected(
+        duration in positive(), factor in 1.001..1e3f64
+    ) {
+        let mut s = base();
+        s.duration = duration;
+        s.dt = duration * factor;
+        s.sample = s.dt;
+        assert_rejected(&s, "dt")?;
+    }
+
+    #[test]
+    fn bad_timing_values_are_rejected_by_name(index in 0..3usize, bad in not_positive()) {
+        let mut s = base();
+        let field = match index {
+            0 => { s.duration = bad; "duration" }
+            1 => { s.dt = bad; "dt" }
+            _ => { s.sample = bad; "sample" }
+        };
+        assert_rejected(&s, field)?;
+    }
+
+    #[test]
+    fn too_many_steps_or_rows_are_rejected(
+        dt in dt(), extra in 1..1_000_000_000u64
+    ) {
+        let mut s = base();
+        s.dt = dt;
+        s.sample = dt;
+        s.duration = (MAX_STEPS + extra) as f64 * dt;
+        assert_rejected(&s, "duration")?;
+        // Within the step limit, one row per step is too many rows.
+        s.duration = (MAX_SAMPLES + extra) as f64 * dt;
+        if MAX_SAMPLES + extra <= MAX_STEPS {
+            assert_rejected(&s, "sample")?;
+        }
+    }
+
+    #[test]
+    fn ordered_stages_are_accepted_and_switch_at_until(stages in stages()) {
+        let mut s = base();
+        s.control = Control::TwoStep { stages: stages.clone() };
+        let s = through_toml(&s);
+        prop_assert!(s.is_ok(), "{:?}", s);
+        let control = s.unwrap().control;
+        let untils: Vec<f64> = stages.iter().filter_map(|st| st.until).collect();
+        prop_assert_eq!(control.switch_times(), untils.clone());
+        prop_assert_eq!(control.stage_at(0.0), Some(0));
+        for (i, &until) in untils.iter().enumerate() {
+            prop_assert_eq!(control.stage_at(until), Some(i + 1));
+            let before = until - until * 1e-9;
+            prop_assert_eq!(control.stage_at(before), Some(i));
+        }
+    }
+
+    #[test]
+    fn misordered_or_incomplete_stages_are_rejected_by_name(
+        stages in stages().prop_filter("two or more stages", |s| s.len() >= 2),
+        pick in any::<prop::sample::Index>(),
+        rule in 0..5usize,
+    ) {
+        let mut stages = stages;
+        let n = stages.len();
+        let i = pick.index(n - 1); // a stage that has `until`
+        let field = match rule {
+            // A stage but the last without `until`.
+            0 => { stages[i].until = None; format!("control.stages[{i}].until") }
+            // The last stage with one.
+            1 => { stages[n - 1].until = Some(1e9); format!("control.stages[{}].until", n - 1) }
+            // An `until` not after the previous one (or not after 0).
+            2 => {
+                let previous = if i == 0 { 0.0 } else { stages[i - 1].until.unwrap() };
+                stages[i].until = Some(previous);
+                format!("control.stages[{i}].until")
+            }
+            3 => { stages[i].until = Some(f64::NAN); format!("control.stages[{i}].until") }
+            _ => { stages[i].k = f64::INFINITY; format!("control.stages[{i}].k") }
+        };
+        let mut s = base();
+        s.control = Control::TwoStep { stages };
+        assert_rejected(&s, &field)?;
+    }
+}
+
+#[test]
+fn two_step_without_stages_is_rejected_by_name() {
+    let mut s = base();
+    s.control = Control::TwoStep { stages: vec![] };
+    let e = through_toml(&s).unwrap_err().to_string();
+    assert!(e.starts_with("control.stages: "), "{e}");
+}
