@@ -3,7 +3,8 @@
 //!
 //! # The model
 //! Frames and units: world z up, ground plane z = 0, SI units, radians.
-//! - `tail`: a body whose origin is T, at height [`Settings::wheel_radius`],
+//! - `tail`: a body whose origin is T, at height r (the wheel radius,
+//!   [`Layout::wheel_radius`]),
 //!   with the joints `x` (slide along world x), `y` (slide along world y)
 //!   and `theta` (hinge about z through T), in that order, so the slides
 //!   move T in world axes and θ is the tail's heading (as in
@@ -40,8 +41,9 @@
 //! 3.17.0 and this crate's tests:
 //! 1. **The friction rows' velocity stabilisation, solref.** MuJoCo enforces
 //!    a contact's friction at the acceleration level, J·q̈ = a_ref with
-//!    a_ref = −b·J·q̇ and b = 2/(d_max·timeconst), and leaves out the J̇·q̇
-//!    term. Here J̇·q̇ is never small: the wheel's lateral direction turns
+//!    a_ref = −b·J·q̇ and b = 2/(d_max·timeconst) (friction rows of an
+//!    elliptic cone have no position residual), with no J̇·q̇ term (MuJoCo
+//!    documentation, Computation: constraint solver, primal problem). Here J̇·q̇ is never small: the wheel's lateral direction turns
 //!    with the tail at θ̇, so the lateral "drift" acceleration is about
 //!    v·θ̇ (m/s²). The friction then holds a steady lateral slip ≈ v·θ̇/b, a
 //!    continuous-time error proportional to timeconst that no dt and no
@@ -62,23 +64,30 @@
 //!    R/(A+R) of the unconstrained lateral acceleration leaks into slip,
 //!    with R = (1 − d)/d·A_normal/impratio. A_normal ≈ 1/m_w is the
 //!    wheel's, far larger than the lateral A ≈ 1/M, so a light wheel makes
-//!    the friction soft (locked: |ΔJ_LT| 2.8e-4 instead of 2.2e-4 with
-//!    m_w = 0.1 kg). The noslip pass solves the friction rows again without
-//!    R and removes the leak; 30 iterations converge (more change nothing,
+//!    the friction soft (locked, m_w = 0.1 kg: |ΔJ_LT| 2.8e-4 without
+//!    noslip, 2.2e-4 with). The noslip pass solves the friction rows again
+//!    without R and removes the leak; 30 iterations converge (more change nothing,
 //!    as the issue found). With noslip on, impratio 1e4 and solimp
 //!    d = 0.99–0.999 give the same numbers as MuJoCo's defaults at
 //!    timeconst 2·dt, so both stay at their defaults: impratio 1e4 even
 //!    destabilised the wheel's normal direction at timeconst 0.02 s
 //!    (the wheel bounced off the ground at dt = 1e-3).
-//! 3. **The start: a wheel dropped onto the ground.** A wheel starting
-//!    exactly at contact (distance 0, not yet an active constraint) falls
-//!    freely for one step under its preload, to a depth load·dt²/m_w, and
-//!    lands with an impact whose friction impulse kicks the whole system:
-//!    with load/m_w = 1e5 m/s² (1000 N on 0.01 kg, or 1e4 N on 0.1 kg) J
-//!    was off by O(1); that is why the issue's 1e-5 kg wheel broke. The
+//! 3. **Wheel mass and load: the start, the depth and the cone.** The
+//!    contact's solref acts on accelerations, so the depth at which the
+//!    wheel carries its load grows like (load/m_w)·timeconst². A wheel
+//!    started exactly at contact (distance 0, not yet an active
+//!    constraint) falls freely for one step, to load·dt²/m_w, and lands
+//!    with an impact whose friction impulse kicks the whole system: with
+//!    load/m_w = 1e5 m/s² (1000 N on 0.01 kg, or 1e4 N on 0.1 kg) J was off
+//!    by O(1), as the issue saw with its 1e-5 kg wheel (1e8 m/s²). The
 //!    keyframe therefore starts the wheel at its loaded equilibrium depth
-//!    (found with mj_forward, [`crate::engine`]) and already rolling, and
-//!    the load is kept at 1e4 m/s² × m_w.
+//!    (found with mj_forward, [`crate::engine`]) and already rolling. From
+//!    there m_w from 1e-3 to 0.1 kg and load/m_w from 1e3 to 1e5 m/s² left
+//!    |ΔJ| on locked and sine unchanged to 1e-6; at 1e6 m/s² and more the
+//!    wheel sinks beyond half its radius (refused), and at m_w = 1e-5 kg
+//!    with 0.1 N the cone binds on sine (it needs 0.5 N sideways) and J is
+//!    off by O(1). The defaults, m_w = 0.1·min(m_t, i_t/a²) and load =
+//!    1e4 m/s² × m_w (1000 N here, |f_t|/f_n ≤ 0.02), sit well inside.
 //! 4. **Wheel spin inertia** only adds the rolling mass I_w/r²; 1e-9 to 1e-7
 //!    kg·m² (r = 0.05 m) changed |ΔJ_LT| by < 2e-5.
 //! 5. **The integrator: Euler, not implicitfast.** implicitfast (and
@@ -120,9 +129,10 @@ pub struct Settings {
     /// Wheel inertia I_w (isotropic) as a fraction of M·r²: the added
     /// rolling mass I_w/r² relative to M.
     pub wheel_inertia_fraction: f64,
-    /// Preload per unit wheel mass (m/s²): load = this × m_w. Large enough
-    /// that the friction cone (μ = 1) never binds; small enough that the
-    /// wheel settles without chatter (1e5 m/s² failed, see note 3).
+    /// Preload per unit wheel mass (m/s²): load = this × m_w (1000 N for
+    /// the paper's parameters), far more than the friction ever needs
+    /// (|f_t|/f_n ≤ 0.02 with μ = 1, measured); 1e3 to 1e5 give the same
+    /// results, 1e6 sinks the wheel too deep (note 3).
     pub load_per_wheel_mass: f64,
     /// Contact friction coefficient μ (both tangent directions).
     pub friction: f64,
