@@ -95,8 +95,8 @@ fn equilibrium_depth(model: &MjModel, key: &Keyframe, radius: f64) -> Result<f64
     };
     let (mut shallow, mut deep) = (0.0, -0.5 * radius);
     if qacc_at(deep) <= 0.0 {
-        return Err(MjcfError::Infeasible(format!(
-            "the wheel's contact cannot carry its preload within half its radius ({radius} m)"
+        return Err(MjcfError::Contact(format!(
+            "its contact does not carry the preload within half its radius ({radius} m)"
         )));
     }
     for _ in 0..64 {

@@ -109,10 +109,13 @@ use models::{Params, Scenario};
 pub enum MjcfError {
     /// The parameters leave no positive mass or inertia for the tail once
     /// the wheel's share is taken out.
-    #[error("mujoco: cannot compensate the wheel: {0}")]
+    #[error("cannot compensate the wheel: {0}")]
     Infeasible(String),
+    /// The wheel's contact cannot carry its preload at a sane depth.
+    #[error("the wheel cannot rest on the ground: {0}")]
+    Contact(String),
     /// MuJoCo rejected the generated model.
-    #[error("mujoco: the generated MJCF does not load: {0}")]
+    #[error("MuJoCo does not load the generated MJCF: {0}")]
     Load(String),
 }
 
