@@ -98,7 +98,10 @@
 //!    constraint and the wheel slips in step with the gait. On `sine`
 //!    (5 s) the slip was 4.7e-4 m/s with kv = 632, 1.5e-3 with kv = 2000,
 //!    and 9.1e-5 under Euler whatever the gains; with a servo stiff enough
-//!    to track to ~1e-5 rad that is |Δθ| 2e-3 against 2e-4.
+//!    to track to ~1e-5 rad that is |Δθ| 2e-3 against 2e-4. RK4 is no
+//!    better: the O(dt) slip of note 1 stays, and ctrl is held through the
+//!    four stages, so the servo lags by ~dt·α (locked |ΔJ_LT| 3.2e-4, sine
+//!    3.4e-2 with hinge error 5e-4, against Euler's 2.2e-4, 4.8e-4, 1.8e-6).
 
 use std::fmt::Write as _;
 
@@ -152,6 +155,8 @@ pub struct Settings {
     /// Main solver tolerance and iteration cap.
     pub tolerance: f64,
     pub iterations: u32,
+    /// MuJoCo's integrator, as written in the MJCF: "Euler" (note 5).
+    pub integrator: &'static str,
     /// Hinge servo gains, kv = kv_steps·I_φ/dt and kp = kp_steps·I_φ/dt²,
     /// with I_φ the hinge's effective inertia when x, y, θ are free,
     /// 1/I_φ = 1/i_t + 1/(i_h + m_h·b²·m_t/M) (the wheel's constraint only
@@ -178,6 +183,7 @@ impl Default for Settings {
             noslip_tolerance: 1e-10,
             tolerance: 1e-12,
             iterations: 100,
+            integrator: "Euler",
             kv_steps: 1.0,
             kp_steps: 0.5,
         }
@@ -293,10 +299,11 @@ pub fn generate(
     );
     let _ = writeln!(
         w,
-        "  <option timestep=\"{}\" integrator=\"Euler\" cone=\"elliptic\" impratio=\"{}\" \
+        "  <option timestep=\"{}\" integrator=\"{}\" cone=\"elliptic\" impratio=\"{}\" \
          noslip_iterations=\"{}\" noslip_tolerance=\"{}\" solver=\"Newton\" tolerance=\"{}\" \
          iterations=\"{}\" gravity=\"0 0 0\"/>",
         n(scenario.dt),
+        s.integrator,
         n(s.impratio),
         s.noslip_iterations,
         n(s.noslip_tolerance),
