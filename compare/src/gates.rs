@@ -165,6 +165,38 @@ const RAPIER_IMPULSE: &[Gate] = &[
     ),
 ];
 
+/// MuJoCo enforces the wheel's friction at the acceleration level without a
+/// J̇q̇ term, so the turning constraint direction leaves a steady slip; with
+/// solref's time constant at 2·dt it is about dt·|v|·|θ̇|: measured 0.950 of
+/// dt·max|v|(|θ̇| + |α|) with the head locked, 0.21–0.27 with it moving
+/// (mujoco_model/src/mjcf.rs).
+const MUJOCO: &[Gate] = &[
+    gate(
+        Quantity::MomentumHeadingError,
+        1e-3,
+        "engine issues' target at dt = 1e-3; MuJoCo measured ≤ 4.8e-4",
+    ),
+    gate(
+        Quantity::LateralSlipRelative,
+        1.05,
+        "acceleration-level friction, time constant 2·dt: measured 0.950",
+    ),
+    // Measured 2.5e-5 (locked), 1.6e-4 (locked-c1-negative, 60 s).
+    gate(
+        Quantity::EnergyDrift,
+        1e-3,
+        "measured ≤ 1.6e-4 (locked-c1-negative, 60 s)",
+    ),
+    SETTLES,
+    // Position and velocity servos with gains from the hinge's effective
+    // inertia over dt: second order in dt, measured ≤ 5.1e-5 (two-step).
+    gate(
+        Quantity::HingeError,
+        1e-4,
+        "servo lag, second order: measured ≤ 5.1e-5",
+    ),
+];
+
 /// The gates for `engine`; empty for the reference, which is what the
 /// others are measured against. They are stated for the built-ins' dt =
 /// 1e-3; a run at another dt is judged by the same numbers.
@@ -173,6 +205,7 @@ pub fn gates_for(engine: &str) -> &'static [Gate] {
         "analytic" => RK4,
         "rapier" => RAPIER,
         "rapier-impulse" => RAPIER_IMPULSE,
+        "mujoco" => MUJOCO,
         _ => &[],
     }
 }
