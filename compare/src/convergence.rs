@@ -178,16 +178,17 @@ mod tests {
 
     #[test]
     fn a_floor_is_found_where_halving_stops_paying() {
+        // Halving from 1e-3 to 5e-4 gains only 1.1×: the floor sets in below 1e-3.
         let s = summarize(
             "x",
             vec![
                 point(4e-3, 4e-3),
                 point(2e-3, 2e-3),
-                point(1e-3, 1.1e-3),
-                point(5e-4, 1e-3),
+                point(1e-3, 1e-3),
+                point(5e-4, 0.9e-3),
             ],
         );
-        assert_eq!(s.floor_dt, Some(2e-3));
+        assert_eq!(s.floor_dt, Some(1e-3));
         assert!((s.fitted_order.unwrap() - 1.0).abs() < 1e-12);
         let s = summarize("y", vec![point(2e-3, 16e-8), point(1e-3, 1e-8)]);
         assert_eq!(s.floor_dt, None);
