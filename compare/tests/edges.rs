@@ -331,18 +331,29 @@ fn steps_that_do_not_divide_the_duration_are_refused() {
             all.extend_from_slice(args);
             run(dir.path(), engine, &all).refuses(field);
         }
-        // 0.7 / 0.007 is 99.99999999999999 in binary: a whole 100 steps.
+        // 0.35 / 0.001 is 349.99999999999994 in binary: a whole 350 steps,
+        // with rows up to t = 350 dt.
         let args = [
             "--scenario",
             "sine",
             "--duration",
-            "0.7",
-            "--dt",
-            "0.007",
+            "0.35",
             "--sample",
-            "0.07",
+            "0.05",
         ];
-        run(dir.path(), engine, &args).works(11);
+        let o = run(dir.path(), engine, &args);
+        o.works(8);
+        let last_t: f64 = o
+            .stdout
+            .lines()
+            .last()
+            .unwrap()
+            .split(',')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert_eq!(last_t, 350.0 * 0.001, "{}", o.label);
     }
 }
 

@@ -15,11 +15,17 @@ use crate::state::State;
 /// Relative slack allowed when checking that a time is a whole number of
 /// steps: decimal inputs such as 0.01 / 0.001 are not exact in binary.
 const GRID_SLACK: f64 = 1e-9;
-/// The most engine steps one run may take; beyond it a run would take hours
-/// and its CSV would not fit in memory.
-pub const MAX_STEPS: u64 = 2_000_000_000;
-/// The most output rows one run may produce.
-pub const MAX_SAMPLES: u64 = 50_000_000;
+/// The most engine steps one run may take: about 3 minutes on the analytic
+/// RK4 engine and half an hour on rapier or MuJoCo (measured 1.6, 19 and
+/// 16 µs a step), so that a mistyped dt or duration fails at once rather
+/// than running for hours. (The former limit, 2e9, was 53 minutes of RK4
+/// and about 10 hours of rapier.)
+pub const MAX_STEPS: u64 = 100_000_000;
+/// The most output rows one run may produce. A run holds its rows and then
+/// its CSV in memory, about 410 bytes a row at peak (measured: 2e6 rows of
+/// `landfish run` peak at 818 MB), so 1e7 rows need about 4 GB; the former
+/// limit of 5e7 needed about 20 GB, enough to exhaust a 23 GB machine.
+pub const MAX_SAMPLES: u64 = 10_000_000;
 
 /// A complete, runnable scenario. Times in s.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -169,6 +175,7 @@ impl Scenario {
                 ));
             }
         }
+        self.validate_initial_state()?;
         self.control.validate()?;
         if matches!(self.control, Control::Locked) && self.initial.alpha != 0.0 {
             return Err(ModelError::invalid(
@@ -180,6 +187,32 @@ impl Scenario {
             ));
         }
         self.validate_timing()
+    }
+
+    /// Finite inputs can still overflow or underflow f64 on the way to the
+    /// first output row (e.g. every parameter 1e300, or 1e-300: D(φ) turns
+    /// infinite or zero and θ̇ = N/D is NaN); such a scenario is bad input,
+    /// not an engine diverging at t = 0.
+    fn validate_initial_state(&self) -> Result<(), ModelError> {
+        let state = self.initial.state(&self.params);
+        let momenta = self.params.momenta(&state);
+        let derived = state.named().into_iter().chain([
+            ("j_lt (from the velocities)", momenta.j_lt),
+            ("j_rw (from the velocities)", momenta.j_rw),
+            ("kinetic_energy", state.kinetic_energy(&self.params)),
+        ]);
+        for (quantity, value) in derived {
+            if !value.is_finite() {
+                return Err(ModelError::invalid(
+                    "initial",
+                    format!(
+                        "the initial {quantity} these params and initial values give is {value}: \
+                         they are too extreme for f64 arithmetic"
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     fn validate_timing(&self) -> Result<(), ModelError> {

@@ -28,7 +28,15 @@ fn positive() -> impl Strategy<Value = f64> {
 }
 
 fn valid_params() -> impl Strategy<Value = Params> {
-    [positive(), positive(), positive(), positive(), positive(), positive()].prop_map(|v| Params {
+    [
+        positive(),
+        positive(),
+        positive(),
+        positive(),
+        positive(),
+        positive(),
+    ]
+    .prop_map(|v| Params {
         m_t: v[0],
         m_h: v[1],
         i_t: v[2],
@@ -53,11 +61,7 @@ fn not_positive() -> impl Strategy<Value = f64> {
 }
 
 fn not_finite() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        Just(f64::NAN),
-        Just(f64::INFINITY),
-        Just(f64::NEG_INFINITY)
-    ]
+    prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)]
 }
 
 /// Any finite value, from subnormals to f64::MAX, either sign.
@@ -68,19 +72,27 @@ fn finite() -> impl Strategy<Value = f64> {
     ]
 }
 
+/// A rate or momentum: any size whose velocities and kinetic energy stay
+/// within f64 for parameters from 1e-6 to 1e6.
+fn moderate() -> impl Strategy<Value = f64> {
+    prop_oneof![-1e3..1e3f64, -1e100..1e100f64]
+}
+
+/// Positions and angles may be any finite value; the hinge rate and the
+/// momenta are [`moderate`].
 fn initial(alpha_zero: bool) -> impl Strategy<Value = Initial> {
     (
-        [finite(), finite(), finite(), finite(), finite(), finite()],
-        finite(),
+        [finite(), finite(), finite(), finite()],
+        [moderate(), moderate(), moderate()],
     )
-        .prop_map(move |(v, alpha)| Initial {
-            x: v[0],
-            y: v[1],
-            theta: v[2],
-            phi: v[3],
-            j_lt: v[4],
-            j_rw: v[5],
-            alpha: if alpha_zero { 0.0 } else { alpha },
+        .prop_map(move |(q, v)| Initial {
+            x: q[0],
+            y: q[1],
+            theta: q[2],
+            phi: q[3],
+            j_lt: v[0],
+            j_rw: v[1],
+            alpha: if alpha_zero { 0.0 } else { v[2] },
         })
 }
 
@@ -118,7 +130,17 @@ fn control() -> impl Strategy<Value = Control> {
 
 /// Steps the users write: decimal steps, and one that is not a decimal.
 fn dt() -> impl Strategy<Value = f64> {
-    prop::sample::select(vec![1e-5, 1e-4, 2.5e-4, 5e-4, 1e-3, 2e-3, 0.01, 0.1, 1.0 / 3.0])
+    prop::sample::select(vec![
+        1e-5,
+        1e-4,
+        2.5e-4,
+        5e-4,
+        1e-3,
+        2e-3,
+        0.01,
+        0.1,
+        1.0 / 3.0,
+    ])
 }
 
 /// (dt, steps, steps per sample) of a valid run.
@@ -161,7 +183,12 @@ fn through_toml(s: &Scenario) -> Result<Scenario, ModelError> {
 fn assert_rejected(s: &Scenario, field: &str) -> Result<(), TestCaseError> {
     let e = through_toml(s).expect_err("must be rejected").to_string();
     prop_assert!(!e.contains('\n'), "not one line: {}", e);
-    prop_assert!(e.starts_with(&format!("{field}: ")), "`{}` not named: {}", field, e);
+    prop_assert!(
+        e.starts_with(&format!("{field}: ")),
+        "`{}` not named: {}",
+        field,
+        e
+    );
     Ok(())
 }
 
@@ -297,7 +324,7 @@ proptest! {
 
     #[test]
     fn too_many_steps_or_rows_are_rejected(
-        dt in dt(), extra in 1..1_000_000_000u64
+        dt in dt(), extra in 1..1_000_000_000_000u64, rows in MAX_SAMPLES + 1..=MAX_STEPS
     ) {
         let mut s = base();
         s.dt = dt;
@@ -305,10 +332,12 @@ proptest! {
         s.duration = (MAX_STEPS + extra) as f64 * dt;
         assert_rejected(&s, "duration")?;
         // Within the step limit, one row per step is too many rows.
-        s.duration = (MAX_SAMPLES + extra) as f64 * dt;
-        if MAX_SAMPLES + extra <= MAX_STEPS {
-            assert_rejected(&s, "sample")?;
-        }
+        s.duration = rows as f64 * dt;
+        assert_rejected(&s, "sample")?;
+        // The limits themselves are allowed.
+        s.duration = MAX_STEPS as f64 * dt;
+        s.sample = (MAX_STEPS / MAX_SAMPLES) as f64 * dt;
+        prop_assert!(through_toml(&s).is_ok(), "{:?}", through_toml(&s));
     }
 
     #[test]
@@ -354,6 +383,82 @@ proptest! {
         let mut s = base();
         s.control = Control::TwoStep { stages };
         assert_rejected(&s, &field)?;
+    }
+}
+
+/// Each parameter anywhere in f64's normal range.
+fn any_positive() -> impl Strategy<Value = f64> {
+    (-307.0..308.0f64).prop_map(|e| 10f64.powf(e))
+}
+
+proptest! {
+    /// Validation's promise to the engines: an accepted scenario's first
+    /// output row (state, momenta, kinetic energy) is finite, however
+    /// extreme its finite inputs.
+    #[test]
+    fn an_accepted_scenario_starts_finite(
+        p in [any_positive(), any_positive(), any_positive(), any_positive(), any_positive(),
+              any_positive()],
+        v in [finite(), finite(), finite()],
+    ) {
+        let mut s = base();
+        s.params = Params { m_t: p[0], m_h: p[1], i_t: p[2], i_h: p[3], a: p[4], b: p[5] };
+        s.initial.j_lt = v[0];
+        s.initial.j_rw = v[1];
+        s.initial.alpha = v[2];
+        match through_toml(&s) {
+            Ok(s) => {
+                let state = s.initial.state(&s.params);
+                let j = s.params.momenta(&state);
+                prop_assert!(state.first_non_finite().is_none(), "{:?}", state);
+                prop_assert!(j.j_lt.is_finite() && j.j_rw.is_finite(), "{:?}", j);
+                prop_assert!(state.kinetic_energy(&s.params).is_finite());
+            }
+            Err(e) => {
+                let e = e.to_string();
+                prop_assert!(e.starts_with("initial: "), "{}", e);
+                prop_assert!(!e.contains('\n'));
+            }
+        }
+    }
+}
+
+/// Regression (issue 7): every parameter 1e300 or 1e-300 passed validation,
+/// and every engine then stopped with `diverged at t = 0 s: x_dot = NaN`
+/// (exit 1) instead of refusing the input.
+#[test]
+fn parameters_too_extreme_for_f64_are_bad_input() {
+    for value in [1e300, 1e-300] {
+        let mut s = base();
+        s.params = Params {
+            m_t: value,
+            m_h: value,
+            i_t: value,
+            i_h: value,
+            a: value,
+            b: value,
+        };
+        let e = through_toml(&s).unwrap_err().to_string();
+        assert!(e.starts_with("initial: the initial "), "{value}: {e}");
+        assert!(e.contains("NaN"), "{value}: {e}");
+    }
+    // Finite parameters but a momentum whose kinetic energy overflows.
+    let mut s = base();
+    s.initial.j_lt = 1e200;
+    let e = through_toml(&s).unwrap_err().to_string();
+    assert!(e.starts_with("initial: "), "{e}");
+    // Twelve decades either side of 1 stay fine.
+    for value in [1e6, 1e-6] {
+        let mut s = base();
+        s.params = Params {
+            m_t: value,
+            m_h: value,
+            i_t: value,
+            i_h: value,
+            a: value,
+            b: value,
+        };
+        assert!(through_toml(&s).is_ok(), "{value}");
     }
 }
 

@@ -3,8 +3,10 @@
 //! - `setup`: makes the workspace ready to build, test and run (fetches the
 //!   MuJoCo runtime when it is missing);
 //! - `test`: setup, then every test of the workspace;
-//! - `report`: setup, then the main job, the cross-validation report.
+//! - `report`: setup, then the main job, the cross-validation report;
+//! - `fuzz [SECONDS]`: the scenario fuzz target for SECONDS (default 60).
 
+mod fuzz;
 mod mujoco_runtime;
 
 use std::path::{Path, PathBuf};
@@ -12,7 +14,8 @@ use std::process::{Command, ExitCode};
 
 use anyhow::{bail, Context, Result};
 
-const USAGE: &str = "usage: cargo xtask <setup | test | report> [args passed on to the command]";
+const USAGE: &str =
+    "usage: cargo xtask <setup | test | report | fuzz [SECONDS]> [args passed on to the command]";
 
 fn main() -> ExitCode {
     match run() {
@@ -43,6 +46,7 @@ fn run() -> Result<()> {
                 &rest,
             )
         }
+        Some("fuzz") => fuzz::run(&root, &rest),
         Some(other) => bail!("unknown command `{other}`; {USAGE}"),
         None => bail!("{USAGE}"),
     }
