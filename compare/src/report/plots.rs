@@ -99,30 +99,52 @@ pub fn trajectory(
             .draw()
             .map_err(draw_err)?;
         for t in runs {
-            let color = engine_color(&t.engine);
-            chart
-                .draw_series(LineSeries::new(
-                    thin(&t.samples).map(|s| (s.state.x, s.state.y)),
-                    color.stroke_width(2),
-                ))
-                .map_err(draw_err)?
-                .label(t.engine.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+            engine_line(
+                &mut chart,
+                &t.engine,
+                thin(&t.samples).map(|s| (s.state.x, s.state.y)),
+            )?;
         }
         if let Some(reference) = runs.first() {
             draw_snapshots(&mut chart, params, reference, snapshots)?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(draw_err)?;
+        legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         root.present().map_err(draw_err)?;
     }
     Ok(svg)
+}
+
+/// One engine's line in its colour, with its legend entry.
+fn engine_line<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    engine: &str,
+    points: impl IntoIterator<Item = (f64, f64)>,
+) -> Result<(), String>
+where
+    DB: DrawingBackend + 'a,
+    CT: CoordTranslate<From = (f64, f64)>,
+{
+    let color = engine_color(engine);
+    chart
+        .draw_series(LineSeries::new(points, color.stroke_width(2)))
+        .map_err(draw_err)?
+        .label(engine)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+    Ok(())
+}
+
+/// The legend box every plot shares.
+fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(draw_err)
 }
 
 fn draw_snapshots(
@@ -187,24 +209,13 @@ pub fn against_time(
             .draw()
             .map_err(draw_err)?;
         for t in runs {
-            let color = engine_color(&t.engine);
-            chart
-                .draw_series(LineSeries::new(
-                    thin(&t.samples).map(|s| (s.state.t, value(s))),
-                    color.stroke_width(2),
-                ))
-                .map_err(draw_err)?
-                .label(t.engine.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+            engine_line(
+                &mut chart,
+                &t.engine,
+                thin(&t.samples).map(|s| (s.state.t, value(s))),
+            )?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(draw_err)?;
+        legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         root.present().map_err(draw_err)?;
     }
     Ok(svg)
@@ -252,25 +263,10 @@ pub fn error_against_time(reference: &Trajectory, runs: &[&Trajectory]) -> Resul
             .draw()
             .map_err(draw_err)?;
         for (engine, pts) in &series {
-            let color = engine_color(engine);
             let every = pts.len().div_ceil(MAX_POINTS).max(1);
-            chart
-                .draw_series(LineSeries::new(
-                    pts.iter().step_by(every).copied(),
-                    color.stroke_width(2),
-                ))
-                .map_err(draw_err)?
-                .label(engine.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+            engine_line(&mut chart, engine, pts.iter().step_by(every).copied())?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(draw_err)?;
+        legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         root.present().map_err(draw_err)?;
     }
     Ok(svg)
@@ -328,24 +324,12 @@ pub fn log_log(
                 .filter_map(point)
                 .map(|(x, y)| (x, y.max(LOG_FLOOR)))
                 .collect();
-            chart
-                .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
-                .map_err(draw_err)?
-                .label(s.engine.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+            engine_line(&mut chart, &s.engine, pts.clone())?;
             chart
                 .draw_series(pts.into_iter().map(|p| Circle::new(p, 4, color.filled())))
                 .map_err(draw_err)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(draw_err)?;
+        legend(&mut chart, SeriesLabelPosition::LowerRight)?;
         root.present().map_err(draw_err)?;
     }
     Ok(svg)
