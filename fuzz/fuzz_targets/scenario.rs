@@ -16,9 +16,11 @@ fuzz_target!(|data: &[u8]| {
         Ok(scenario) => check(&scenario),
         Err(e) => {
             let message = e.to_string();
+            // One line, and no control character that would garble it on a
+            // terminal (a carriage return, an escape sequence).
             assert!(
-                !message.contains('\n'),
-                "error is not one line: {message:?}"
+                !message.chars().any(char::is_control),
+                "error is not one clean line: {message:?}"
             );
         }
     }

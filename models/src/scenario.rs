@@ -302,9 +302,21 @@ fn whole_steps(field: &str, value: f64, dt: f64) -> Result<u64, ModelError> {
 }
 
 /// toml's messages span several lines (a source excerpt with a caret); keep
-/// the line number and the message proper.
+/// the line number and the message proper. The message quotes the input
+/// (an unknown key or variant), so other control characters in it, such as
+/// a carriage return that would overwrite the line on a terminal, are
+/// escaped.
 fn one_line_toml_error(text: &str, error: &toml::de::Error) -> String {
-    let message = error.message().trim().replace('\n', " ");
+    let message: String = error
+        .message()
+        .trim()
+        .chars()
+        .map(|c| match c {
+            '\n' => " ".to_string(),
+            c if c.is_control() => c.escape_default().to_string(),
+            c => c.to_string(),
+        })
+        .collect();
     match error.span() {
         Some(span) => {
             let line = text[..span.start.min(text.len())].matches('\n').count() + 1;

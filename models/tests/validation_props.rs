@@ -469,3 +469,29 @@ fn two_step_without_stages_is_rejected_by_name() {
     let e = through_toml(&s).unwrap_err().to_string();
     assert!(e.starts_with("control.stages: "), "{e}");
 }
+
+/// Regression (issue 7): a key or value quoting a carriage return put a raw
+/// CR in the one-line error, which on a terminal overwrote the start of the
+/// line (`landfish: test.toml: line 2: unknown field ...`).
+#[test]
+fn errors_quoting_the_input_escape_control_characters() {
+    let text = base().to_toml();
+    for (bad, quoted) in [
+        ("\"a\\rb\" = 1\n", "a\\rb"),
+        ("\"a\\tb\\u001b[2J\" = 1\n", "a\\tb\\u{1b}[2J"),
+    ] {
+        let e = Scenario::from_toml(&format!("{bad}{text}"), "test.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(!e.chars().any(char::is_control), "{e:?}");
+        assert!(e.starts_with("test.toml: line 1: "), "{e}");
+        assert!(e.contains(quoted), "{e}");
+    }
+    let e = Scenario::from_toml(
+        &text.replace("kind = \"sine\"", "kind = \"wig\\rgle\""),
+        "test.toml",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("wig\\rgle"), "{e:?}");
+}
