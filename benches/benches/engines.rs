@@ -15,10 +15,15 @@
 //! checked to reproduce their harness engines bit for bit.
 //!
 //! Throughput is one element per step, so criterion's report gives steps/s.
+//! The clock is the bench thread's CPU time (see `common`): the machine is
+//! shared, and wall time counted waiting for a core.
 
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
+
+mod common;
+use common::ThreadCpuTime;
 
 use analytic::{AdaptiveEngine, Rk4Engine};
 use benches::{RawMujoco, RawRapier, BENCH_DT};
@@ -26,7 +31,7 @@ use models::Engine;
 use mujoco_model::MujocoEngine;
 use rapier_model::RapierEngine;
 
-fn engines(c: &mut Criterion) {
+fn engines(c: &mut Criterion<ThreadCpuTime>) {
     let scenario = benches::scenario(BENCH_DT);
     let steps = scenario.steps();
     benches::check_raw_matches_harness(&scenario);
@@ -77,5 +82,9 @@ fn engines(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, engines);
+criterion_group! {
+    name = benches;
+    config = common::cpu_criterion();
+    targets = engines
+}
 criterion_main!(benches);

@@ -10,11 +10,17 @@
 //!   eight independent full runs (start included, as in `compare` and
 //!   `report`) of one simulated second at dt = 1e-3, spread by rayon over a
 //!   pool of one or of two threads. The ratio is the two-core speed-up.
+//!
+//! `scaling` is timed on the bench thread's CPU time (see `common`: the
+//! machine is shared), `parallel` on wall time, which is its point.
 
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion};
 use rayon::prelude::*;
+
+mod common;
+use common::ThreadCpuTime;
 
 use analytic::{AdaptiveEngine, Rk4Engine};
 use benches::{BENCH_DT, SCALING_DTS};
@@ -38,7 +44,7 @@ fn engines() -> Vec<Box<dyn Engine>> {
     ]
 }
 
-fn scaling(c: &mut Criterion) {
+fn scaling(c: &mut Criterion<ThreadCpuTime>) {
     let mut group = c.benchmark_group("scaling");
     group
         .sample_size(10)
@@ -93,5 +99,10 @@ fn parallel(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, scaling, parallel);
-criterion_main!(benches);
+criterion_group! {
+    name = cpu;
+    config = common::cpu_criterion();
+    targets = scaling
+}
+criterion_group!(wall, parallel);
+criterion_main!(cpu, wall);
