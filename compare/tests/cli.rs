@@ -244,17 +244,18 @@ fn an_unwritable_output_fails_before_running_and_leaves_nothing() {
 
 #[test]
 fn a_diverging_run_names_the_time_and_the_variable() {
-    // Masses of 1e200 overflow D(φ) ~ m² to infinity: θ̇ = N/D is NaN at once.
+    // A heading gain of 1e12 /s² is valid input, but RK4 at dt = 1e-3 blows
+    // up within the first sample interval. (Masses of 1e200, used here
+    // before, now fail validation: their initial state is already NaN.)
     let dir = temp_dir();
-    let text = LOCKED
-        .replace("m_t = 1.0", "m_t = 1e200")
-        .replace("m_h = 2.0", "m_h = 1e200");
-    let path = write_scenario(&dir, "huge.toml", &text);
+    let text =
+        include_str!("../../models/scenarios/heading-k5.toml").replace("k = 5.0", "k = 1e12");
+    let path = write_scenario(&dir, "stiff.toml", &text);
     let o = landfish(&["run", "--scenario", path.to_str().unwrap()]);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(
-        err.contains("diverged at t = 0 s") && err.contains("NaN"),
+        err.contains("diverged at t = 0.01 s") && err.contains("NaN"),
         "{err}"
     );
     assert!(o.stdout.is_empty());
