@@ -17,7 +17,7 @@ keyframe's ctrl with α̇ evaluated at mid-step exactly as mujoco_model and
 benches::RawMujoco do, is computed up front here and gives the same run.
 The script prints the final state of the rollout (to compare with the Rust
 loop's, e.g. `cargo bench -p benches --bench profile -- mujoco/raw 1`) and
-the best and median wall time per call and per step, for the bench's 1000
+the best and median thread CPU time and wall time per call and per step, for the bench's 1000
 steps (one simulated second) and for 20000 steps (to show the per-call
 overhead of the Python wrapper), and for a plain Python loop of mj_step.
 """
@@ -59,13 +59,18 @@ def initial(model, data):
     return state, data.ctrl.copy()
 
 
-def timed(f, repeats):
+def timed(f, repeats, clock):
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = clock()
         f()
-        times.append(time.perf_counter() - start)
+        times.append(clock() - start)
     return min(times), statistics.median(times)
+
+
+# The thread's CPU time, as the Rust benches measure (one MjData: rollout
+# steps in the calling thread), and wall time.
+CLOCKS = [("thread CPU", time.thread_time), ("wall", time.perf_counter)]
 
 
 def main():
@@ -85,9 +90,10 @@ def main():
         print(f"rollout {steps} steps: final t, x, y, theta, phi = "
               f"{final[0]!r}, {final[1]!r}, {final[2]!r}, {final[3]!r}, {final[4]!r}"
               f"; alpha = {final[1 + nq + 3]!r}")
-        best, median = timed(run, repeats)
-        print(f"rollout {steps} steps: best {best * 1e3:.3f} ms, median {median * 1e3:.3f} ms"
-              f" per call; best {best / steps * 1e6:.3f} us/step, median {median / steps * 1e6:.3f} us/step")
+        for name, clock in CLOCKS:
+            best, median = timed(run, repeats, clock)
+            print(f"rollout {steps} steps, {name}: best {best * 1e3:.3f} ms, median {median * 1e3:.3f} ms"
+                  f" per call; median {median / steps * 1e6:.3f} us/step")
 
     steps = 1000
     ctrl = ctrl_sequence(model, ctrl0, steps)
@@ -98,9 +104,10 @@ def main():
             data.ctrl[:] = ctrl[n]
             mujoco.mj_step(model, data)
 
-    best, median = timed(python_loop, 100)
-    print(f"python loop {steps} steps: best {best * 1e3:.3f} ms, median {median * 1e3:.3f} ms"
-          f" per call; best {best / steps * 1e6:.3f} us/step")
+    for name, clock in CLOCKS:
+        best, median = timed(python_loop, 100, clock)
+        print(f"python loop {steps} steps, {name}: best {best * 1e3:.3f} ms, median {median * 1e3:.3f} ms"
+              f" per call; median {median / steps * 1e6:.3f} us/step")
 
 
 if __name__ == "__main__":
