@@ -78,18 +78,21 @@ fn moderate() -> impl Strategy<Value = f64> {
     prop_oneof![-1e3..1e3f64, -1e100..1e100f64]
 }
 
-/// Positions and angles may be any finite value; the hinge rate and the
-/// momenta are [`moderate`].
+/// Positions may be any finite value; angles up to 1e300 (the model takes
+/// cos 2φ, and 2φ must stay finite); the hinge rate and the momenta are
+/// [`moderate`].
 fn initial(alpha_zero: bool) -> impl Strategy<Value = Initial> {
+    let angle = || prop_oneof![-1e3..1e3f64, -1e300..1e300f64];
     (
-        [finite(), finite(), finite(), finite()],
+        [finite(), finite()],
+        [angle(), angle()],
         [moderate(), moderate(), moderate()],
     )
-        .prop_map(move |(q, v)| Initial {
+        .prop_map(move |(q, angles, v)| Initial {
             x: q[0],
             y: q[1],
-            theta: q[2],
-            phi: q[3],
+            theta: angles[0],
+            phi: angles[1],
             j_lt: v[0],
             j_rw: v[1],
             alpha: if alpha_zero { 0.0 } else { v[2] },
@@ -274,6 +277,30 @@ proptest! {
         prop_assert!(at.windows(2).all(|w| w[0] < w[1] && w[1] - w[0] <= every));
         // Every row but the last is a whole sample interval from the one before.
         prop_assert!(at[..at.len() - 1].iter().all(|k| k % every == 0));
+    }
+
+    /// The rule exactly: a duration within a relative 1e-9 of a whole
+    /// number of steps is that many steps; twice that far off, it is refused.
+    #[test]
+    fn the_whole_step_slack_is_relative_1e_9(
+        (dt, n, _) in timing(), within in -0.9e-9..0.9e-9f64, beyond in 2e-9..1e-6f64,
+        sign in prop::sample::select(vec![-1.0, 1.0])
+    ) {
+        let mut s = base();
+        s.dt = dt;
+        s.sample = dt;
+        // (One step a hair short of dt is refused as `dt` exceeding the
+        // duration, before the slack applies.)
+        let within = if n == 1 { within.abs() } else { within };
+        s.duration = n as f64 * dt * (1.0 + within);
+        let accepted = through_toml(&s);
+        prop_assert!(accepted.is_ok(), "{:?}", accepted);
+        prop_assert_eq!(accepted.unwrap().steps(), n);
+        s.duration = n as f64 * dt * (1.0 + sign * beyond);
+        // Only off the grid when the offset is less than half a step.
+        if (n as f64 * beyond) < 0.5 && n > 1 {
+            assert_rejected(&s, "duration")?;
+        }
     }
 
     #[test]
