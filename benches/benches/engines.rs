@@ -12,7 +12,10 @@
 //! loading the MJCF for the raw loops) is set-up, outside the timed part,
 //! for harness and raw alike: an iteration times the 1000 steps only (and
 //! the harness's end-of-advance check). Before timing, the raw loops are
-//! checked to reproduce their harness engines bit for bit.
+//! checked to reproduce their harness engines bit for bit. After the
+//! criterion group, the bench prints the target ratios once more from 30
+//! back-to-back pairs of runs, which a change in the shared machine's load
+//! between two criterion ids does not move.
 //!
 //! Throughput is one element per step, so criterion's report gives steps/s.
 //! The clock is the bench thread's CPU time (see `common`): the machine is
@@ -27,8 +30,9 @@ use common::ThreadCpuTime;
 
 use analytic::{AdaptiveEngine, Rk4Engine};
 use benches::{RawMujoco, RawRapier, BENCH_DT};
-use models::Engine;
+use models::{Engine, Scenario};
 use mujoco_model::MujocoEngine;
+use mujoco_rs::prelude::MjModel;
 use rapier_model::RapierEngine;
 
 fn engines(c: &mut Criterion<ThreadCpuTime>) {
@@ -80,6 +84,53 @@ fn engines(c: &mut Criterion<ThreadCpuTime>) {
         )
     });
     group.finish();
+    paired_ratios(&scenario);
+}
+
+/// The target ratios once more, from paired runs (see
+/// [`common::paired_ratio`]): printed, not asserted.
+fn paired_ratios(scenario: &Scenario) {
+    const PAIRS: usize = 30;
+    let rapier = RapierEngine::default();
+    let mujoco = MujocoEngine::default();
+    let model = benches::mujoco_model(scenario);
+    let rapier_ratio = common::paired_ratio(
+        PAIRS,
+        || harness_run(&rapier, scenario),
+        || raw_rapier_run(scenario),
+    );
+    println!("paired ({PAIRS} pairs): rapier/harness / rapier/raw = {rapier_ratio}");
+    let mujoco_ratio = common::paired_ratio(
+        PAIRS,
+        || harness_run(&mujoco, scenario),
+        || raw_mujoco_run(scenario, &model),
+    );
+    println!("paired ({PAIRS} pairs): mujoco/harness / mujoco/raw = {mujoco_ratio}");
+    let rk4_ratio = common::paired_ratio(
+        PAIRS,
+        || harness_run(&Rk4Engine, scenario),
+        || raw_mujoco_run(scenario, &model),
+    );
+    println!("paired ({PAIRS} pairs): analytic/rk4 / mujoco/raw = {rk4_ratio}");
+}
+
+/// A started harness run; calling it takes all the scenario's steps.
+fn harness_run<'a>(engine: &'a dyn Engine, scenario: &'a Scenario) -> impl FnMut() + 'a {
+    let mut sim = benches::start(engine, scenario);
+    let steps = scenario.steps();
+    move || sim.advance(steps).expect("the run completes")
+}
+
+fn raw_rapier_run(scenario: &Scenario) -> impl FnMut() {
+    let mut sim = RawRapier::new(scenario);
+    let steps = scenario.steps();
+    move || sim.run(steps)
+}
+
+fn raw_mujoco_run(scenario: &Scenario, model: &MjModel) -> impl FnMut() {
+    let mut sim = RawMujoco::new(scenario, model.clone());
+    let steps = scenario.steps();
+    move || sim.run(steps)
 }
 
 criterion_group! {

@@ -1,4 +1,5 @@
-//! The clock the single-threaded benches measure with: the CPU time of the
+//! What the bench targets share. The clock the single-threaded benches
+//! measure with: the CPU time of the
 //! calling thread (`CLOCK_THREAD_CPUTIME_ID`), in ns.
 //!
 //! This machine's two cores are shared with other builds and test runs;
@@ -6,7 +7,12 @@
 //! made harness/raw ratios of identical work swing by ±30 %. A thread's
 //! CPU time leaves that out (cache sharing with the other core stays). The
 //! `parallel` group, whose point is wall time over two threads, keeps
-//! criterion's wall clock.
+//! criterion's wall clock. [`paired_ratio`] times two computations in
+//! alternating pairs on the same clock, for ratios that a load change
+//! between two criterion ids would move.
+
+// Shared by the bench targets, each of which uses a part of it.
+#![allow(dead_code)]
 
 use criterion::measurement::{Measurement, ValueFormatter};
 use criterion::{Criterion, Throughput};
@@ -109,4 +115,64 @@ pub fn cpu_criterion() -> Criterion<ThreadCpuTime> {
     Criterion::default()
         .with_measurement(ThreadCpuTime)
         .configure_from_args()
+}
+
+/// Median and quartiles of the ratio `a / b` of thread CPU times, from
+/// `pairs` back-to-back runs of `a` and `b` (alternating which goes first).
+///
+/// Criterion times one id after another, so a change in the machine's load
+/// between two ids (this machine is shared) moves their ratio; timing the
+/// two in pairs, each pair within milliseconds, cancels slow drifts. Each
+/// closure sets up untimed and returns the timed part.
+pub fn paired_ratio<A, B>(
+    pairs: usize,
+    mut a: impl FnMut() -> A,
+    mut b: impl FnMut() -> B,
+) -> Quartiles
+where
+    A: FnMut(),
+    B: FnMut(),
+{
+    let time = |f: &mut dyn FnMut()| {
+        let start = thread_cpu_ns();
+        f();
+        (thread_cpu_ns() - start) as f64
+    };
+    let mut ratios: Vec<f64> = (0..pairs)
+        .map(|i| {
+            let (mut run_a, mut run_b) = (a(), b());
+            if i % 2 == 0 {
+                let ta = time(&mut run_a);
+                ta / time(&mut run_b)
+            } else {
+                let tb = time(&mut run_b);
+                time(&mut run_a) / tb
+            }
+        })
+        .collect();
+    ratios.sort_by(f64::total_cmp);
+    let at = |q: f64| ratios[((ratios.len() - 1) as f64 * q).round() as usize];
+    Quartiles {
+        q1: at(0.25),
+        median: at(0.5),
+        q3: at(0.75),
+    }
+}
+
+/// Quartiles of a sample.
+#[derive(Debug, Clone, Copy)]
+pub struct Quartiles {
+    pub q1: f64,
+    pub median: f64,
+    pub q3: f64,
+}
+
+impl std::fmt::Display for Quartiles {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{:.3} (quartiles {:.3}–{:.3})",
+            self.median, self.q1, self.q3
+        )
+    }
 }
