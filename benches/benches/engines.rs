@@ -42,7 +42,7 @@ fn engines(c: &mut Criterion<ThreadCpuTime>) {
 
     let mut group = c.benchmark_group("engines");
     group
-        .sample_size(20)
+        .sample_size(15)
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(3))
         .throughput(Throughput::Elements(steps));

@@ -16,7 +16,7 @@
 
 use std::time::Duration;
 
-use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion};
+use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, SamplingMode};
 use rayon::prelude::*;
 
 mod common;
@@ -46,8 +46,12 @@ fn engines() -> Vec<Box<dyn Engine>> {
 
 fn scaling(c: &mut Criterion<ThreadCpuTime>) {
     let mut group = c.benchmark_group("scaling");
+    // Flat sampling: ten samples of equal iteration counts, so a 60 ms
+    // iteration (rapier at dt = 2.5e-4) costs ten runs, not the 55 that
+    // linear sampling's 1 + 2 + ... + 10 takes.
     group
         .sample_size(10)
+        .sampling_mode(SamplingMode::Flat)
         .warm_up_time(Duration::from_millis(300))
         .measurement_time(Duration::from_secs(1));
     for engine in engines() {
@@ -71,6 +75,7 @@ fn parallel(c: &mut Criterion) {
     let mut group = c.benchmark_group("parallel");
     group
         .sample_size(10)
+        .sampling_mode(SamplingMode::Flat)
         .warm_up_time(Duration::from_millis(300))
         .measurement_time(Duration::from_secs(2));
     for engine in engines() {
@@ -104,5 +109,9 @@ criterion_group! {
     config = common::cpu_criterion();
     targets = scaling
 }
-criterion_group!(wall, parallel);
+criterion_group! {
+    name = wall;
+    config = common::wall_criterion();
+    targets = parallel
+}
 criterion_main!(cpu, wall);

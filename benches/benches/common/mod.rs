@@ -110,10 +110,24 @@ impl ValueFormatter for CpuTimeFormatter {
     }
 }
 
+/// Bootstrap resamples per benchmark. Criterion's default, 100 000, spent
+/// most of a bench run's time in the analysis and its plots (kernel density
+/// estimates of each bootstrap distribution); 10 000 leaves the confidence
+/// intervals of these short runs unchanged to the digits reported.
+const RESAMPLES: usize = 10_000;
+
 /// Criterion with the thread CPU clock, configured from the command line.
 pub fn cpu_criterion() -> Criterion<ThreadCpuTime> {
     Criterion::default()
         .with_measurement(ThreadCpuTime)
+        .nresamples(RESAMPLES)
+        .configure_from_args()
+}
+
+/// Criterion with its wall clock, configured from the command line.
+pub fn wall_criterion() -> Criterion {
+    Criterion::default()
+        .nresamples(RESAMPLES)
         .configure_from_args()
 }
 
