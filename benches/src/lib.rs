@@ -14,6 +14,13 @@
 //! - [`check_raw_matches_harness`]: the raw loops reproduce their harness
 //!   engines bit for bit; the benches call it before timing anything.
 //!
+//! The bench targets: `engines` (the six ids of issue 6, plus the target
+//! ratios from paired runs), `scaling` (cost per simulated second against
+//! dt; one against two cores) and `profile` (a fixed amount of work for
+//! callgrind or perf). `scripts/ratios.py` summarises a run from criterion's
+//! JSON, `scripts/mujoco_rollout.py` times MuJoCo's own C loop
+//! (`mujoco.rollout`) on the exported model.
+//!
 //! Both raw loops evaluate the scenario's control law inline each step,
 //! at mid-step on the engine's own heading, and integrate the commanded
 //! hinge exactly as the harness engines do (`rapier_model::hinge`,
