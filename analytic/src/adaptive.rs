@@ -52,10 +52,7 @@ impl Engine for AdaptiveEngine {
     fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
         let params = scenario.params;
         Ok(Box::new(AdaptiveSimulation {
-            system: ReducedSystem {
-                params,
-                law: scenario.control.law_at(0.0),
-            },
+            system: ReducedSystem::new(params, scenario.control.law_at(0.0)),
             control: scenario.control.clone(),
             switches: scenario.control.switch_times(),
             tolerances: *self,

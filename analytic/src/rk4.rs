@@ -39,10 +39,7 @@ impl Rk4Simulation {
     pub fn new(scenario: &Scenario) -> Self {
         let params = scenario.params;
         Rk4Simulation {
-            system: ReducedSystem {
-                params,
-                law: scenario.control.law_at(0.0),
-            },
+            system: ReducedSystem::new(params, scenario.control.law_at(0.0)),
             control: scenario.control.clone(),
             switches: scenario.control.switch_times(),
             dt: scenario.dt,
