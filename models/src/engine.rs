@@ -50,7 +50,7 @@ pub trait Simulation {
 pub enum EngineError {
     /// The engine's state turned non-finite, or a monitored quantity passed
     /// its limit ([`SLIP_LIMIT`], [`HINGE_LIMIT`]).
-    #[error("{engine}: diverged at t = {t} s: {quantity} = {value}")]
+    #[error("{engine}: diverged at t = {t} s: {quantity} = {}", readable(*value))]
     Diverged {
         engine: String,
         t: f64,
@@ -60,6 +60,16 @@ pub enum EngineError {
     /// The engine could not build or step its model.
     #[error("{engine}: {reason}")]
     Failed { engine: String, reason: String },
+}
+
+/// A value as short as it reads: plain for ordinary magnitudes, scientific
+/// where plain would print dozens of digits (1e300 has 301).
+fn readable(value: f64) -> String {
+    if value == 0.0 || !value.is_finite() || (1e-4..1e6).contains(&value.abs()) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
+    }
 }
 
 /// One output row: the state, its momenta and the engine's diagnostics.
@@ -197,5 +207,9 @@ mod tests {
         s.state.theta = f64::INFINITY;
         let e = check_limits("e", &s).unwrap_err().to_string();
         assert_eq!(e, "e: diverged at t = 2.5 s: theta = inf");
+        s.state.theta = 0.0;
+        s.lateral_slip = -3e300;
+        let e = check_limits("e", &s).unwrap_err().to_string();
+        assert!(e.ends_with("lateral_slip (limit 0.5 m/s) = -3e300"), "{e}");
     }
 }

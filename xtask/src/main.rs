@@ -36,7 +36,11 @@ fn run() -> Result<()> {
         Some("setup") => setup(&root),
         Some("test") => {
             setup(&root)?;
-            cargo(&root, &["test", "--workspace", "--release"], &rest)
+            cargo(
+                &root,
+                &["test", "--workspace", "--release", "--no-fail-fast"],
+                &rest,
+            )
         }
         Some("report") => {
             setup(&root)?;
