@@ -47,7 +47,7 @@ fn open_loop_builtins_agree_with_the_reference_to_1e3() {
 //
 // (linear: G changes by < 1 % from δ = 1e-6 to 1e-5; of the five initial
 // values θ, φ, α, J_LT, J_RW, θ is the one the loop amplifies most, so G_θ0
-// bounds the others; `cargo run --example sensitivity` prints the table).
+// bounds the others; `cargo run --release -p mujoco_model --example sensitivity` prints the table).
 // MuJoCo's modelling error is taken as equivalent to a heading error no
 // larger than the open-loop target, ε = 1e-3 rad (MuJoCo's open-loop |Δθ|
 // is ≤ 4e-4, 2.5 times inside it); propagated by the loop it gives
