@@ -7,8 +7,9 @@
 
 use std::collections::BTreeMap;
 
-use models::{Control, Scenario, Trajectory};
+use models::{Scenario, Trajectory};
 
+use crate::metrics::final_theta_d;
 use crate::series::{correlation, max_abs_in, settling_time, window};
 
 /// The band |θ − θ_d| < 0.02 rad that counts as "at the heading" (issue 5).
@@ -182,12 +183,9 @@ fn sine_momenta_grow(runs: &Runs) -> Option<(bool, String)> {
     ))
 }
 
+/// The heading a claim's closed-loop run finally aims for.
 fn theta_d_of(s: &Scenario) -> f64 {
-    match &s.control {
-        Control::Heading { theta_d, .. } => *theta_d,
-        Control::TwoStep { stages } => stages.last().map_or(0.0, |st| st.theta_d),
-        _ => 0.0,
-    }
+    final_theta_d(&s.control).expect("heading claims are judged on closed-loop runs")
 }
 
 fn heading_converges(runs: &Runs) -> Option<(bool, String)> {

@@ -51,7 +51,7 @@ pub fn compare(
     let reference = models::run(&analytic::AdaptiveEngine::default(), scenario)
         .map_err(|e| CliError::Run(format!("{}: the reference run failed: {e}", scenario.name)))?;
     let amplification = match Kind::of(scenario) {
-        Kind::ClosedLoop => Some(sensitivity::amplification(scenario)?),
+        Kind::ClosedLoop => Some(sensitivity::amplification(scenario, &reference)?),
         Kind::OpenLoop => None,
     };
     let outcomes = engines

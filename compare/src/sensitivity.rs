@@ -3,7 +3,7 @@
 //! early can differ by A·ε later. Gates of closed-loop scenarios are scaled
 //! by the measured A.
 
-use models::Scenario;
+use models::{Scenario, Trajectory};
 
 use crate::error::CliError;
 use crate::metrics::max_momentum_heading_error;
@@ -17,14 +17,12 @@ pub const THETA0_PERTURBATION: f64 = 1e-8;
 
 /// A = max over the run of |ΔJ_LT|, |ΔJ_RW|, |Δθ| on the reference, per unit
 /// change of θ0. Dimensionless for θ; per radian for the momenta.
-pub fn amplification(scenario: &Scenario) -> Result<f64, CliError> {
-    let reference = analytic::AdaptiveEngine::default();
+/// `reference` is the reference run of `scenario` itself, which the caller
+/// already has; only the perturbed run is made here.
+pub fn amplification(scenario: &Scenario, reference: &Trajectory) -> Result<f64, CliError> {
     let mut perturbed = scenario.clone();
     perturbed.initial.theta += THETA0_PERTURBATION;
-    let run = |s: &Scenario| {
-        models::run(&reference, s)
-            .map_err(|e| CliError::Run(format!("{}: sensitivity run failed: {e}", s.name)))
-    };
-    let (a, b) = (run(scenario)?, run(&perturbed)?);
-    Ok(max_momentum_heading_error(&b, &a) / THETA0_PERTURBATION)
+    let run = models::run(&analytic::AdaptiveEngine::default(), &perturbed)
+        .map_err(|e| CliError::Run(format!("{}: sensitivity run failed: {e}", scenario.name)))?;
+    Ok(max_momentum_heading_error(&run, reference) / THETA0_PERTURBATION)
 }

@@ -47,7 +47,7 @@ pub fn collect(compared: &[Box<dyn Engine>], progress: &ProgressBar) -> Result<R
     let reference = analytic::AdaptiveEngine::default();
     let mut judged: Vec<&dyn Engine> = vec![&reference];
     judged.extend(compared.iter().map(|e| e.as_ref()));
-    let total = scenarios.len() * (compared.len() + 3)
+    let total = scenarios.len() * (compared.len() + 2)
         + judged.len() * claims::claim_runs().len()
         + CONVERGENCE_SCENARIOS.len() * compared.len() * (convergence::DEFAULT_DTS.len() + 1);
     progress.set_length(total as u64);
@@ -76,7 +76,7 @@ fn run_comparisons(
         .par_iter()
         .map(|s| {
             let c = comparison::compare(s, engines);
-            progress.inc((engines.len() + 3) as u64);
+            progress.inc((engines.len() + 2) as u64);
             c
         })
         .collect()
