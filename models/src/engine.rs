@@ -104,18 +104,8 @@ impl Trajectory {
 /// Runs `scenario` on `engine`, sampling every `scenario.sample` seconds and
 /// at the final time.
 pub fn run(engine: &dyn Engine, scenario: &Scenario) -> Result<Trajectory, EngineError> {
-    run_with(engine, scenario, |_| {})
-}
-
-/// As [`run`], calling `progress` with the fraction done after each sample.
-pub fn run_with(
-    engine: &dyn Engine,
-    scenario: &Scenario,
-    mut progress: impl FnMut(f64),
-) -> Result<Trajectory, EngineError> {
     let mut sim = engine.start(scenario)?;
     let sample_steps = scenario.sample_steps();
-    let total = scenario.steps() as f64;
     let mut samples = Vec::with_capacity(sample_steps.len());
     let mut done = 0;
     for &step in &sample_steps {
@@ -123,7 +113,6 @@ pub fn run_with(
         done = step;
         let sample = observe(engine.name(), scenario, sim.as_ref())?;
         samples.push(sample);
-        progress(step as f64 / total);
     }
     Ok(Trajectory {
         engine: engine.name().to_string(),

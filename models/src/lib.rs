@@ -24,8 +24,7 @@ pub mod state;
 
 pub use control::{Control, Law, Stage};
 pub use engine::{
-    check_limits, run, run_with, Engine, EngineError, Sample, Simulation, Trajectory, HINGE_LIMIT,
-    SLIP_LIMIT,
+    check_limits, run, Engine, EngineError, Sample, Simulation, Trajectory, HINGE_LIMIT, SLIP_LIMIT,
 };
 pub use error::ModelError;
 pub use momentum::{Momenta, TailVelocity};
