@@ -1,7 +1,8 @@
 //! The reference path: eq. (8) integrated by DOP853 (ode_solvers) at
 //! rtol = atol = 1e-12.
 //!
-//! DOP853 is restarted at every sample time and at every two-step switch.
+//! DOP853 is restarted at every sample time and at every two-step switch,
+//! which lies on the step grid ([`models::Schedule`]).
 //! ode_solvers' dense output reports on a grid built by repeated addition
 //! from the start, which cannot land exactly on an arbitrary switch or final
 //! time; restarting gives exact output times and puts every discontinuity of
@@ -17,7 +18,7 @@
 //! full-coordinate check stopped with a spurious `StiffnessDetected`. An
 //! autonomous system is immune, since the nodes only enter through time.
 
-use models::{Control, Engine, EngineError, Scenario, Simulation, State};
+use models::{Engine, EngineError, Scenario, Schedule, Simulation, State};
 use nalgebra::SVector;
 use ode_solvers::dop853::Dop853;
 use ode_solvers::System;
@@ -52,9 +53,8 @@ impl Engine for AdaptiveEngine {
     fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
         let params = scenario.params;
         Ok(Box::new(AdaptiveSimulation {
-            system: ReducedSystem::new(params, scenario.control.law_at(0.0)),
-            control: scenario.control.clone(),
-            switches: scenario.control.switch_times(),
+            system: ReducedSystem::new(params, scenario.schedule().law_at(0)),
+            schedule: scenario.schedule(),
             tolerances: *self,
             dt: scenario.dt,
             steps_done: 0,
@@ -66,8 +66,7 @@ impl Engine for AdaptiveEngine {
 
 struct AdaptiveSimulation {
     system: ReducedSystem,
-    control: Control,
-    switches: Vec<f64>,
+    schedule: Schedule,
     tolerances: AdaptiveEngine,
     dt: f64,
     steps_done: u64,
@@ -92,10 +91,11 @@ impl System<f64, Autonomous> for Rhs<'_> {
 }
 
 impl AdaptiveSimulation {
-    /// Integrates from the current time to `t_end`, which must not lie
-    /// beyond the next switch.
-    fn integrate_to(&mut self, t_end: f64) -> Result<(), EngineError> {
-        self.system.law = self.control.law_at(self.t);
+    /// Integrates from the current step to step `end`, which must not lie
+    /// beyond the next switch, under the law of the current step.
+    fn integrate_to(&mut self, end: u64) -> Result<(), EngineError> {
+        let t_end = end as f64 * self.dt;
+        self.system.law = self.schedule.law_at(self.steps_done);
         let mut solver = Dop853::new(
             Rhs(&self.system),
             self.t,
@@ -116,6 +116,7 @@ impl AdaptiveSimulation {
             .expect("DOP853 outputs its final state");
         self.y = z.fixed_rows::<7>(0).into_owned();
         self.t = t_end;
+        self.steps_done = end;
         Ok(())
     }
 }
@@ -125,18 +126,16 @@ impl Simulation for AdaptiveSimulation {
         if steps == 0 {
             return Ok(());
         }
-        self.steps_done += steps;
-        let t_end = self.steps_done as f64 * self.dt;
-        let inner: Vec<f64> = self
-            .switches
-            .iter()
-            .copied()
-            .filter(|&s| s > self.t && s < t_end)
+        let end = self.steps_done + steps;
+        let inner: Vec<u64> = self
+            .schedule
+            .switch_steps()
+            .filter(|&s| s > self.steps_done && s < end)
             .collect();
         for switch in inner {
             self.integrate_to(switch)?;
         }
-        self.integrate_to(t_end)
+        self.integrate_to(end)
     }
 
     fn state(&self) -> State {

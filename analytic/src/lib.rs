@@ -13,4 +13,4 @@ pub mod rk4;
 
 pub use adaptive::{AdaptiveEngine, REFERENCE_TOLERANCE};
 pub use reduced::ReducedSystem;
-pub use rk4::Rk4Engine;
+pub use rk4::{Rk4Engine, RK4_ACCURACY};

@@ -3,14 +3,30 @@
 //!
 //! Hand-written rather than ode_solvers' `Rk4`, which integrates a whole
 //! interval and stores every step; the engine interface needs one step at a
-//! time with no allocation. A step that straddles a two-step switch is split
-//! there, so the discontinuous control never sits inside one RK4 step.
+//! time with no allocation. Each step takes the law its step index belongs
+//! to ([`models::Schedule`]); a two-step switch lies on a step boundary, so
+//! the discontinuous control never sits inside one RK4 step.
 
-use models::{Control, Engine, EngineError, Scenario, Simulation, State};
+use models::{Accuracy, Engine, EngineError, Measured, Scenario, Schedule, Simulation, State};
 
 use crate::reduced::{pack, unpack, Reduced, ReducedSystem};
 
-/// `--engine analytic`: RK4 on eq. (8) at the scenario's dt.
+/// RK4's accuracy at dt = 1e-3 against the DOP853 reference on the same
+/// equations: measured 1.5e-14 (locked), 3.3e-14 (sine), 5.0e-14
+/// (locked-c1-negative), fourth order (error ratio 16 per halving of dt).
+/// The bound, 1e-9, is what the reference's own 1e-12 tolerance leaves room
+/// for over a run's thousands of steps; RK4 itself sits five orders below.
+pub const RK4_ACCURACY: Accuracy = Accuracy {
+    agreement: Measured::new(
+        1e-9,
+        "RK4 at dt = 1e-3: ≤ 5e-14 measured on the open-loop built-ins",
+    ),
+    slip_relative: None,
+    energy_drift: None,
+    hinge_error: None,
+};
+
+/// The analytic engine by name: RK4 on eq. (8) at the scenario's dt.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Rk4Engine;
 
@@ -27,8 +43,7 @@ impl Engine for Rk4Engine {
 /// A running RK4 integration.
 pub struct Rk4Simulation {
     system: ReducedSystem,
-    control: Control,
-    switches: Vec<f64>,
+    schedule: Schedule,
     dt: f64,
     steps_done: u64,
     t: f64,
@@ -39,9 +54,8 @@ impl Rk4Simulation {
     pub fn new(scenario: &Scenario) -> Self {
         let params = scenario.params;
         Rk4Simulation {
-            system: ReducedSystem::new(params, scenario.control.law_at(0.0)),
-            control: scenario.control.clone(),
-            switches: scenario.control.switch_times(),
+            system: ReducedSystem::new(params, scenario.schedule().law_at(0)),
+            schedule: scenario.schedule(),
             dt: scenario.dt,
             steps_done: 0,
             t: 0.0,
@@ -53,16 +67,8 @@ impl Rk4Simulation {
         let t0 = self.t;
         // Times are i·dt, not accumulated sums, so long runs keep their grid.
         let t1 = (self.steps_done + 1) as f64 * self.dt;
-        let mut t = t0;
-        for &switch in &self.switches {
-            if switch > t0 && switch < t1 {
-                self.system.law = self.control.law_at(t);
-                self.y = rk4_step(&self.system, t, switch - t, &self.y);
-                t = switch;
-            }
-        }
-        self.system.law = self.control.law_at(t);
-        self.y = rk4_step(&self.system, t, t1 - t, &self.y);
+        self.system.law = self.schedule.law_at(self.steps_done);
+        self.y = rk4_step(&self.system, t0, t1 - t0, &self.y);
         self.t = t1;
         self.steps_done += 1;
     }

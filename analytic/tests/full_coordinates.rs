@@ -100,21 +100,22 @@ fn full_states(scenario: &Scenario) -> Vec<State> {
         0.0,
     ]);
     let mut t = 0.0;
+    let mut at_step = 0;
     let mut out = vec![s0];
-    let switches = scenario.control.switch_times();
+    let schedule = scenario.schedule();
     for step in scenario.sample_steps().into_iter().skip(1) {
-        let t_end = step as f64 * scenario.dt;
-        let mut stops: Vec<f64> = switches
-            .iter()
-            .copied()
-            .filter(|&s| s > t && s < t_end)
+        let mut stops: Vec<u64> = schedule
+            .switch_steps()
+            .filter(|&s| s > at_step && s < step)
             .collect();
-        stops.push(t_end);
-        for stop in stops {
+        stops.push(step);
+        for stop_step in stops {
+            let stop = stop_step as f64 * scenario.dt;
             let system = FullSystem {
                 params: scenario.params,
-                law: scenario.control.law_at(t),
+                law: schedule.law_at(at_step),
             };
+            at_step = stop_step;
             let mut solver = Dop853::new(system, t, stop, 0.0, z, TIGHT, TIGHT);
             solver.set_output(OutputType::Sparse);
             solver

@@ -21,12 +21,11 @@
 //! JSON, `scripts/mujoco_rollout.py` times MuJoCo's own C loop
 //! (`mujoco.rollout`) on the exported model.
 //!
-//! Both raw loops evaluate the scenario's control law inline each step,
-//! at mid-step on the engine's own heading, and integrate the commanded
-//! hinge exactly as the harness engines do (`rapier_model::hinge`,
-//! `mujoco_model::engine`).
+//! Both raw loops drive the hinge with the harness's own command
+//! integrator, [`models::HingeCommand`], evaluated each step on the
+//! engine's own heading, as the harness engines do.
 
-use models::{Engine, Law, Scenario, Simulation, State};
+use models::{Engine, HingeCommand, Scenario, Simulation, State};
 use mujoco_rs::mujoco_c::_mjtObjBase;
 use mujoco_rs::prelude::{MjData, MjModel};
 use rapier2d_f64::prelude::*;
@@ -64,18 +63,7 @@ pub fn run_harness(engine: &dyn Engine, scenario: &Scenario) -> State {
     sim.state()
 }
 
-/// The law of an open-loop or single-law controller; the raw loops do not
-/// handle two-step switches.
-fn single_law(scenario: &Scenario) -> Law {
-    assert!(
-        scenario.control.switch_times().is_empty(),
-        "the raw loops take one control law"
-    );
-    scenario.control.law_at(0.0)
-}
-
-/// Damping gain of the hinge's velocity motor, as in `rapier_model::hinge`.
-const HINGE_MOTOR_DAMPING: f64 = 1e12;
+use rapier_model::hinge::{motor_target, HINGE_MOTOR_DAMPING};
 
 /// The `rapier` engine's model, built and stepped by rapier alone.
 pub struct RawRapier {
@@ -85,11 +73,9 @@ pub struct RawRapier {
     tail_link: usize,
     wheel: ImpulseJointHandle,
     a: f64,
-    law: Law,
     dt: f64,
     steps_done: u64,
-    phi_cmd: f64,
-    alpha_cmd: f64,
+    command: HingeCommand,
 }
 
 impl RawRapier {
@@ -174,19 +160,15 @@ impl RawRapier {
             tail_link,
             wheel,
             a: p.a,
-            law: single_law(scenario),
             dt: scenario.dt,
             steps_done: 0,
-            phi_cmd: s.phi,
-            alpha_cmd: s.alpha,
+            command: HingeCommand::new(scenario),
         }
     }
 
     /// Takes `steps` steps.
     pub fn run(&mut self, steps: u64) {
-        let (dt, half) = (self.dt, 0.5 * self.dt);
         for _ in 0..steps {
-            let t = self.steps_done as f64 * dt;
             let (multibody, head_link) = self
                 .world
                 .multibody_joints
@@ -200,11 +182,8 @@ impl RawRapier {
             let theta_dot = multibody.generalized_velocity()[2];
             let head = multibody.link_mut(head_link).expect("head");
             let phi = head.joint().coords()[2];
-            let alpha_dot = self.law.alpha_dot(t + half, theta + half * theta_dot);
-            let alpha_start = self.alpha_cmd;
-            self.alpha_cmd += dt * alpha_dot;
-            self.phi_cmd += half * (alpha_start + self.alpha_cmd);
-            let target = (self.phi_cmd - phi) / dt;
+            let command = self.command.advance(theta, theta_dot);
+            let target = motor_target(&command, phi, self.dt);
             head.joint
                 .data
                 .set_motor(JointAxis::AngX, 0.0, target, 0.0, HINGE_MOTOR_DAMPING);
@@ -259,11 +238,9 @@ pub fn mujoco_model(scenario: &Scenario) -> MjModel {
 /// The exported MJCF stepped by mujoco-rs alone, from its keyframe.
 pub struct RawMujoco {
     data: MjData<Box<MjModel>>,
-    law: Law,
     dt: f64,
     steps_done: u64,
-    phi_cmd: f64,
-    alpha_cmd: f64,
+    command: HingeCommand,
     /// qpos and qvel addresses of x, y, θ, φ.
     qpos: [usize; 4],
     dof: [usize; 4],
@@ -285,14 +262,11 @@ impl RawMujoco {
             .expect("the keyframe");
         let mut data = MjData::new(Box::new(model));
         data.reset_keyframe(key).expect("the keyframe resets");
-        let (phi_cmd, alpha_cmd) = (data.ctrl()[0], data.ctrl()[1]);
         RawMujoco {
             data,
-            law: single_law(scenario),
             dt: scenario.dt,
             steps_done: 0,
-            phi_cmd,
-            alpha_cmd,
+            command: HingeCommand::new(scenario),
             qpos,
             dof,
         }
@@ -300,19 +274,15 @@ impl RawMujoco {
 
     /// Takes `steps` steps.
     pub fn run(&mut self, steps: u64) {
-        let (dt, half) = (self.dt, 0.5 * self.dt);
         let (theta_adr, theta_dof) = (self.qpos[2], self.dof[2]);
         for _ in 0..steps {
-            let t = self.steps_done as f64 * dt;
             let theta = self.data.qpos()[theta_adr];
             let theta_dot = self.data.qvel()[theta_dof];
-            let alpha_dot = self.law.alpha_dot(t + half, theta + half * theta_dot);
+            let command = self.command.advance(theta, theta_dot);
             let ctrl = self.data.ctrl_mut();
-            ctrl[0] = self.phi_cmd;
-            ctrl[1] = self.alpha_cmd;
+            ctrl[0] = command.phi_start;
+            ctrl[1] = command.alpha_start;
             self.data.step();
-            self.phi_cmd += dt * (self.alpha_cmd + half * alpha_dot);
-            self.alpha_cmd += dt * alpha_dot;
             self.steps_done += 1;
         }
     }

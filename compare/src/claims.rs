@@ -9,11 +9,9 @@ use std::collections::BTreeMap;
 
 use models::{Scenario, Trajectory};
 
-use crate::metrics::final_theta_d;
+use crate::bands::HEADING_BAND;
 use crate::series::{correlation, max_abs_in, settling_time, window};
 
-/// The band |θ − θ_d| < 0.02 rad that counts as "at the heading" (issue 5).
-pub const HEADING_BAND: f64 = 0.02;
 /// "θ̇ → 0": the final |θ̇| is below this fraction of its largest value.
 pub const THETA_DOT_DECAY: f64 = 1e-3;
 /// "θ oscillates opposite φ": the correlation of θ̇ with φ̇ is below this.
@@ -185,7 +183,9 @@ fn sine_momenta_grow(runs: &Runs) -> Option<(bool, String)> {
 
 /// The heading a claim's closed-loop run finally aims for.
 fn theta_d_of(s: &Scenario) -> f64 {
-    final_theta_d(&s.control).expect("heading claims are judged on closed-loop runs")
+    s.control
+        .final_theta_d()
+        .expect("heading claims are judged on closed-loop runs")
 }
 
 fn heading_converges(runs: &Runs) -> Option<(bool, String)> {

@@ -1,14 +1,22 @@
-//! Runs one scenario on several engines and on the reference, and measures
-//! each engine against the reference.
+//! One scenario on several engines and on the reference, each engine
+//! measured against the reference and judged by its gates.
 
-use models::{Engine, Scenario, Trajectory};
+use models::{Accuracy, Engine, Sample, Scenario, Trajectory};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::error::CliError;
+use crate::amplification::amplification;
+use crate::bands::HEADING_BAND;
+use crate::error::CompareError;
 use crate::gates::{self, GateResult, Kind, ReferenceFacts};
 use crate::metrics::{self, EngineMetrics};
-use crate::sensitivity;
+use crate::reference;
+
+/// An engine to be measured, with the accuracy it states of itself.
+pub struct EngineUnderTest {
+    pub engine: Box<dyn Engine>,
+    pub accuracy: Accuracy,
+}
 
 /// How one engine's run of the scenario went.
 #[derive(Debug, Clone, Serialize)]
@@ -27,7 +35,7 @@ pub struct EngineOutcome {
 
 /// One scenario on every engine asked for.
 #[derive(Debug, Clone)]
-pub struct ScenarioComparison {
+pub struct Comparison {
     pub scenario: Scenario,
     pub reference: Trajectory,
     /// The closed loop's measured amplification of a change of θ0.
@@ -35,7 +43,7 @@ pub struct ScenarioComparison {
     pub engines: Vec<EngineOutcome>,
 }
 
-impl ScenarioComparison {
+impl Comparison {
     pub fn all_gates_passed(&self) -> bool {
         self.engines.iter().all(|e| e.gates_passed)
     }
@@ -44,21 +52,18 @@ impl ScenarioComparison {
 /// Runs the reference, then every engine in parallel. A failed engine run
 /// is recorded and the others go on; a failed reference is an error, since
 /// nothing can be measured without it.
-pub fn compare(
-    scenario: &Scenario,
-    engines: &[Box<dyn Engine>],
-) -> Result<ScenarioComparison, CliError> {
-    let reference = models::run(&analytic::AdaptiveEngine::default(), scenario)
-        .map_err(|e| CliError::Run(format!("{}: the reference run failed: {e}", scenario.name)))?;
+pub fn run(scenario: &Scenario, engines: &[EngineUnderTest]) -> Result<Comparison, CompareError> {
+    let reference = reference::run(scenario)?;
     let amplification = match Kind::of(scenario) {
-        Kind::ClosedLoop => Some(sensitivity::amplification(scenario, &reference)?),
+        Kind::ClosedLoop => Some(amplification(scenario, &reference)?),
         Kind::OpenLoop => None,
     };
+    let facts = facts(scenario, &reference);
     let outcomes = engines
         .par_iter()
-        .map(|engine| outcome(engine.as_ref(), scenario, &reference, amplification))
+        .map(|e| outcome(e, scenario, &reference, amplification, &facts))
         .collect();
-    Ok(ScenarioComparison {
+    Ok(Comparison {
         scenario: scenario.clone(),
         reference,
         amplification,
@@ -67,22 +72,18 @@ pub fn compare(
 }
 
 fn outcome(
-    engine: &dyn Engine,
+    under_test: &EngineUnderTest,
     scenario: &Scenario,
     reference: &Trajectory,
     amplification: Option<f64>,
+    facts: &ReferenceFacts,
 ) -> EngineOutcome {
+    let engine = under_test.engine.as_ref();
     let run = metrics::timed_run(engine, scenario);
     match run.result {
         Ok(trajectory) => {
             let m = metrics::measure(scenario, &trajectory, reference, run.wall_time);
-            let gates = gates::evaluate(
-                engine.name(),
-                scenario,
-                &m,
-                amplification,
-                &facts(scenario, reference),
-            );
+            let gates = gates::evaluate(&under_test.accuracy, scenario, &m, amplification, facts);
             EngineOutcome {
                 engine: engine.name().to_string(),
                 gates_passed: gates.iter().all(|g| g.passed),
@@ -105,10 +106,12 @@ fn outcome(
 
 /// Whether the reference ends within the settling band of the final θ_d,
 /// and the range its momenta and heading sweep.
-fn facts(scenario: &Scenario, reference: &Trajectory) -> ReferenceFacts {
-    let settles = crate::metrics::final_theta_d(&scenario.control)
-        .is_some_and(|d| (reference.last().state.theta - d).abs() < crate::claims::HEADING_BAND);
-    let range = |f: fn(&models::Sample) -> f64| {
+pub fn facts(scenario: &Scenario, reference: &Trajectory) -> ReferenceFacts {
+    let settles = scenario
+        .control
+        .final_theta_d()
+        .is_some_and(|d| (reference.last().state.theta - d).abs() < HEADING_BAND);
+    let range = |f: fn(&Sample) -> f64| {
         let (lo, hi) = reference
             .samples
             .iter()

@@ -5,8 +5,10 @@
 use models::{Engine, Scenario};
 use serde::Serialize;
 
-use crate::error::CliError;
-use crate::metrics::{max_momentum_heading_error, timed_run};
+use crate::difference::max_momentum_heading_error;
+use crate::error::CompareError;
+use crate::metrics::timed_run;
+use crate::reference;
 
 /// The dts of a convergence study unless the user gives others (s).
 pub const DEFAULT_DTS: [f64; 5] = [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4];
@@ -43,14 +45,14 @@ pub struct Study {
 /// A sample interval that is a whole number of steps of every dt and at
 /// least `wanted` (s), or an error naming a dt that is not a whole number
 /// of nanoseconds.
-pub fn common_sample(dts: &[f64], wanted: f64) -> Result<f64, CliError> {
+pub fn common_sample(dts: &[f64], wanted: f64) -> Result<f64, CompareError> {
     const UNIT: f64 = 1e-9;
     let mut lcm: u64 = 1;
     for &dt in dts {
         let units = (dt / UNIT).round();
         if !(dt > 0.0 && dt.is_finite()) || units < 1.0 || ((units * UNIT - dt) / dt).abs() > 1e-9 {
-            return Err(CliError::Input(format!(
-                "--dts: {dt} must be a positive whole number of nanoseconds"
+            return Err(CompareError::Steps(format!(
+                "{dt} must be a positive whole number of nanoseconds"
             )));
         }
         let units = units as u64;
@@ -69,16 +71,21 @@ fn gcd(a: u64, b: u64) -> u64 {
 }
 
 /// Runs `engine` at every dt of `dts` (largest first) on `scenario`.
-pub fn study(engine: &dyn Engine, scenario: &Scenario, dts: &[f64]) -> Result<Study, CliError> {
+pub fn study(engine: &dyn Engine, scenario: &Scenario, dts: &[f64]) -> Result<Study, CompareError> {
+    if dts.len() < 2 {
+        return Err(CompareError::Steps(
+            "give at least two steps to see convergence".to_string(),
+        ));
+    }
     let sample = common_sample(dts, scenario.sample)?;
-    let at = |dt: f64| -> Result<Scenario, CliError> {
+    let at = |dt: f64| -> Result<Scenario, CompareError> {
         let mut s = scenario.clone();
         s.dt = dt;
         s.sample = sample;
         s.validate()?;
         Ok(s)
     };
-    let reference = models::run(&analytic::AdaptiveEngine::default(), &at(dts[0])?)?;
+    let reference = reference::run(&at(dts[0])?)?;
     let mut points: Vec<Point> = Vec::new();
     for &dt in dts {
         let s = at(dt)?;

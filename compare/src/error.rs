@@ -1,39 +1,20 @@
-//! How a command fails, and the exit code each failure gives.
+//! How a measurement fails. Messages are one line and name what is wrong
+//! in the terms of the measurement, not of any front end's options.
 
 use models::{EngineError, ModelError};
 
-/// A failed command. Its message is always one line.
-#[derive(Debug, thiserror::Error)]
-pub enum CliError {
-    /// The user's input cannot be used (exit 2).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CompareError {
+    /// A scenario, or one derived for a study, is not valid.
+    #[error(transparent)]
+    Scenario(#[from] ModelError),
+    /// A study's list of steps cannot be used.
     #[error("{0}")]
-    Input(String),
-    /// A run could not finish, e.g. an engine diverged (exit 1).
-    #[error("{0}")]
-    Run(String),
-    /// Everything ran but a gate did not pass (exit 3).
-    #[error("{0}")]
-    GateFailed(String),
-}
-
-impl CliError {
-    pub fn exit_code(&self) -> u8 {
-        match self {
-            CliError::Run(_) => 1,
-            CliError::Input(_) => 2,
-            CliError::GateFailed(_) => 3,
-        }
-    }
-}
-
-impl From<ModelError> for CliError {
-    fn from(e: ModelError) -> Self {
-        CliError::Input(e.to_string())
-    }
-}
-
-impl From<EngineError> for CliError {
-    fn from(e: EngineError) -> Self {
-        CliError::Run(e.to_string())
-    }
+    Steps(String),
+    /// The reference run failed: nothing can be measured without it.
+    #[error("{scenario}: the reference run failed: {source}")]
+    Reference {
+        scenario: String,
+        source: EngineError,
+    },
 }

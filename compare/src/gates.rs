@@ -1,15 +1,23 @@
-//! The pass/fail gates: one tolerance per scenario kind, engine and
-//! quantity, each derived from a measurement named beside it. This is the
-//! one place tolerances of the comparison live.
+//! The pass/fail gates, and the one policy that turns an engine's measured
+//! [`Accuracy`] into limits.
 //!
-//! Closed-loop scenarios scale the open-loop agreement limit by the
-//! scenario's measured amplification A (see [`crate::sensitivity`]): an
-//! engine whose open-loop error is ε differs from the reference by up to
-//! about A·ε once the heading is fed back.
+//! Every limit comes from the engine's own stated measurement (declared
+//! once in the engine's crate) or from a band of [`crate::bands`]. The
+//! policy is the same for every engine:
+//! - open loop, the agreement limit is the engine's measured bound;
+//! - closed loop, it is that bound scaled by the scenario's measured
+//!   amplification A ([`crate::amplification`]): an engine whose open-loop
+//!   error is ε differs from the reference by up to about A·ε once the
+//!   heading is fed back. Where A·ε exceeds the range the reference sweeps,
+//!   the gate cannot fail, and says so;
+//! - slip, hinge error and energy drift apply where the engine states them
+//!   (energy only with a locked head);
+//! - a closed loop whose reference settles must settle too.
 
-use models::Scenario;
+use models::{Accuracy, Measured, Scenario};
 use serde::Serialize;
 
+use crate::bands::HEADING_BAND;
 use crate::metrics::EngineMetrics;
 
 /// Open-loop (locked, sine) or closed-loop (heading, two-step) scenarios.
@@ -36,13 +44,11 @@ impl Kind {
 pub enum Quantity {
     /// Largest of max |ΔJ_LT|, |ΔJ_RW|, |Δθ| against the reference.
     MomentumHeadingError,
-    /// Largest |lateral slip| (m/s).
-    LateralSlip,
     /// Largest |lateral slip| over dt·max|v|(|θ̇| + |α|): the slip of a
     /// velocity-level constraint in units of its first-order defect.
     LateralSlipRelative,
     /// |θ − θ_d| at the end of a closed-loop run whose reference settles
-    /// within 0.02 rad of θ_d (rad).
+    /// within [`HEADING_BAND`] of θ_d (rad).
     FinalHeadingError,
     /// Largest |φ_engine − φ_commanded| (rad).
     HingeError,
@@ -55,7 +61,6 @@ impl Quantity {
     pub fn label(&self) -> &'static str {
         match self {
             Quantity::MomentumHeadingError => "max |ΔJ_LT|, |ΔJ_RW|, |Δθ|",
-            Quantity::LateralSlip => "max |lateral slip|",
             Quantity::LateralSlipRelative => "max |slip| / (dt·max|v|(|θ̇|+|α|))",
             Quantity::FinalHeadingError => "final |θ − θ_d|",
             Quantity::HingeError => "max |hinge error|",
@@ -64,13 +69,32 @@ impl Quantity {
     }
 }
 
-/// A limit on one measured quantity, for open-loop scenarios.
+/// A limit on one measured quantity, before any scaling by A.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gate {
     pub quantity: Quantity,
-    pub limit: f64,
-    /// The measurement the limit comes from.
-    pub basis: &'static str,
+    pub bound: Measured,
+}
+
+/// A closed loop whose reference settles must settle too.
+const SETTLES: Measured = Measured::new(
+    HEADING_BAND,
+    "the settling band; applied where the reference settles",
+);
+
+/// The gates an engine of this accuracy is judged by, in table order.
+pub fn gates_for(accuracy: &Accuracy) -> Vec<Gate> {
+    let gate = |quantity, bound: Option<Measured>| bound.map(|bound| Gate { quantity, bound });
+    [
+        gate(Quantity::MomentumHeadingError, Some(accuracy.agreement)),
+        gate(Quantity::LateralSlipRelative, accuracy.slip_relative),
+        gate(Quantity::EnergyDrift, accuracy.energy_drift),
+        gate(Quantity::FinalHeadingError, Some(SETTLES)),
+        gate(Quantity::HingeError, accuracy.hinge_error),
+    ]
+    .into_iter()
+    .flatten()
+    .collect()
 }
 
 /// A gate applied to a run.
@@ -80,134 +104,11 @@ pub struct GateResult {
     pub value: f64,
     pub limit: f64,
     pub passed: bool,
+    /// Where the limit comes from; says so when the gate cannot fail here.
     pub basis: String,
-}
-
-const fn gate(quantity: Quantity, limit: f64, basis: &'static str) -> Gate {
-    Gate {
-        quantity,
-        limit,
-        basis,
-    }
-}
-
-/// RK4 at dt = 1e-3 against DOP853 at 1e-12: the foundation issue's 1e-9.
-/// Measured at dt = 1e-3: 1.5e-14 (locked), 3.3e-14 (sine), 5.0e-14
-/// (locked-c1-negative); fourth order (ratio 16 per halving of dt).
-const RK4: &[Gate] = &[gate(
-    Quantity::MomentumHeadingError,
-    1e-9,
-    "RK4 at dt = 1e-3: ≤ 5e-14 measured on the open-loop built-ins",
-)];
-
-/// The agreement target of the engine issues for open-loop runs at
-/// dt = 1e-3. Measured max: rapier 1.9e-4, rapier-impulse 1.5e-4 (sine),
-/// ≤ 2.8e-4 on locked-c1-negative's 60 s.
-const ENGINE_AGREEMENT: Gate = gate(
-    Quantity::MomentumHeadingError,
-    1e-3,
-    "engine issues' target at dt = 1e-3; rapier measured ≤ 2.8e-4",
-);
-
-/// The wheel of both rapier variants is a velocity constraint met after
-/// each of 4 substeps; the axis then turns by θ̇·dt/4 per substep, which
-/// leaves a slip of c·dt·|v|(|θ̇| + |α|) with c = 1/2 derived for a locked
-/// head and 0.500 measured; 0.11–0.16 with a moving head
-/// (rapier_model/tests/diagnostics.rs). 0.55 allows for the maxima of slip
-/// and scale not coinciding.
-const RAPIER_SLIP: Gate = gate(
-    Quantity::LateralSlipRelative,
-    0.55,
-    "velocity constraint's first-order defect: c = 1/2 derived, 0.500 measured",
-);
-
-/// Kinetic-energy drift with a locked head: measured 1.7e-5 (rapier,
-/// locked), 3.2e-4 (rapier, locked-c1-negative, 60 s).
-const RAPIER_ENERGY: Gate = gate(
-    Quantity::EnergyDrift,
-    1e-3,
-    "measured ≤ 3.2e-4 (locked-c1-negative, 60 s)",
-);
-
-/// A closed loop whose reference settles must settle too: the band is the
-/// settling band of the issue, 0.02 rad.
-const SETTLES: Gate = gate(
-    Quantity::FinalHeadingError,
-    crate::claims::HEADING_BAND,
-    "the settling band; applied where the reference settles",
-);
-
-const RAPIER: &[Gate] = &[
-    ENGINE_AGREEMENT,
-    RAPIER_SLIP,
-    RAPIER_ENERGY,
-    SETTLES,
-    // The hinge is a generalized coordinate driven by a rigid velocity row:
-    // only rounding is left, measured ≤ 2.8e-14 (two-step, 60 s).
-    gate(
-        Quantity::HingeError,
-        1e-12,
-        "rounding only: measured ≤ 2.8e-14",
-    ),
-];
-
-const RAPIER_IMPULSE: &[Gate] = &[
-    ENGINE_AGREEMENT,
-    RAPIER_SLIP,
-    RAPIER_ENERGY,
-    SETTLES,
-    // One PGS sweep per substep leaves one step's residual in the motor
-    // row: measured ≤ 5.8e-6 (two-step), 3.3e-6 (heading-k10), 4e-9 (locked).
-    gate(
-        Quantity::HingeError,
-        1.2e-5,
-        "one step's PGS residual: measured ≤ 5.8e-6",
-    ),
-];
-
-/// MuJoCo enforces the wheel's friction at the acceleration level without a
-/// J̇q̇ term, so the turning constraint direction leaves a steady slip; with
-/// solref's time constant at 2·dt it is about dt·|v|·|θ̇|: measured 0.950 of
-/// dt·max|v|(|θ̇| + |α|) with the head locked, 0.21–0.27 with it moving
-/// (mujoco_model/src/mjcf.rs).
-const MUJOCO: &[Gate] = &[
-    gate(
-        Quantity::MomentumHeadingError,
-        1e-3,
-        "engine issues' target at dt = 1e-3; MuJoCo measured ≤ 4.8e-4",
-    ),
-    gate(
-        Quantity::LateralSlipRelative,
-        1.05,
-        "acceleration-level friction, time constant 2·dt: measured 0.950",
-    ),
-    // Measured 2.5e-5 (locked), 1.6e-4 (locked-c1-negative, 60 s).
-    gate(
-        Quantity::EnergyDrift,
-        1e-3,
-        "measured ≤ 1.6e-4 (locked-c1-negative, 60 s)",
-    ),
-    SETTLES,
-    // Position and velocity servos with gains from the hinge's effective
-    // inertia over dt: second order in dt, measured ≤ 5.1e-5 (two-step).
-    gate(
-        Quantity::HingeError,
-        1e-4,
-        "servo lag, second order: measured ≤ 5.1e-5",
-    ),
-];
-
-/// The gates for `engine`; empty for the reference, which is what the
-/// others are measured against. They are stated for the built-ins' dt =
-/// 1e-3; a run at another dt is judged by the same numbers.
-pub fn gates_for(engine: &str) -> &'static [Gate] {
-    match engine {
-        "analytic" => RK4,
-        "rapier" => RAPIER,
-        "rapier-impulse" => RAPIER_IMPULSE,
-        "mujoco" => MUJOCO,
-        _ => &[],
-    }
+    /// The limit is beyond anything the run could show: the gate passes
+    /// whatever the engine does, and is reported as such.
+    pub vacuous: bool,
 }
 
 /// What the gates need to know of the reference run.
@@ -221,50 +122,46 @@ pub struct ReferenceFacts {
 
 /// Whether a gate applies to this run: energy only with a locked head,
 /// the final heading only in closed loops whose reference settles.
-fn applies(
-    g: &Gate,
-    scenario: &Scenario,
-    metrics: &EngineMetrics,
-    reference_settles: bool,
-) -> bool {
+fn applies(g: &Gate, scenario: &Scenario, metrics: &EngineMetrics, facts: &ReferenceFacts) -> bool {
     match g.quantity {
         Quantity::EnergyDrift => metrics.energy_drift.is_some(),
-        Quantity::FinalHeadingError => Kind::of(scenario) == Kind::ClosedLoop && reference_settles,
+        Quantity::FinalHeadingError => Kind::of(scenario) == Kind::ClosedLoop && facts.settles,
         _ => true,
     }
 }
 
-/// Applies every gate of `engine` to its metrics on `scenario`;
-/// `amplification` is the scenario's measured A, for closed loops;
-/// `reference` what the reference did: whether it settles, and the range
-/// its J_LT, J_RW and θ sweep (a limit beyond that range cannot fail, and
-/// the gate says so).
+/// Applies the gates of an engine of `accuracy` to its metrics on
+/// `scenario`; `amplification` is the scenario's measured A, for closed
+/// loops; `reference` what the reference did.
 pub fn evaluate(
-    engine: &str,
+    accuracy: &Accuracy,
     scenario: &Scenario,
     metrics: &EngineMetrics,
     amplification: Option<f64>,
     reference: &ReferenceFacts,
 ) -> Vec<GateResult> {
-    let reference_settles = reference.settles;
-    gates_for(engine)
+    let theta_d = scenario.control.final_theta_d();
+    gates_for(accuracy)
         .iter()
-        .filter(|g| applies(g, scenario, metrics, reference_settles))
+        .filter(|g| applies(g, scenario, metrics, reference))
         .map(|g| {
-            let value = value_of(g.quantity, metrics, crate::metrics::final_theta_d(&scenario.control));
-            let (limit, basis) = match (g.quantity, Kind::of(scenario), amplification) {
+            let value = value_of(g.quantity, metrics, theta_d);
+            let (limit, mut basis) = (g.bound.limit, g.bound.basis.to_string());
+            let mut vacuous = false;
+            let limit = match (g.quantity, Kind::of(scenario), amplification) {
                 (Quantity::MomentumHeadingError, Kind::ClosedLoop, Some(a)) => {
-                    let limit = g.limit * a;
-                    let mut basis = format!("{} × measured amplification A = {a:.3e}", g.basis);
-                    if limit >= reference.range {
+                    let scaled = limit * a;
+                    basis.push_str(&format!(" × measured amplification A = {a:.3e}"));
+                    if scaled >= reference.range {
+                        vacuous = true;
                         basis.push_str(&format!(
                             "; exceeds the range the reference sweeps ({:.2e}), so it cannot fail here",
                             reference.range
                         ));
                     }
-                    (limit, basis)
+                    scaled
                 }
-                _ => (g.limit, g.basis.to_string()),
+                _ => limit,
             };
             GateResult {
                 quantity: g.quantity,
@@ -273,6 +170,7 @@ pub fn evaluate(
                 // NaN fails: a comparison with NaN is false.
                 passed: value <= limit,
                 basis,
+                vacuous,
             }
         })
         .collect()
@@ -281,7 +179,6 @@ pub fn evaluate(
 fn value_of(quantity: Quantity, m: &EngineMetrics, theta_d: Option<f64>) -> f64 {
     match quantity {
         Quantity::MomentumHeadingError => m.max_abs_error.momentum_heading(),
-        Quantity::LateralSlip => m.lateral_slip.max,
         Quantity::LateralSlipRelative => m.lateral_slip.max / m.slip_scale.max(f64::MIN_POSITIVE),
         Quantity::FinalHeadingError => match (m.outcomes, theta_d) {
             (Some(o), Some(d)) => (o.final_heading - d).abs(),
@@ -289,5 +186,33 @@ fn value_of(quantity: Quantity, m: &EngineMetrics, theta_d: Option<f64>) -> f64 
         },
         Quantity::HingeError => m.hinge_error.max,
         Quantity::EnergyDrift => m.energy_drift.unwrap_or(0.0),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const EXACT: Accuracy = Accuracy {
+        agreement: Measured::new(1e-9, "test"),
+        slip_relative: None,
+        energy_drift: None,
+        hinge_error: None,
+    };
+
+    #[test]
+    fn every_engine_gets_agreement_and_settling_gates() {
+        let quantities: Vec<Quantity> = gates_for(&EXACT).iter().map(|g| g.quantity).collect();
+        assert_eq!(
+            quantities,
+            [Quantity::MomentumHeadingError, Quantity::FinalHeadingError]
+        );
+        let full = Accuracy {
+            slip_relative: Some(Measured::new(0.5, "s")),
+            energy_drift: Some(Measured::new(1e-3, "e")),
+            hinge_error: Some(Measured::new(1e-4, "h")),
+            ..EXACT
+        };
+        assert_eq!(gates_for(&full).len(), 5);
     }
 }

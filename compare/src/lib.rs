@@ -1,23 +1,37 @@
-//! Cross-validation of the landfish engines, and the `landfish` CLI.
+//! Engine-agnostic measurement of landfish engines against the reference.
 //!
-//! The binary's commands live in [`commands`]; [`engines`] names every
-//! engine the harness can run; [`csv`] and [`output`] write results.
+//! Input: scenarios, runs (whole [`models::Trajectory`]s or sample streams
+//! through [`difference::Differences`]), and engines as [`models::Engine`]
+//! trait objects with the [`models::Accuracy`] each states of itself.
+//! Output: typed results with their own error type, [`CompareError`].
+//!
+//! This crate knows no engine but the reference ([`reference`], the
+//! analytic model's DOP853 path), and nothing of any front end: no command
+//! line, no files, no exit codes.
+//!
+//! - [`difference`]: how far a run is from the reference, sample by sample;
+//! - [`amplification`]: how much a closed loop magnifies a small difference;
+//! - [`metrics`]: one engine's run against the reference, with its own
+//!   diagnostics (slip, hinge error, energy drift, outcomes);
+//! - [`gates`]: the gate kinds and the one policy that turns an engine's
+//!   measured accuracy into limits; [`bands`]: the bands that give the
+//!   paper's words a number;
+//! - [`comparison`]: one scenario on several engines, measured and judged;
+//! - [`convergence`]: error against dt, observed order and floor;
+//! - [`claims`]: the paper's qualitative claims, judged on one engine's
+//!   runs; [`series`]: the small statistics they use.
 
+pub mod amplification;
+pub mod bands;
 pub mod claims;
-pub mod cli;
-pub mod commands;
 pub mod comparison;
 pub mod convergence;
-pub mod csv;
-pub mod engines;
+pub mod difference;
 pub mod error;
 pub mod gates;
-pub mod json;
 pub mod metrics;
-pub mod output;
-pub mod report;
-pub mod sensitivity;
+pub mod reference;
 pub mod series;
-pub mod table;
 
-pub use error::CliError;
+pub use comparison::{Comparison, EngineUnderTest};
+pub use error::CompareError;

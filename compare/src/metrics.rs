@@ -1,62 +1,14 @@
-//! Agreement of one engine's run with the reference, at common sample times.
-//!
-//! Errors are absolute differences from the `analytic-adaptive` run of the
-//! same scenario: J_LT in kg·m/s, J_RW in kg·m²/s, θ and φ in rad, x and y
-//! in m.
+//! How one engine's run of a scenario compares with the reference's, at
+//! common sample times, and the engine's own diagnostics over the run.
 
 use std::time::{Duration, Instant};
 
-use models::{Control, Engine, EngineError, Sample, Scenario, Trajectory};
+use models::{Control, Engine, EngineError, Scenario, Trajectory};
 use serde::Serialize;
 
-use crate::claims::HEADING_BAND;
+use crate::bands::HEADING_BAND;
+use crate::difference::{Differences, PerQuantity};
 use crate::series::settling_time;
-
-/// One value per compared quantity.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-pub struct PerQuantity {
-    pub j_lt: f64,
-    pub j_rw: f64,
-    pub theta: f64,
-    pub x: f64,
-    pub y: f64,
-    pub phi: f64,
-}
-
-impl PerQuantity {
-    fn differences(a: &Sample, b: &Sample) -> PerQuantity {
-        PerQuantity {
-            j_lt: (a.momenta.j_lt - b.momenta.j_lt).abs(),
-            j_rw: (a.momenta.j_rw - b.momenta.j_rw).abs(),
-            theta: (a.state.theta - b.state.theta).abs(),
-            x: (a.state.x - b.state.x).abs(),
-            y: (a.state.y - b.state.y).abs(),
-            phi: (a.state.phi - b.state.phi).abs(),
-        }
-    }
-
-    fn as_array(&self) -> [f64; 6] {
-        [self.j_lt, self.j_rw, self.theta, self.x, self.y, self.phi]
-    }
-
-    fn zip(self, other: PerQuantity, f: impl Fn(f64, f64) -> f64) -> PerQuantity {
-        let (a, b) = (self.as_array(), other.as_array());
-        PerQuantity {
-            j_lt: f(a[0], b[0]),
-            j_rw: f(a[1], b[1]),
-            theta: f(a[2], b[2]),
-            x: f(a[3], b[3]),
-            y: f(a[4], b[4]),
-            phi: f(a[5], b[5]),
-        }
-    }
-
-    /// The largest of |ΔJ_LT|, |ΔJ_RW| and |Δθ|, the quantities gates and
-    /// convergence studies are judged on.
-    pub fn momentum_heading(&self) -> f64 {
-        self.j_lt.max(self.j_rw).max(self.theta)
-    }
-}
 
 /// Max and RMS of a quantity over a run.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
@@ -81,9 +33,11 @@ fn max_rms(values: impl Iterator<Item = f64>) -> MaxRms {
 /// Outcomes of a closed-loop run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Outcomes {
+    /// θ at the end (rad).
     pub final_heading: f64,
+    /// J_LT at the end (kg·m/s).
     pub final_j_lt: f64,
-    /// First time after which |θ − θ_d| stays below 0.02 rad (s).
+    /// First time after which |θ − θ_d| stays inside [`HEADING_BAND`] (s).
     pub settling_time: Option<f64>,
 }
 
@@ -131,25 +85,7 @@ pub fn measure(
     reference: &Trajectory,
     wall_time: Duration,
 ) -> EngineMetrics {
-    assert_eq!(
-        run.samples.len(),
-        reference.samples.len(),
-        "runs of one scenario share sample times"
-    );
-    let diffs: Vec<PerQuantity> = run
-        .samples
-        .iter()
-        .zip(&reference.samples)
-        .map(|(a, b)| PerQuantity::differences(a, b))
-        .collect();
-    let max_abs_error = diffs
-        .iter()
-        .fold(PerQuantity::default(), |acc, d| acc.zip(*d, f64::max));
-    let sum_sq = diffs.iter().fold(PerQuantity::default(), |acc, d| {
-        acc.zip(*d, |a, b| a + b * b)
-    });
-    let n = diffs.len() as f64;
-    let rms_error = sum_sq.zip(sum_sq, |a, _| (a / n).sqrt());
+    let differences = Differences::of(run, reference).summary();
     let e0 = run.samples[0].kinetic_energy;
     let energy_drift = matches!(scenario.control, Control::Locked).then(|| {
         run.samples
@@ -159,9 +95,9 @@ pub fn measure(
     });
     let seconds = wall_time.as_secs_f64();
     EngineMetrics {
-        max_abs_error,
-        rms_error,
-        final_error: *diffs.last().expect("a run has samples"),
+        max_abs_error: differences.max,
+        rms_error: differences.rms,
+        final_error: differences.last,
         lateral_slip: max_rms(run.samples.iter().map(|s| s.lateral_slip)),
         slip_scale: scenario.dt
             * run
@@ -179,30 +115,12 @@ pub fn measure(
     }
 }
 
-/// The heading the controller finally aims for, for closed-loop scenarios.
-pub fn final_theta_d(control: &Control) -> Option<f64> {
-    match control {
-        Control::Heading { theta_d, .. } => Some(*theta_d),
-        Control::TwoStep { stages } => stages.last().map(|s| s.theta_d),
-        _ => None,
-    }
-}
-
 fn outcomes(scenario: &Scenario, run: &Trajectory) -> Option<Outcomes> {
-    let theta_d = final_theta_d(&scenario.control)?;
+    let theta_d = scenario.control.final_theta_d()?;
     let last = run.last();
     Some(Outcomes {
         final_heading: last.state.theta,
         final_j_lt: last.momenta.j_lt,
         settling_time: settling_time(run, theta_d, HEADING_BAND),
     })
-}
-
-/// Largest |ΔJ_LT|, |ΔJ_RW|, |Δθ| between two runs sampled alike.
-pub fn max_momentum_heading_error(run: &Trajectory, reference: &Trajectory) -> f64 {
-    run.samples
-        .iter()
-        .zip(&reference.samples)
-        .map(|(a, b)| PerQuantity::differences(a, b).momentum_heading())
-        .fold(0.0, f64::max)
 }

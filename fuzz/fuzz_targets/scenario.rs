@@ -76,9 +76,10 @@ fn check(s: &Scenario) {
     }
 
     // The controller can be evaluated over the whole run.
-    for t in [0.0, s.duration * 0.5, s.duration] {
-        let _ = s.control.law_at(t);
-        let _ = s.control.stage_at(t);
+    let schedule = s.schedule();
+    for step in [0, steps / 2, steps] {
+        let _ = schedule.law_at(step);
+        let _ = schedule.stage_at(step);
     }
 
     // The first output row is finite: state, momenta and kinetic energy.

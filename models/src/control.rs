@@ -93,8 +93,10 @@ impl Control {
         matches!(self, Control::Heading { .. } | Control::TwoStep { .. })
     }
 
-    /// The law in force from `t` (s) up to the next switch time.
-    pub fn law_at(&self, t: f64) -> Law {
+    /// The law of a controller that never switches; a two-step
+    /// controller's first stage. Which stage governs which step is
+    /// [`crate::Schedule`]'s to say.
+    pub(crate) fn single_law(&self) -> Law {
         match self {
             Control::Locked => Law::Zero,
             Control::Sine {
@@ -110,41 +112,20 @@ impl Control {
                 k: *k,
                 theta_d: *theta_d,
             },
-            Control::TwoStep { stages } => {
-                let stage = &stages[self.stage_at(t).unwrap_or(0)];
-                Law::Proportional {
-                    k: stage.k,
-                    theta_d: stage.theta_d,
-                }
-            }
+            Control::TwoStep { stages } => Law::Proportional {
+                k: stages[0].k,
+                theta_d: stages[0].theta_d,
+            },
         }
     }
 
-    /// The hinge acceleration α̇ (rad/s²) at time `t` (s) and heading θ
-    /// (rad), with the law in force from `t` on: what a fixed-step engine
-    /// applies over the step that starts at `t`.
-    pub fn alpha_dot(&self, t: f64, theta: f64) -> f64 {
-        self.law_at(t).alpha_dot(t, theta)
-    }
-
-    /// Index of the two-step stage active at `t`: the first whose `until`
-    /// lies after `t`, else the last. `None` for other kinds.
-    pub fn stage_at(&self, t: f64) -> Option<usize> {
-        let Control::TwoStep { stages } = self else {
-            return None;
-        };
-        let active = stages
-            .iter()
-            .position(|s| s.until.is_some_and(|until| t < until));
-        Some(active.unwrap_or(stages.len() - 1))
-    }
-
-    /// The times (s) at which the control law switches: integrators must
-    /// restart there, since α̇ jumps.
-    pub fn switch_times(&self) -> Vec<f64> {
+    /// The heading (rad) a closed-loop controller finally aims for: its
+    /// θ_d, or the last stage's; `None` in open loop.
+    pub fn final_theta_d(&self) -> Option<f64> {
         match self {
-            Control::TwoStep { stages } => stages.iter().filter_map(|s| s.until).collect(),
-            _ => Vec::new(),
+            Control::Heading { theta_d, .. } => Some(*theta_d),
+            Control::TwoStep { stages } => stages.last().map(|s| s.theta_d),
+            _ => None,
         }
     }
 

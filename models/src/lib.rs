@@ -8,26 +8,36 @@
 //! - [`State`] and [`Momenta`]: configuration, velocities and the
 //!   nonholonomic momenta J_LT, J_RW with the maps both ways (eq. 5);
 //! - [`Control`]: the hinge controllers (locked, sine, heading, two-step);
+//!   [`Schedule`]: which law governs which engine step (the one definition
+//!   of a two-step switch); [`HingeCommand`]: the one integrator of the
+//!   commanded hinge angle and rate for engines driven by a hinge command;
 //! - [`Scenario`]: the TOML schema and the built-in scenarios;
 //! - [`Engine`] and [`run`]: the interface every engine implements and the
-//!   loop that samples it.
+//!   loop that samples it; [`Accuracy`]: what an engine states of its own
+//!   measured accuracy, for the comparison to judge it by.
 //!
 //! Engines depend on this crate and on nothing of each other.
 
+pub mod accuracy;
 pub mod control;
 pub mod engine;
 pub mod error;
+pub mod hinge;
 pub mod momentum;
 pub mod params;
 pub mod scenario;
+pub mod schedule;
 pub mod state;
 
+pub use accuracy::{Accuracy, Measured};
 pub use control::{Control, Law, Stage};
 pub use engine::{
     check_limits, run, Engine, EngineError, Sample, Simulation, Trajectory, HINGE_LIMIT, SLIP_LIMIT,
 };
 pub use error::ModelError;
+pub use hinge::{CommandStep, HingeCommand};
 pub use momentum::{Momenta, TailVelocity};
 pub use params::Params;
 pub use scenario::{builtin, builtin_names, Initial, Scenario};
+pub use schedule::Schedule;
 pub use state::State;

@@ -10,6 +10,7 @@ use crate::control::Control;
 use crate::error::ModelError;
 use crate::momentum::Momenta;
 use crate::params::Params;
+use crate::schedule::Schedule;
 use crate::state::State;
 
 /// Relative slack allowed when checking that a time is a whole number of
@@ -242,6 +243,15 @@ impl Scenario {
                 format!("{} must not exceed duration {}", self.sample, self.duration),
             ));
         }
+        if let Control::TwoStep { stages } = &self.control {
+            // The switch must fall on a step boundary, so that every engine
+            // switches at the same instant (see `crate::schedule`).
+            for (i, stage) in stages.iter().enumerate() {
+                if let Some(until) = stage.until {
+                    whole_steps(&format!("control.stages[{i}].until"), until, self.dt)?;
+                }
+            }
+        }
         if steps / per_sample > MAX_SAMPLES {
             return Err(ModelError::invalid(
                 "sample",
@@ -252,6 +262,11 @@ impl Scenario {
             ));
         }
         Ok(())
+    }
+
+    /// Which control law governs which step.
+    pub fn schedule(&self) -> Schedule {
+        Schedule::new(&self.control, self.dt)
     }
 
     /// Number of engine steps in the run.

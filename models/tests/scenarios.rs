@@ -54,7 +54,10 @@ fn builtins_follow_the_paper() {
         assert_eq!((s.initial.theta, s.duration), (0.5, 40.0));
     }
     let two = models::builtin("two-step").unwrap();
-    assert_eq!(two.control.switch_times(), vec![20.0]);
+    assert_eq!(
+        two.schedule().switch_steps().collect::<Vec<_>>(),
+        vec![20_000]
+    );
     assert_eq!(two.duration, 60.0);
 }
 
@@ -140,8 +143,20 @@ fn sample_times_cover_zero_to_duration() {
 #[test]
 fn two_step_switches_at_until() {
     let s = models::builtin("two-step").unwrap();
-    assert_eq!(s.control.stage_at(19.999), Some(0));
-    assert_eq!(s.control.stage_at(20.0), Some(1));
-    assert_eq!(s.control.alpha_dot(0.0, 0.5), 10.0 * (0.5 + 0.3));
-    assert_eq!(s.control.alpha_dot(30.0, 0.5), 0.5);
+    let schedule = s.schedule();
+    // until = 20 s at dt = 1e-3: step 19 999 is the first stage's last.
+    assert_eq!(schedule.stage_at(19_999), 0);
+    assert_eq!(schedule.stage_at(20_000), 1);
+    assert_eq!(schedule.law_at(0).alpha_dot(0.0, 0.5), 10.0 * (0.5 + 0.3));
+    assert_eq!(schedule.law_at(30_000).alpha_dot(30.0, 0.5), 0.5);
+}
+
+#[test]
+fn a_switch_between_steps_is_rejected() {
+    let base = include_str!("../scenarios/two-step.toml");
+    let e = error_of(&base.replace("until = 20.0", "until = 20.0005"));
+    assert!(
+        e.starts_with("control.stages[0].until: 20.0005 must be a whole number of steps"),
+        "{e}"
+    );
 }

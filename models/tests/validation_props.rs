@@ -100,18 +100,20 @@ fn initial(alpha_zero: bool) -> impl Strategy<Value = Initial> {
 }
 
 /// `n` stages whose `until`s increase from above 0; the last has none.
+/// Ordered stages whose switches lie on the step grid of [`base`]'s dt.
 fn stages() -> impl Strategy<Value = Vec<Stage>> {
-    prop::collection::vec((finite(), finite(), 1e-6..100.0f64), 1..6).prop_map(|raw| {
-        let mut until = 0.0;
+    prop::collection::vec((finite(), finite(), 1..100_000u64), 1..6).prop_map(|raw| {
+        let dt = base().dt;
+        let mut until_steps = 0;
         let n = raw.len();
         raw.into_iter()
             .enumerate()
             .map(|(i, (k, theta_d, gap))| {
-                until += gap;
+                until_steps += gap;
                 Stage {
                     k,
                     theta_d,
-                    until: (i + 1 < n).then_some(until),
+                    until: (i + 1 < n).then_some(until_steps as f64 * dt),
                 }
             })
             .collect()
@@ -373,15 +375,33 @@ proptest! {
         s.control = Control::TwoStep { stages: stages.clone() };
         let s = through_toml(&s);
         prop_assert!(s.is_ok(), "{:?}", s);
-        let control = s.unwrap().control;
-        let untils: Vec<f64> = stages.iter().filter_map(|st| st.until).collect();
-        prop_assert_eq!(control.switch_times(), untils.clone());
-        prop_assert_eq!(control.stage_at(0.0), Some(0));
+        let s = s.unwrap();
+        let schedule = s.schedule();
+        let untils: Vec<u64> = stages
+            .iter()
+            .filter_map(|st| st.until)
+            .map(|u| (u / s.dt).round() as u64)
+            .collect();
+        prop_assert_eq!(schedule.switch_steps().collect::<Vec<_>>(), untils.clone());
+        prop_assert_eq!(schedule.stage_at(0), 0);
         for (i, &until) in untils.iter().enumerate() {
-            prop_assert_eq!(control.stage_at(until), Some(i + 1));
-            let before = until - until * 1e-9;
-            prop_assert_eq!(control.stage_at(before), Some(i));
+            prop_assert_eq!(schedule.stage_at(until), i + 1);
+            prop_assert_eq!(schedule.stage_at(until - 1), i);
         }
+    }
+
+    #[test]
+    fn a_switch_off_the_step_grid_is_rejected_by_name(
+        stages in stages().prop_filter("two or more stages", |s| s.len() >= 2),
+        fraction in 0.01..0.99f64,
+    ) {
+        let mut s = base();
+        let mut stages = stages;
+        let until = stages[0].until.unwrap();
+        // Inside the step before the switch: never within rounding of the grid.
+        stages[0].until = Some(until - fraction * s.dt);
+        s.control = Control::TwoStep { stages };
+        assert_rejected(&s, "control.stages[0].until")?;
     }
 
     #[test]

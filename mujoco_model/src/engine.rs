@@ -10,7 +10,7 @@
 use mujoco_rs::mujoco_c::{_mjtObjBase, mjtWarning};
 use mujoco_rs::prelude::{MjData, MjModel};
 
-use models::{Control, Engine, EngineError, Params, Scenario, Simulation, State};
+use models::{Engine, EngineError, HingeCommand, Params, Scenario, Simulation, State};
 
 use crate::mjcf::{self, names, Keyframe, Layout, MjcfError, Settings};
 
@@ -128,12 +128,10 @@ fn joint_dof(model: &MjModel, name: &str) -> Result<usize, MjcfError> {
 pub struct MujocoSimulation {
     data: MjData<Box<MjModel>>,
     params: Params,
-    control: Control,
     dt: f64,
     steps_done: u64,
-    /// Commanded hinge angle (rad) and rate (rad/s) at the current time.
-    phi_cmd: f64,
-    alpha_cmd: f64,
+    /// The commanded hinge angle and rate, written to the servos' ctrl.
+    command: HingeCommand,
     /// qpos and qvel addresses of x, y, θ, φ.
     qpos: [usize; 4],
     dof: [usize; 4],
@@ -153,16 +151,12 @@ impl MujocoSimulation {
             .ok_or_else(|| failed(format!("the model has no keyframe `{}`", names::KEYFRAME)))?;
         let mut data = MjData::new(Box::new(model));
         data.reset_keyframe(key).map_err(failed)?;
-        let phi_cmd = data.ctrl()[0];
-        let alpha_cmd = data.ctrl()[1];
         Ok(MujocoSimulation {
             data,
             params: scenario.params,
-            control: scenario.control.clone(),
             dt: scenario.dt,
             steps_done: 0,
-            phi_cmd,
-            alpha_cmd,
+            command: HingeCommand::new(scenario),
             qpos,
             dof,
         })
@@ -174,21 +168,16 @@ impl MujocoSimulation {
     }
 
     fn step(&mut self) {
-        let t = self.steps_done as f64 * self.dt;
-        let half = 0.5 * self.dt;
         let theta = self.data.qpos()[self.qpos[2]];
         let theta_dot = self.data.qvel()[self.dof[2]];
-        // α̇ at the step's midpoint, on MuJoCo's θ extrapolated there: the
-        // commanded φ_c, α_c below are then second-order accurate over the
-        // step. At the step's start instead, the sine gait's α_c would lag
-        // by dt/2·α̇ and φ_c drift by ~1e-2 rad over 20 s.
-        let alpha_dot = self.control.alpha_dot(t + half, theta + theta_dot * half);
+        // The servos hold the command of the step's start; the command's
+        // second-order rules (see `models::hinge`) keep φ_c on the exact
+        // φ(t) where the plain rule would drift ~1e-2 rad over 20 s.
+        let command = self.command.advance(theta, theta_dot);
         let ctrl = self.data.ctrl_mut();
-        ctrl[0] = self.phi_cmd;
-        ctrl[1] = self.alpha_cmd;
+        ctrl[0] = command.phi_start;
+        ctrl[1] = command.alpha_start;
         self.data.step();
-        self.phi_cmd += self.dt * (self.alpha_cmd + half * alpha_dot);
-        self.alpha_cmd += self.dt * alpha_dot;
         self.steps_done += 1;
     }
 }
@@ -229,7 +218,7 @@ impl Simulation for MujocoSimulation {
     }
 
     fn hinge_error(&self) -> f64 {
-        self.data.qpos()[self.qpos[3]] - self.phi_cmd
+        self.data.qpos()[self.qpos[3]] - self.command.phi()
     }
 }
 

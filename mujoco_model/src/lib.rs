@@ -15,8 +15,10 @@
 //! The library itself is found as `cargo xtask setup` arranges
 //! (MUJOCO_DYNAMIC_LINK_DIR, rpath); see `xtask/src/mujoco_runtime.rs`.
 
+pub mod accuracy;
 pub mod engine;
 pub mod mjcf;
 
+pub use accuracy::ACCURACY;
 pub use engine::{MujocoEngine, MujocoSimulation};
 pub use mjcf::{export_mjcf, MjcfError, Settings};

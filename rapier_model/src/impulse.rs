@@ -6,10 +6,10 @@
 //! linear rows each step (with its default, very stiff position feedback);
 //! the links drift apart only by the solver's residual.
 
-use models::{Engine, EngineError, Scenario, Simulation, State};
+use models::{Engine, EngineError, HingeCommand, Scenario, Simulation, State};
 use rapier2d_f64::prelude::*;
 
-use crate::hinge::{HingeCommand, HINGE_MOTOR_DAMPING};
+use crate::hinge::{self, HINGE_MOTOR_DAMPING};
 use crate::model::{self, SolverSettings, Unwrapped};
 use crate::wheel::Wheel;
 
@@ -78,12 +78,7 @@ impl ImpulseSimulation {
             hinge,
             hinge_anchors: (on_tail, on_head),
             wheel,
-            command: HingeCommand::new(
-                scenario.control.clone(),
-                scenario.dt,
-                initial.phi,
-                initial.alpha,
-            ),
+            command: HingeCommand::new(scenario),
             steps_done: 0,
             theta: Unwrapped::new(initial.theta),
             phi: Unwrapped::new(initial.phi),
@@ -106,11 +101,9 @@ impl ImpulseSimulation {
     }
 
     fn step(&mut self) {
-        let t = model::time_at(self.steps_done, self.dt);
         let theta_dot = self.world.bodies[self.tail].angvel();
-        let target = self
-            .command
-            .advance(t, self.theta.get(), theta_dot, self.phi.get());
+        let command = self.command.advance(self.theta.get(), theta_dot);
+        let target = hinge::motor_target(&command, self.phi.get(), self.dt);
         self.world
             .impulse_joints
             .get_mut(self.hinge, false)
@@ -156,6 +149,6 @@ impl Simulation for ImpulseSimulation {
     }
 
     fn hinge_error(&self) -> f64 {
-        self.phi.get() - self.command.phi
+        self.phi.get() - self.command.phi()
     }
 }

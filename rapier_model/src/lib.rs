@@ -32,12 +32,14 @@
 //! wheel's largest lateral slip is at most dt·max|v|(|θ̇| + |α|)/2 (see the
 //! tests for the closed-loop bounds and every number).
 
+pub mod accuracy;
 pub mod hinge;
 pub mod impulse;
 pub mod model;
 pub mod multibody;
 pub mod wheel;
 
+pub use accuracy::{IMPULSE_ACCURACY, MULTIBODY_ACCURACY};
 pub use impulse::{ImpulseSimulation, RapierImpulseEngine};
 pub use model::SolverSettings;
 pub use multibody::{MultibodyFixes, MultibodyRoot, RapierEngine};

@@ -37,10 +37,10 @@
 //!   tail's θ̇ and the hinge's α. That is a viscous torque on the heading,
 //!   which the landfish does not have. We zero the damping vector.
 
-use models::{Engine, EngineError, Scenario, Simulation, State};
+use models::{Engine, EngineError, HingeCommand, Scenario, Simulation, State};
 use rapier2d_f64::prelude::*;
 
-use crate::hinge::{HingeCommand, HINGE_MOTOR_DAMPING};
+use crate::hinge::{self, HINGE_MOTOR_DAMPING};
 use crate::model::{self, SolverSettings};
 use crate::wheel::Wheel;
 
@@ -218,12 +218,7 @@ impl MultibodySimulation {
             hinge,
             tail_link,
             wheel,
-            command: HingeCommand::new(
-                scenario.control.clone(),
-                scenario.dt,
-                initial.phi,
-                initial.alpha,
-            ),
+            command: HingeCommand::new(scenario),
             steps_done: 0,
         })
     }
@@ -256,10 +251,10 @@ impl MultibodySimulation {
     }
 
     fn step(&mut self) {
-        let t = model::time_at(self.steps_done, self.dt);
         let (theta, phi) = self.angles();
         let theta_dot = self.multibody().generalized_velocity()[THETA_DOF];
-        let target = self.command.advance(t, theta, theta_dot, phi);
+        let command = self.command.advance(theta, theta_dot);
+        let target = hinge::motor_target(&command, phi, self.dt);
         let (multibody, head_link) = self
             .world
             .multibody_joints
@@ -304,6 +299,6 @@ impl Simulation for MultibodySimulation {
     }
 
     fn hinge_error(&self) -> f64 {
-        self.angles().1 - self.command.phi
+        self.angles().1 - self.command.phi()
     }
 }

@@ -1,16 +1,30 @@
 //! `landfish compare`: one scenario on every engine, measured against the
 //! reference; exit 0 when every gate passes, 3 when one fails.
 
-use crate::cli::CompareArgs;
-use crate::comparison::{self, ScenarioComparison};
+use clap::Args;
+use compare::{comparison, Comparison};
+
+use super::scenario_args::ScenarioArgs;
 use crate::error::CliError;
 use crate::table::{render, sci};
 use crate::{engines, json};
 
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Comma-separated engines to compare (default: every engine but the reference).
+    #[arg(long)]
+    pub engines: Option<String>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
 pub fn run(args: &CompareArgs) -> Result<(), CliError> {
     let scenario = args.scenario.load()?;
     let engines = engines::selected(args.engines.as_deref())?;
-    let result = comparison::compare(&scenario, &engines)?;
+    let result = comparison::run(&scenario, &engines)?;
     if args.json {
         println!("{}", json::comparison(&result));
     } else {
@@ -27,7 +41,7 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
 }
 
 /// The comparison as a table, one row per engine, then the gates.
-pub fn text(c: &ScenarioComparison) -> String {
+pub fn text(c: &Comparison) -> String {
     let header = [
         "engine", "|ΔJ_LT|", "|ΔJ_RW|", "|Δθ|", "|Δx|", "|Δy|", "|Δφ|", "slip", "hinge", "ΔT/T0",
         "wall s", "steps/s", "gates",
@@ -63,8 +77,11 @@ pub fn text(c: &ScenarioComparison) -> String {
         })
         .collect();
     let mut out = format!(
-        "{}: max abs error against analytic-adaptive over {} s, dt = {} s\n",
-        c.scenario.name, c.scenario.duration, c.scenario.dt
+        "{}: max abs error against {} over {} s, dt = {} s\n",
+        c.scenario.name,
+        compare::reference::name(),
+        c.scenario.duration,
+        c.scenario.dt
     );
     if let Some(a) = c.amplification {
         out.push_str(&format!(
@@ -77,12 +94,16 @@ pub fn text(c: &ScenarioComparison) -> String {
             out.push_str(&format!("{}: run failed: {reason}\n", e.engine));
         }
         for g in &e.gates {
+            let verdict = match (g.passed, g.vacuous) {
+                (_, true) => "<= (cannot fail)",
+                (true, false) => "<=",
+                (false, false) => "EXCEEDS",
+            };
             out.push_str(&format!(
-                "{}: {} = {:.3e} {} {:.1e} ({})\n",
+                "{}: {} = {:.3e} {verdict} {:.1e} ({})\n",
                 e.engine,
                 g.quantity.label(),
                 g.value,
-                if g.passed { "<=" } else { "EXCEEDS" },
                 g.limit,
                 g.basis
             ));

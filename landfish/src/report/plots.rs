@@ -6,7 +6,7 @@ use plotters::prelude::*;
 
 use models::{Params, Sample, Trajectory};
 
-use crate::convergence::Study;
+use compare::convergence::{Point, Study};
 
 const WIDTH: u32 = 900;
 const HEIGHT: u32 = 420;
@@ -16,16 +16,10 @@ const MAX_POINTS: usize = 1500;
 /// Errors below this are drawn at it on log axes (exact zeros occur).
 const LOG_FLOOR: f64 = 1e-16;
 
-/// A stable colour for each engine, so every plot reads alike.
-pub fn engine_color(engine: &str) -> RGBColor {
-    match engine {
-        "analytic-adaptive" => RGBColor(0, 0, 0),
-        "analytic" => RGBColor(31, 119, 180),
-        "rapier" => RGBColor(214, 39, 40),
-        "rapier-impulse" => RGBColor(255, 127, 14),
-        "mujoco" => RGBColor(44, 160, 44),
-        _ => RGBColor(148, 103, 189),
-    }
+/// The engine's colour from the registry, so every plot reads alike.
+fn engine_color(engine: &str) -> RGBColor {
+    let (r, g, b) = crate::engines::color(engine);
+    RGBColor(r, g, b)
 }
 
 type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
@@ -288,7 +282,7 @@ pub fn log_log(
     title: &str,
     x_label: &str,
     studies: &[Study],
-    point: impl Fn(&crate::convergence::Point) -> Option<(f64, f64)> + Copy,
+    point: impl Fn(&Point) -> Option<(f64, f64)> + Copy,
 ) -> Result<String, String> {
     let mut svg = String::new();
     {

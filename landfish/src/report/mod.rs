@@ -12,17 +12,17 @@ mod plots;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use compare::claims::{self, Verdict};
+use compare::convergence::{self, Study};
+use compare::{comparison, Comparison, EngineUnderTest};
 use indicatif::{ProgressBar, ProgressStyle};
 use models::{Engine, Scenario, Trajectory};
 use rayon::prelude::*;
 use serde_json::json;
 
-use crate::claims::{self, Verdict};
-use crate::comparison::{self, ScenarioComparison};
-use crate::convergence::{self, Study};
 use crate::error::CliError;
 use crate::output::write_atomic;
-use crate::{csv, engines, json};
+use crate::{csv, json};
 
 /// The scenarios whose convergence the report studies: one of each regime
 /// (locked head, open-loop gait, closed loop).
@@ -30,7 +30,7 @@ pub const CONVERGENCE_SCENARIOS: [&str; 3] = ["locked", "sine", "heading-k5"];
 
 /// Everything a report shows.
 pub struct Results {
-    pub comparisons: Vec<ScenarioComparison>,
+    pub comparisons: Vec<Comparison>,
     /// Per engine, the verdict on every claim.
     pub claims: Vec<(String, Vec<Verdict>)>,
     /// Per convergence scenario, one study per engine.
@@ -39,14 +39,14 @@ pub struct Results {
 
 /// Runs everything the report needs: `compared` are the engines measured
 /// against the reference; the claims are judged on the reference too.
-pub fn collect(compared: &[Box<dyn Engine>], progress: &ProgressBar) -> Result<Results, CliError> {
+pub fn collect(compared: &[EngineUnderTest], progress: &ProgressBar) -> Result<Results, CliError> {
     let scenarios: Vec<Scenario> = models::builtin_names()
         .into_iter()
         .map(|n| models::builtin(n).expect("listed built-ins exist"))
         .collect();
-    let reference = analytic::AdaptiveEngine::default();
+    let reference = compare::reference::engine();
     let mut judged: Vec<&dyn Engine> = vec![&reference];
-    judged.extend(compared.iter().map(|e| e.as_ref()));
+    judged.extend(compared.iter().map(|e| e.engine.as_ref()));
     let total = scenarios.len() * (compared.len() + 2)
         + judged.len() * claims::claim_runs().len()
         + CONVERGENCE_SCENARIOS.len() * compared.len() * (convergence::DEFAULT_DTS.len() + 1);
@@ -69,15 +69,15 @@ pub fn collect(compared: &[Box<dyn Engine>], progress: &ProgressBar) -> Result<R
 
 fn run_comparisons(
     scenarios: &[Scenario],
-    engines: &[Box<dyn Engine>],
+    engines: &[EngineUnderTest],
     progress: &ProgressBar,
-) -> Result<Vec<ScenarioComparison>, CliError> {
+) -> Result<Vec<Comparison>, CliError> {
     scenarios
         .par_iter()
         .map(|s| {
-            let c = comparison::compare(s, engines);
+            let c = comparison::run(s, engines);
             progress.inc((engines.len() + 2) as u64);
-            c
+            Ok(c?)
         })
         .collect()
 }
@@ -100,7 +100,7 @@ fn run_claims(engines: &[&dyn Engine], progress: &ProgressBar) -> Vec<(String, V
 }
 
 fn run_studies(
-    engines: &[Box<dyn Engine>],
+    engines: &[EngineUnderTest],
     progress: &ProgressBar,
 ) -> Result<Vec<(String, Vec<Study>)>, CliError> {
     CONVERGENCE_SCENARIOS
@@ -110,11 +110,12 @@ fn run_studies(
             let studies = engines
                 .par_iter()
                 .map(|e| {
-                    let s = convergence::study(e.as_ref(), &scenario, &convergence::DEFAULT_DTS);
+                    let s =
+                        convergence::study(e.engine.as_ref(), &scenario, &convergence::DEFAULT_DTS);
                     progress.inc((convergence::DEFAULT_DTS.len() + 1) as u64);
-                    s
+                    Ok(s?)
                 })
-                .collect::<Result<Vec<_>, _>>()?;
+                .collect::<Result<Vec<_>, CliError>>()?;
             Ok((name.to_string(), studies))
         })
         .collect()
@@ -127,7 +128,7 @@ pub fn write(dir: &Path, results: &Results) -> Result<(), CliError> {
         let runs_dir = dir.join("runs").join(&c.scenario.name);
         create_dir(&runs_dir)?;
         write_atomic(
-            &runs_dir.join(format!("{}.csv", engines::REFERENCE)),
+            &runs_dir.join(format!("{}.csv", compare::reference::name())),
             csv::to_csv(&c.reference).as_bytes(),
         )?;
         for e in &c.engines {
@@ -176,7 +177,7 @@ pub fn metrics_json(results: &Results) -> String {
         .map(|(s, v)| (s.clone(), v.clone()))
         .collect();
     let value = json!({
-        "reference": engines::REFERENCE,
+        "reference": compare::reference::name(),
         "scenarios": scenarios,
         "claims": claims,
         "convergence": convergence,

@@ -7,10 +7,10 @@ use models::Trajectory;
 
 use super::plots;
 use super::Results;
-use crate::claims::Verdict;
-use crate::comparison::{EngineOutcome, ScenarioComparison};
-use crate::convergence::Study;
 use crate::table::sci;
+use compare::claims::Verdict;
+use compare::comparison::{Comparison, EngineOutcome};
+use compare::convergence::Study;
 
 /// Evenly timed snapshots of the landfish in trajectory plots.
 const SNAPSHOTS: usize = 8;
@@ -62,7 +62,7 @@ pub fn figures(results: &Results) -> Result<Vec<(String, String)>, String> {
 }
 
 /// The reference first, then every engine's finished run.
-fn runs_of(c: &ScenarioComparison) -> Vec<&Trajectory> {
+fn runs_of(c: &Comparison) -> Vec<&Trajectory> {
     let mut runs = vec![&c.reference];
     runs.extend(c.engines.iter().filter_map(|e| e.trajectory.as_ref()));
     runs
@@ -126,8 +126,10 @@ fn machine() -> String {
 }
 
 fn gates_section(h: &mut String, results: &Results) {
-    h.push_str("<h2>Gates</h2>\n<p>Each gate's limit and the measurement it comes from are in <code>compare/src/gates.rs</code>; \
-                closed-loop limits are scaled by the scenario's measured amplification A of a change of θ0.</p>\n<table><tr><th>scenario</th>");
+    h.push_str("<h2>Gates</h2>\n<p>Each engine states its measured accuracy in its own crate; one policy \
+                (<code>compare/src/gates.rs</code>) turns it into limits. Closed-loop limits are scaled by the \
+                scenario's measured amplification A of a change of θ0; a limit beyond the range the reference \
+                sweeps cannot fail and is marked <em>cannot fail</em>.</p>\n<table><tr><th>scenario</th>");
     let engines: Vec<String> = results
         .comparisons
         .first()
@@ -159,11 +161,12 @@ fn gate_cell(e: &EngineOutcome) -> String {
         .iter()
         .map(|g| {
             format!(
-                "{} {:.2e} {} {:.1e}",
+                "{} {:.2e} {} {:.1e}{}",
                 escape(g.quantity.label()),
                 g.value,
                 if g.passed { "≤" } else { "&gt;" },
-                g.limit
+                g.limit,
+                if g.vacuous { " (cannot fail)" } else { "" }
             )
         })
         .collect();
@@ -208,7 +211,7 @@ fn claims_section(h: &mut String, claims: &[(String, Vec<Verdict>)]) {
     h.push_str("</table>\n");
 }
 
-fn scenario_section(h: &mut String, c: &ScenarioComparison, figures: &[(String, String)]) {
+fn scenario_section(h: &mut String, c: &Comparison, figures: &[(String, String)]) {
     let s = &c.scenario;
     let name = escape(&s.name);
     let _ = write!(
@@ -240,7 +243,7 @@ fn scenario_section(h: &mut String, c: &ScenarioComparison, figures: &[(String, 
     }
 }
 
-fn metrics_table(h: &mut String, c: &ScenarioComparison) {
+fn metrics_table(h: &mut String, c: &Comparison) {
     h.push_str("<table><tr><th>engine</th><th>max |ΔJ_LT|</th><th>max |ΔJ_RW|</th><th>max |Δθ|</th><th>max |Δx|</th>\
                 <th>max |Δy|</th><th>RMS |ΔJ_LT|</th><th>final |ΔJ_LT|</th><th>max slip</th><th>max hinge error</th><th>ΔT/T0</th>\
                 <th>final θ</th><th>settling (s)</th><th>wall (s)</th><th>steps/s</th></tr>\n");

@@ -2,10 +2,11 @@
 
 use serde_json::{json, Map, Value};
 
-use crate::comparison::ScenarioComparison;
+use compare::gates::Kind;
+use compare::Comparison;
 
 /// `{"name": …, "kind": …, "engines": {"<engine>": {metrics…, "gates_passed": …}}}`.
-pub fn scenario_value(c: &ScenarioComparison) -> Value {
+pub fn scenario_value(c: &Comparison) -> Value {
     let mut engines = Map::new();
     for e in &c.engines {
         engines.insert(
@@ -15,7 +16,7 @@ pub fn scenario_value(c: &ScenarioComparison) -> Value {
     }
     json!({
         "name": c.scenario.name,
-        "kind": crate::gates::Kind::of(&c.scenario),
+        "kind": Kind::of(&c.scenario),
         "duration": c.scenario.duration,
         "dt": c.scenario.dt,
         "amplification": c.amplification,
@@ -24,6 +25,6 @@ pub fn scenario_value(c: &ScenarioComparison) -> Value {
 }
 
 /// One comparison as pretty JSON text.
-pub fn comparison(c: &ScenarioComparison) -> String {
+pub fn comparison(c: &Comparison) -> String {
     serde_json::to_string_pretty(&scenario_value(c)).expect("JSON values serialize")
 }

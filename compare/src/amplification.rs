@@ -1,12 +1,13 @@
 //! How strongly a scenario amplifies a small difference: the closed loops
 //! feed the heading back into the hinge, so two engines that differ by ε
-//! early can differ by A·ε later. Gates of closed-loop scenarios are scaled
-//! by the measured A.
+//! early can differ by A·ε later. The one definition of A, with one
+//! perturbation, used by the gates and by every engine's tests.
 
 use models::{Scenario, Trajectory};
 
-use crate::error::CliError;
-use crate::metrics::max_momentum_heading_error;
+use crate::difference::max_momentum_heading_error;
+use crate::error::CompareError;
+use crate::reference;
 
 /// The change of θ0 (rad) whose growth is measured. Measured on the
 /// built-ins with the default parameters, the growth is linear from 1e-8 to
@@ -19,10 +20,9 @@ pub const THETA0_PERTURBATION: f64 = 1e-8;
 /// change of θ0. Dimensionless for θ; per radian for the momenta.
 /// `reference` is the reference run of `scenario` itself, which the caller
 /// already has; only the perturbed run is made here.
-pub fn amplification(scenario: &Scenario, reference: &Trajectory) -> Result<f64, CliError> {
+pub fn amplification(scenario: &Scenario, reference: &Trajectory) -> Result<f64, CompareError> {
     let mut perturbed = scenario.clone();
     perturbed.initial.theta += THETA0_PERTURBATION;
-    let run = models::run(&analytic::AdaptiveEngine::default(), &perturbed)
-        .map_err(|e| CliError::Run(format!("{}: sensitivity run failed: {e}", scenario.name)))?;
+    let run = reference::run(&perturbed)?;
     Ok(max_momentum_heading_error(&run, reference) / THETA0_PERTURBATION)
 }

@@ -1,10 +1,27 @@
 //! `landfish converge`: error against dt per engine.
 
-use crate::cli::ConvergeArgs;
-use crate::convergence::{self, Study};
+use clap::Args;
+use compare::convergence::{self, Study};
+
+use super::scenario_args::ScenarioArgs;
 use crate::engines;
 use crate::error::CliError;
 use crate::table::{render, sci};
+
+#[derive(Debug, Args)]
+pub struct ConvergeArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Comma-separated engines (default: every engine but the reference).
+    #[arg(long)]
+    pub engines: Option<String>,
+    /// Comma-separated steps to try (s).
+    #[arg(long, default_value = "4e-3,2e-3,1e-3,5e-4,2.5e-4")]
+    pub dts: Option<String>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
 
 pub fn run(args: &ConvergeArgs) -> Result<(), CliError> {
     let scenario = args.scenario.load()?;
@@ -16,7 +33,7 @@ pub fn run(args: &ConvergeArgs) -> Result<(), CliError> {
     dts.sort_by(|a, b| b.total_cmp(a));
     let studies = engines
         .iter()
-        .map(|e| convergence::study(e.as_ref(), &scenario, &dts))
+        .map(|e| convergence::study(e.engine.as_ref(), &scenario, &dts))
         .collect::<Result<Vec<_>, _>>()?;
     if args.json {
         println!(
@@ -42,11 +59,6 @@ fn parse_dts(list: &str) -> Result<Vec<f64>, CliError> {
                 })
         })
         .collect::<Result<_, _>>()?;
-    if dts.len() < 2 {
-        return Err(CliError::Input(
-            "--dts: give at least two steps to see convergence".to_string(),
-        ));
-    }
     Ok(dts)
 }
 
@@ -69,7 +81,10 @@ pub fn text(name: &str, studies: &[Study]) -> String {
             })
         })
         .collect();
-    let mut out = format!("{name}: error against analytic-adaptive as dt falls\n");
+    let mut out = format!(
+        "{name}: error against {} as dt falls\n",
+        compare::reference::name()
+    );
     out.push_str(&render(&header, &rows));
     for s in studies {
         out.push_str(&format!(

@@ -1,8 +1,21 @@
 //! `landfish export-mjcf`: the scenario's standalone MJCF file.
 
-use crate::cli::ExportArgs;
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::scenario_args::ScenarioArgs;
 use crate::error::CliError;
 use crate::output::AtomicFile;
+
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// The MJCF file to write (.xml).
+    #[arg(long)]
+    pub out: PathBuf,
+}
 
 pub fn run(args: &ExportArgs) -> Result<(), CliError> {
     let scenario = args.scenario.load()?;

@@ -5,4 +5,5 @@ pub mod converge;
 pub mod export;
 pub mod report;
 pub mod run;
+pub mod scenario_args;
 pub mod scenarios;

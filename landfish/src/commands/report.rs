@@ -1,10 +1,26 @@
 //! `landfish report`: the main job.
 
+use std::path::PathBuf;
 use std::time::Instant;
 
-use crate::cli::ReportArgs;
+use clap::Args;
+
 use crate::error::CliError;
 use crate::{engines, report};
+
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Directory to write into (default: target/landfish-report).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Comma-separated engines (default: every engine but the reference).
+    #[arg(long)]
+    pub engines: Option<String>,
+    /// Exit 3 when a gate fails (by default the report is written and the
+    /// failures are findings in it).
+    #[arg(long)]
+    pub strict: bool,
+}
 
 pub fn run(args: &ReportArgs) -> Result<(), CliError> {
     let dir = report::out_dir(args.out.as_deref());

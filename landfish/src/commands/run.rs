@@ -1,14 +1,29 @@
 //! `landfish run`: one scenario on one engine, as CSV.
 
 use std::io::Write;
+use std::path::PathBuf;
 
-use crate::cli::RunArgs;
+use clap::Args;
+
+use super::scenario_args::ScenarioArgs;
 use crate::error::CliError;
 use crate::output::AtomicFile;
 use crate::{csv, engines};
 
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Engine to run (`analytic` is RK4 at dt; `analytic-adaptive` is the DOP853 reference).
+    #[arg(long, default_value = "analytic")]
+    pub engine: String,
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Write the CSV here instead of standard output.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
-    let engine = engines::by_name(&args.engine)?;
+    let engine = (engines::by_name("--engine", &args.engine)?.build)();
     let scenario = args.scenario.load()?;
     // Open the output before running, so an unwritable path fails at once.
     let out = args.out.as_deref().map(AtomicFile::create).transpose()?;

@@ -1,0 +1,25 @@
+//! The reference every engine is measured against: the paper's reduced
+//! equations integrated by DOP853 at rtol = atol = 1e-12
+//! ([`analytic::AdaptiveEngine`]). The only engine this crate knows.
+
+use models::{Engine, Scenario, Trajectory};
+
+use crate::error::CompareError;
+
+/// The reference engine.
+pub fn engine() -> analytic::AdaptiveEngine {
+    analytic::AdaptiveEngine::default()
+}
+
+/// The reference engine's name.
+pub fn name() -> &'static str {
+    engine().name()
+}
+
+/// The reference run of `scenario`.
+pub fn run(scenario: &Scenario) -> Result<Trajectory, CompareError> {
+    models::run(&engine(), scenario).map_err(|source| CompareError::Reference {
+        scenario: scenario.name.clone(),
+        source,
+    })
+}

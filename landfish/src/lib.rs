@@ -1,0 +1,24 @@
+//! The landfish harness as a program: the command line, the engine
+//! registry, the report and the files it writes. The only crate that knows
+//! flags, exit codes and output files; the binary `landfish` is a thin
+//! shell over [`cli::main`], and a Python package can use the same
+//! registry.
+//!
+//! - [`cli`] parses arguments, [`commands`] holds one module per command;
+//! - [`engines`]: every engine, described once (name, builder, reference or
+//!   accuracy, plot colour);
+//! - [`report`]: the HTML report with its plots, `metrics.json` and CSVs;
+//! - [`csv`], [`json`], [`table`]: output formats; [`output`]: atomic
+//!   file writes.
+
+pub mod cli;
+pub mod commands;
+pub mod csv;
+pub mod engines;
+pub mod error;
+pub mod json;
+pub mod output;
+pub mod report;
+pub mod table;
+
+pub use error::CliError;

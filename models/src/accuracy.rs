@@ -1,0 +1,38 @@
+//! What an engine states of its own accuracy: the measured numbers its
+//! gates are built from. Each engine crate declares its [`Accuracy`] once,
+//! beside the model it measures, with the measurement that gave each
+//! number; the comparison (`compare`) turns it into limits by one policy
+//! for every engine.
+
+/// One measured bound: the value a gate allows, and where it comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measured {
+    /// The bound (in the unit of the quantity it bounds).
+    pub limit: f64,
+    /// The measurement or derivation behind it, for the report.
+    pub basis: &'static str,
+}
+
+impl Measured {
+    pub const fn new(limit: f64, basis: &'static str) -> Measured {
+        Measured { limit, basis }
+    }
+}
+
+/// An engine's measured accuracy at the built-ins' dt = 1e-3 s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Accuracy {
+    /// Largest max |ΔJ_LT| (kg·m/s), |ΔJ_RW| (kg·m²/s), |Δθ| (rad) against
+    /// the reference in open loop. Required: every compared engine has an
+    /// agreement gate.
+    pub agreement: Measured,
+    /// Largest |lateral slip| over dt·max|v|(|θ̇| + |α|): the slip in units
+    /// of a velocity-level constraint's first-order defect. `None` for
+    /// engines that impose the constraint exactly.
+    pub slip_relative: Option<Measured>,
+    /// Largest |T − T₀|/T₀ with a locked head (dimensionless).
+    pub energy_drift: Option<Measured>,
+    /// Largest |φ_engine − φ_commanded| (rad). `None` for engines that
+    /// impose φ exactly.
+    pub hinge_error: Option<Measured>,
+}

@@ -1,0 +1,37 @@
+//! The accuracy the MuJoCo model states of itself at dt = 1e-3 s, measured
+//! against the analytic reference; the comparison's gates are built from
+//! these numbers (tests in `tests/` re-measure each).
+
+use models::{Accuracy, Measured};
+
+/// - Agreement: measured max |ΔJ_LT|, |ΔJ_RW|, |Δθ| 2.2e-4 (locked), 4.8e-4
+///   (sine), 3.8e-4 (locked-c1-negative); the bound is the project's
+///   open-loop target at dt = 1e-3.
+/// - Slip: MuJoCo enforces the wheel's friction at the acceleration level
+///   without a J̇q̇ term, so the turning constraint direction leaves a
+///   steady slip; with solref's time constant at 2·dt it is about
+///   dt·|v|·|θ̇|: measured 0.950 of dt·max|v|(|θ̇| + |α|) with the head
+///   locked, 0.21–0.27 with it moving.
+/// - Energy drift with a locked head: measured 2.5e-5 (locked), 1.6e-4
+///   (locked-c1-negative, 60 s).
+/// - Hinge: position and velocity servos with gains from the hinge's
+///   effective inertia over dt: second order in dt, measured ≤ 5.1e-5 rad
+///   (two-step).
+pub const ACCURACY: Accuracy = Accuracy {
+    agreement: Measured::new(
+        1e-3,
+        "open-loop target at dt = 1e-3; MuJoCo measured ≤ 4.8e-4",
+    ),
+    slip_relative: Some(Measured::new(
+        1.05,
+        "acceleration-level friction, time constant 2·dt: measured 0.950",
+    )),
+    energy_drift: Some(Measured::new(
+        1e-3,
+        "measured ≤ 1.6e-4 (locked-c1-negative, 60 s)",
+    )),
+    hinge_error: Some(Measured::new(
+        1e-4,
+        "servo lag, second order: measured ≤ 5.1e-5",
+    )),
+};

@@ -1,0 +1,51 @@
+//! The accuracy both rapier variants state of themselves at dt = 1e-3 s,
+//! measured against the analytic reference; the comparison's gates are
+//! built from these numbers (tests in `tests/` re-measure each).
+
+use models::{Accuracy, Measured};
+
+/// Open-loop agreement: measured max |ΔJ_LT|, |ΔJ_RW|, |Δθ| 1.9e-4
+/// (rapier, sine), 1.5e-4 (rapier-impulse, sine), ≤ 2.8e-4 over
+/// locked-c1-negative's 60 s; the bound is the project's open-loop target
+/// at dt = 1e-3, a margin of 3.5 over the worst measured.
+const AGREEMENT: Measured = Measured::new(
+    1e-3,
+    "open-loop target at dt = 1e-3; rapier measured ≤ 2.8e-4",
+);
+
+/// The wheel is a velocity constraint met after each of 4 substeps; the
+/// axis then turns by θ̇·dt/4 per substep, which leaves a slip of
+/// c·dt·|v|(|θ̇| + |α|) with c = 1/2 derived for a locked head and 0.500
+/// measured; 0.11–0.16 with a moving head. 0.55 allows for the maxima of
+/// slip and scale not coinciding.
+const SLIP: Measured = Measured::new(
+    0.55,
+    "velocity constraint's first-order defect: c = 1/2 derived, 0.500 measured",
+);
+
+/// Kinetic-energy drift with a locked head: measured 1.7e-5 (rapier,
+/// locked), 3.2e-4 (rapier, locked-c1-negative, 60 s).
+const ENERGY: Measured = Measured::new(1e-3, "measured ≤ 3.2e-4 (locked-c1-negative, 60 s)");
+
+/// `rapier` (multibody): the hinge is a generalized coordinate driven by a
+/// rigid velocity row, so only rounding is left in its tracking error:
+/// measured ≤ 2.8e-14 (two-step, 60 s).
+pub const MULTIBODY_ACCURACY: Accuracy = Accuracy {
+    agreement: AGREEMENT,
+    slip_relative: Some(SLIP),
+    energy_drift: Some(ENERGY),
+    hinge_error: Some(Measured::new(1e-12, "rounding only: measured ≤ 2.8e-14")),
+};
+
+/// `rapier-impulse`: one PGS sweep per substep leaves one step's residual
+/// in the hinge motor's row: measured ≤ 5.8e-6 rad (two-step), 3.3e-6
+/// (heading-k10), 4e-9 (locked).
+pub const IMPULSE_ACCURACY: Accuracy = Accuracy {
+    agreement: AGREEMENT,
+    slip_relative: Some(SLIP),
+    energy_drift: Some(ENERGY),
+    hinge_error: Some(Measured::new(
+        1.2e-5,
+        "one step's PGS residual: measured ≤ 5.8e-6",
+    )),
+};
