@@ -4,7 +4,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use crate::commands::{self, compare, converge, export, report, run};
+use crate::commands::{self, compare, converge, export, measure, report, run};
 
 /// Cross-validation of the landfish's reduced model against rapier and MuJoCo.
 #[derive(Debug, Parser)]
@@ -33,6 +33,10 @@ enum Command {
     /// Write the scenario's landfish as a standalone MJCF file, with its
     /// initial state as the keyframe `initial`.
     ExportMjcf(export::ExportArgs),
+    /// Lab measurements behind numbers the docs quote (`cargo xtask
+    /// measure NAME`).
+    #[command(hide = true)]
+    Measure(measure::MeasureArgs),
 }
 
 /// Parses the command line, runs the command, and turns any failure into a
@@ -50,6 +54,7 @@ pub fn main() -> ExitCode {
         Command::Converge(args) => converge::run(&args),
         Command::Report(args) => report::run(&args),
         Command::ExportMjcf(args) => export::run(&args),
+        Command::Measure(args) => measure::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

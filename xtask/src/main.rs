@@ -2,8 +2,13 @@
 //! workspace:
 //! - `setup`: makes the workspace ready to build, test and run (fetches the
 //!   MuJoCo runtime when it is missing);
-//! - `test`: setup, then every test of the workspace;
+//! - `test`: setup, then the checks CI runs, each timed: `cargo fmt
+//!   --check`, clippy with warnings denied, `cargo doc` with warnings
+//!   denied, and every test of the workspace;
 //! - `report`: setup, then the main job, the cross-validation report;
+//! - `measure NAME [ARGS]`: setup, then one of the lab measurements behind
+//!   the documented numbers (`landfish measure`, run as a subprocess so
+//!   that xtask itself compiles no engine);
 //! - `fuzz [SECONDS]`: the scenario fuzz target for SECONDS (default 60).
 
 mod fuzz;
@@ -11,11 +16,12 @@ mod mujoco_runtime;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
+use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 
-const USAGE: &str =
-    "usage: cargo xtask <setup | test | report | fuzz [SECONDS]> [args passed on to the command]";
+const USAGE: &str = "usage: cargo xtask <setup | test | report | measure NAME | fuzz [SECONDS]> \
+                     [args passed on to the command]";
 
 fn main() -> ExitCode {
     match run() {
@@ -34,19 +40,23 @@ fn run() -> Result<()> {
     let root = workspace_root();
     match command.as_deref() {
         Some("setup") => setup(&root),
-        Some("test") => {
-            setup(&root)?;
-            cargo(
-                &root,
-                &["test", "--workspace", "--release", "--no-fail-fast"],
-                &rest,
-            )
-        }
+        Some("test") => test(&root, &rest),
         Some("report") => {
             setup(&root)?;
             cargo(
                 &root,
                 &["run", "--release", "--bin", "landfish", "--", "report"],
+                &rest,
+            )
+        }
+        Some("measure") => {
+            if rest.is_empty() {
+                bail!("measure: name a measurement; `cargo xtask measure help` lists them");
+            }
+            setup(&root)?;
+            cargo(
+                &root,
+                &["run", "--release", "--bin", "landfish", "--", "measure"],
                 &rest,
             )
         }
@@ -58,6 +68,69 @@ fn run() -> Result<()> {
 
 fn setup(root: &Path) -> Result<()> {
     mujoco_runtime::ensure(root)
+}
+
+/// The checks CI runs, in order of cost, each timed; every stage runs even
+/// when an earlier one fails, so one run reports every problem. `extra`
+/// goes to `cargo test`.
+fn test(root: &Path, extra: &[String]) -> Result<()> {
+    let total = Instant::now();
+    if !stage("setup", || setup(root)) {
+        bail!("setup failed: nothing else can build");
+    }
+    let stages: [(&str, &[&str], &[(&str, &str)]); 4] = [
+        ("format", &["fmt", "--all", "--check"], &[]),
+        (
+            "clippy",
+            &[
+                "clippy",
+                "--workspace",
+                "--all-targets",
+                "--",
+                "-D",
+                "warnings",
+            ],
+            &[],
+        ),
+        (
+            "doc",
+            &["doc", "--workspace", "--no-deps"],
+            &[("RUSTDOCFLAGS", "-D warnings")],
+        ),
+        (
+            "tests",
+            &["test", "--workspace", "--release", "--no-fail-fast"],
+            &[],
+        ),
+    ];
+    let mut failed = Vec::new();
+    for (name, args, env) in stages {
+        let extra: &[String] = if name == "tests" { extra } else { &[] };
+        if !stage(name, || cargo_with_env(root, args, extra, env)) {
+            failed.push(name);
+        }
+    }
+    eprintln!(
+        "xtask: all stages took {:.0} s",
+        total.elapsed().as_secs_f64()
+    );
+    if !failed.is_empty() {
+        bail!("failed: {}", failed.join(", "));
+    }
+    Ok(())
+}
+
+/// Runs one stage, printing its time; whether it passed.
+fn stage(name: &str, f: impl FnOnce() -> Result<()>) -> bool {
+    eprintln!("xtask: stage `{name}`");
+    let start = Instant::now();
+    let result = f();
+    let seconds = start.elapsed().as_secs_f64();
+    match &result {
+        Ok(()) => eprintln!("xtask: stage `{name}` passed in {seconds:.0} s"),
+        Err(e) => eprintln!("xtask: stage `{name}` FAILED in {seconds:.0} s: {e:#}"),
+    }
+    result.is_ok()
 }
 
 /// The workspace root: xtask's own manifest directory's parent. `cargo run`
@@ -74,10 +147,20 @@ fn workspace_root() -> PathBuf {
 }
 
 fn cargo(root: &Path, args: &[&str], extra: &[String]) -> Result<()> {
+    cargo_with_env(root, args, extra, &[])
+}
+
+fn cargo_with_env(
+    root: &Path,
+    args: &[&str],
+    extra: &[String],
+    env: &[(&str, &str)],
+) -> Result<()> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
     let status = Command::new(&cargo)
         .args(args)
         .args(extra)
+        .envs(env.iter().copied())
         .current_dir(root)
         .status()
         .with_context(|| format!("cannot start `{cargo}`"))?;

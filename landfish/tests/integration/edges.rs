@@ -30,8 +30,8 @@ const TIMEOUT: Duration = Duration::from_secs(60);
 /// Bad input is refused before any engine steps: measured in milliseconds.
 const FAIL_FAST: Duration = Duration::from_secs(5);
 
-const SINE: &str = include_str!("../../models/scenarios/sine.toml");
-const LOCKED: &str = include_str!("../../models/scenarios/locked.toml");
+const SINE: &str = include_str!("../../../models/scenarios/sine.toml");
+const LOCKED: &str = include_str!("../../../models/scenarios/locked.toml");
 
 struct Outcome {
     label: String,

@@ -99,11 +99,15 @@ fn initial(alpha_zero: bool) -> impl Strategy<Value = Initial> {
         })
 }
 
-/// `n` stages whose `until`s increase from above 0; the last has none.
-/// Ordered stages whose switches lie on the step grid of [`base`]'s dt.
+/// One to five stages whose `until`s increase from above 0 and lie on the
+/// step grid of [`base`]'s dt; the last has none.
 fn stages() -> impl Strategy<Value = Vec<Stage>> {
-    prop::collection::vec((finite(), finite(), 1..100_000u64), 1..6).prop_map(|raw| {
-        let dt = base().dt;
+    stages_on(base().dt)
+}
+
+/// Ordered stages whose switches lie on the grid of step `dt`.
+fn stages_on(dt: f64) -> impl Strategy<Value = Vec<Stage>> {
+    prop::collection::vec((finite(), finite(), 1..100_000u64), 1..6).prop_map(move |raw| {
         let mut until_steps = 0;
         let n = raw.len();
         raw.into_iter()
@@ -120,7 +124,7 @@ fn stages() -> impl Strategy<Value = Vec<Stage>> {
     })
 }
 
-fn control() -> impl Strategy<Value = Control> {
+fn control(dt: f64) -> impl Strategy<Value = Control> {
     prop_oneof![
         Just(Control::Locked),
         (finite(), finite(), finite()).prop_map(|(amplitude, omega, phase)| Control::Sine {
@@ -129,7 +133,7 @@ fn control() -> impl Strategy<Value = Control> {
             phase
         }),
         (finite(), finite()).prop_map(|(k, theta_d)| Control::Heading { k, theta_d }),
-        stages().prop_map(|stages| Control::TwoStep { stages }),
+        stages_on(dt).prop_map(|stages| Control::TwoStep { stages }),
     ]
 }
 
@@ -158,10 +162,9 @@ fn valid_scenario() -> impl Strategy<Value = Scenario> {
     (
         "[a-zA-Z0-9_ \"\\\\é-]{0,12}[a-z]",
         valid_params(),
-        control(),
-        timing(),
+        timing().prop_flat_map(|(dt, n, every)| (Just((dt, n, every)), control(dt))),
     )
-        .prop_flat_map(|(name, params, control, (dt, n, every))| {
+        .prop_flat_map(|(name, params, ((dt, n, every), control))| {
             let locked = matches!(control, Control::Locked);
             initial(locked).prop_map(move |initial| Scenario {
                 name: name.clone(),

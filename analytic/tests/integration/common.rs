@@ -2,7 +2,7 @@
 
 #![allow(dead_code)]
 
-use models::{Control, Initial, Params, Scenario, Stage, Trajectory};
+use models::{Control, Initial, Params, Scenario, Stage};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -75,33 +75,4 @@ pub fn random_scenario(rng: &mut ChaCha8Rng, kind: &str, duration: f64) -> Scena
         },
         control,
     }
-}
-
-/// Largest absolute differences over the run: (x, y, θ, φ, J_LT, J_RW).
-pub fn max_differences(a: &Trajectory, b: &Trajectory) -> [f64; 6] {
-    assert_eq!(
-        a.samples.len(),
-        b.samples.len(),
-        "sampled at the same times"
-    );
-    let mut worst = [0.0f64; 6];
-    for (p, q) in a.samples.iter().zip(&b.samples) {
-        assert_eq!(p.state.t, q.state.t);
-        let d = [
-            p.state.x - q.state.x,
-            p.state.y - q.state.y,
-            p.state.theta - q.state.theta,
-            p.state.phi - q.state.phi,
-            p.momenta.j_lt - q.momenta.j_lt,
-            p.momenta.j_rw - q.momenta.j_rw,
-        ];
-        for (w, d) in worst.iter_mut().zip(d) {
-            *w = w.max(d.abs());
-        }
-    }
-    worst
-}
-
-pub fn max_of(d: &[f64]) -> f64 {
-    d.iter().copied().fold(0.0, f64::max)
 }

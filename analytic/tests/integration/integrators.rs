@@ -1,7 +1,8 @@
 //! The two integrators against each other and against the invariants of the
 //! locked head (Section 4).
 
-mod common;
+use crate::common;
+use compare::difference::Differences;
 
 use analytic::{AdaptiveEngine, Rk4Engine};
 use models::{Control, Scenario, Trajectory};
@@ -18,7 +19,10 @@ fn rk4_error(scenario: &Scenario, dt: f64, sample: f64) -> f64 {
     s.sample = sample;
     let rk4 = run(&Rk4Engine, &s);
     let reference = run(&AdaptiveEngine::default(), &s);
-    common::max_of(&common::max_differences(&rk4, &reference))
+    let max = Differences::of(&rk4, &reference).summary().max;
+    [max.x, max.y, max.theta, max.phi, max.j_lt, max.j_rw]
+        .into_iter()
+        .fold(0.0, f64::max)
 }
 
 #[test]

@@ -4,7 +4,7 @@
 use models::{Control, ModelError, Scenario};
 
 fn locked_text() -> String {
-    include_str!("../scenarios/locked.toml").to_string()
+    include_str!("../../scenarios/locked.toml").to_string()
 }
 
 fn parse(text: &str) -> Result<Scenario, ModelError> {
@@ -123,7 +123,7 @@ fn bad_timing_is_named() {
 
 #[test]
 fn two_step_stages_are_checked() {
-    let base = include_str!("../scenarios/two-step.toml");
+    let base = include_str!("../../scenarios/two-step.toml");
     let e = error_of(&base.replace("until = 20.0\n", ""));
     assert!(e.contains("control.stages[0].until"), "{e}");
     let e = error_of(&base.replace("theta_d = 0.0\n", "theta_d = 0.0\nuntil = 50.0\n"));
@@ -153,7 +153,7 @@ fn two_step_switches_at_until() {
 
 #[test]
 fn a_switch_between_steps_is_rejected() {
-    let base = include_str!("../scenarios/two-step.toml");
+    let base = include_str!("../../scenarios/two-step.toml");
     let e = error_of(&base.replace("until = 20.0", "until = 20.0005"));
     assert!(
         e.starts_with("control.stages[0].until: 20.0005 must be a whole number of steps"),

@@ -14,7 +14,7 @@
 //! the last row is the time derivative of the constraint. The reduced model
 //! must agree with it to 1e-9 on random parameters and every control kind.
 
-mod common;
+use crate::common;
 
 use analytic::AdaptiveEngine;
 use models::{Law, Params, Scenario, State};

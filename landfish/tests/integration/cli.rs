@@ -2,18 +2,8 @@
 //! line and a non-zero exit for every kind of bad input.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
-fn landfish(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_landfish"))
-        .args(args)
-        .output()
-        .expect("the landfish binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use crate::common::{landfish, stderr};
 
 /// Runs with bad input: exit code 2, one line on stderr containing `needle`,
 /// nothing on stdout, and no panic.
@@ -46,7 +36,7 @@ fn write_scenario(dir: &tempfile::TempDir, name: &str, text: &str) -> PathBuf {
     path
 }
 
-const LOCKED: &str = include_str!("../../models/scenarios/locked.toml");
+const LOCKED: &str = include_str!("../../../models/scenarios/locked.toml");
 
 #[test]
 fn run_writes_the_documented_csv() {
@@ -249,7 +239,7 @@ fn a_diverging_run_names_the_time_and_the_variable() {
     // before, now fail validation: their initial state is already NaN.)
     let dir = temp_dir();
     let text =
-        include_str!("../../models/scenarios/heading-k5.toml").replace("k = 5.0", "k = 1e12");
+        include_str!("../../../models/scenarios/heading-k5.toml").replace("k = 5.0", "k = 1e12");
     let path = write_scenario(&dir, "stiff.toml", &text);
     let o = landfish(&["run", "--scenario", path.to_str().unwrap()]);
     let err = stderr(&o);

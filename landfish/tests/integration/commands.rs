@@ -1,22 +1,7 @@
 //! `compare`, `converge`, `report` and `export-mjcf` as a user runs them,
 //! on the real engines.
 
-use std::process::{Command, Output};
-
-fn landfish(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_landfish"))
-        .args(args)
-        .output()
-        .expect("the landfish binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use crate::common::{landfish, stderr, stdout};
 
 #[test]
 fn compare_passes_its_gates_on_locked_and_prints_json() {

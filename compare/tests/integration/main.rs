@@ -1,0 +1,3 @@
+//! The compare crate's integration tests, in one binary to cut link time.
+
+mod paper_claims;

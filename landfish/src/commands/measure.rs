@@ -1,0 +1,173 @@
+//! `landfish measure NAME`: the lab measurements behind numbers the docs
+//! quote that no user-facing command prints. Hidden from `--help`; run as
+//! `cargo xtask measure NAME`.
+//!
+//! - `sensitivity`: how a change of each initial value grows on the
+//!   reference (the closed loop's amplification in all five directions);
+//! - `rapier-variants`: the rapier engines with other solver settings, or
+//!   without the two workarounds of rapier's multibody defects, compared
+//!   with the reference like `landfish compare`.
+
+use clap::{Args, Subcommand};
+use compare::amplification::{growth, Direction};
+use compare::EngineUnderTest;
+use rapier_model::{MultibodyFixes, MultibodyRoot, RapierEngine, RapierImpulseEngine};
+
+use super::compare as compare_command;
+use crate::error::CliError;
+
+#[derive(Debug, Args)]
+pub struct MeasureArgs {
+    #[command(subcommand)]
+    pub measurement: Measurement,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Measurement {
+    /// G_q = max_t |q(x0 + δ) − q(x0)| / δ for q = J_LT, J_RW, θ on the
+    /// reference, for each initial value perturbed in turn.
+    Sensitivity(SensitivityArgs),
+    /// The rapier engines with other solver settings or without the
+    /// multibody workarounds, against the reference.
+    RapierVariants(RapierVariantsArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct SensitivityArgs {
+    /// Scenarios (built-in names or files); default: every built-in.
+    #[arg(long = "scenario")]
+    pub scenarios: Vec<String>,
+    /// Changes δ to try, comma-separated (default 1e-8,1e-6: linear growth
+    /// gives the same G at both).
+    #[arg(long, default_value = "1e-8,1e-6")]
+    pub deltas: String,
+}
+
+#[derive(Debug, Args)]
+pub struct RapierVariantsArgs {
+    /// Scenarios (built-in names or files); default: every built-in.
+    #[arg(long = "scenario")]
+    pub scenarios: Vec<String>,
+    /// Engine step (s), overriding each scenario's.
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// rapier substeps per step.
+    #[arg(long)]
+    pub substeps: Option<usize>,
+    /// PGS sweeps per substep.
+    #[arg(long)]
+    pub pgs: Option<usize>,
+    /// The multibody without its two workarounds (root angle seeded, joint
+    /// damping zeroed).
+    #[arg(long)]
+    pub naive: bool,
+    /// The multibody hung from a fixed ground chain instead of a free root.
+    #[arg(long)]
+    pub chain: bool,
+}
+
+pub fn run(args: &MeasureArgs) -> Result<(), CliError> {
+    match &args.measurement {
+        Measurement::Sensitivity(a) => sensitivity(a),
+        Measurement::RapierVariants(a) => rapier_variants(a),
+    }
+}
+
+fn scenarios(names: &[String]) -> Result<Vec<models::Scenario>, CliError> {
+    let names: Vec<String> = if names.is_empty() {
+        models::builtin_names()
+            .into_iter()
+            .map(str::to_string)
+            .collect()
+    } else {
+        names.to_vec()
+    };
+    names
+        .iter()
+        .map(|n| Ok(models::Scenario::resolve(n)?))
+        .collect()
+}
+
+fn sensitivity(args: &SensitivityArgs) -> Result<(), CliError> {
+    let deltas: Vec<f64> = args
+        .deltas
+        .split(',')
+        .map(|d| {
+            d.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|d| d.is_finite() && *d > 0.0)
+                .ok_or_else(|| CliError::Input(format!("--deltas: `{d}` is not a positive number")))
+        })
+        .collect::<Result<_, _>>()?;
+    println!("scenario direction delta G_J_LT G_J_RW G_theta");
+    for scenario in scenarios(&args.scenarios)? {
+        let reference = compare::reference::run(&scenario)?;
+        for &delta in &deltas {
+            let mut worst = [0.0f64; 3];
+            for direction in Direction::ALL {
+                let Some(g) = growth(&scenario, &reference, direction, delta)? else {
+                    continue;
+                };
+                println!(
+                    "{} {} {delta:e} {:.3e} {:.3e} {:.3e}",
+                    scenario.name,
+                    direction.name(),
+                    g.j_lt,
+                    g.j_rw,
+                    g.theta
+                );
+                for (w, v) in worst.iter_mut().zip([g.j_lt, g.j_rw, g.theta]) {
+                    *w = w.max(v);
+                }
+            }
+            println!(
+                "{} max {delta:e} {:.3e} {:.3e} {:.3e}",
+                scenario.name, worst[0], worst[1], worst[2]
+            );
+        }
+    }
+    Ok(())
+}
+
+fn rapier_variants(args: &RapierVariantsArgs) -> Result<(), CliError> {
+    let mut multibody = RapierEngine::default();
+    let mut impulse = RapierImpulseEngine::default();
+    if args.naive {
+        multibody.fixes = MultibodyFixes {
+            seed_root_angle: false,
+            zero_joint_damping: false,
+        };
+    }
+    if args.chain {
+        multibody.root = MultibodyRoot::GroundChain;
+    }
+    for settings in [&mut multibody.settings, &mut impulse.settings] {
+        if let Some(p) = args.pgs {
+            settings.pgs_iterations = p;
+        }
+        if let Some(s) = args.substeps {
+            settings.substeps = s;
+        }
+    }
+    let engines = [
+        EngineUnderTest {
+            engine: Box::new(multibody),
+            accuracy: rapier_model::MULTIBODY_ACCURACY,
+        },
+        EngineUnderTest {
+            engine: Box::new(impulse),
+            accuracy: rapier_model::IMPULSE_ACCURACY,
+        },
+    ];
+    println!("{multibody:?}\n{impulse:?}");
+    for mut scenario in scenarios(&args.scenarios)? {
+        if let Some(dt) = args.dt {
+            scenario.dt = dt;
+            scenario.validate()?;
+        }
+        let result = compare::comparison::run(&scenario, &engines)?;
+        print!("{}", compare_command::text(&result));
+    }
+    Ok(())
+}

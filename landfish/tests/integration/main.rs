@@ -1,0 +1,8 @@
+//! The landfish binary's integration tests, in one binary to cut link time:
+//! each runs the real `landfish` executable.
+
+mod cli;
+mod commands;
+mod common;
+mod determinism;
+mod edges;
