@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Summarises the last `cargo bench -p benches` run from criterion's JSON:
-per-iteration time and per-step cost of the `engines` ids, the issue's two
-target ratios, cost per simulated second against dt (`scaling`) and the
+per-iteration time and per-step cost of the `engines` ids, the two target
+ratios (harness/raw <= 1.10, analytic/rk4 <= 0.05 x mujoco/raw), cost per simulated second against dt (`scaling`) and the
 two-core speed-ups (`parallel`). Standard library only; not run by CI.
 
     python3 benches/scripts/ratios.py [TARGET_DIR]

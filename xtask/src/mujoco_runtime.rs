@@ -1,5 +1,6 @@
 //! The MuJoCo runtime for mujoco-rs: found through MUJOCO_DYNAMIC_LINK_DIR or
-//! fetched from the official `mujoco` wheel on PyPI (issue 4).
+//! fetched from the official `mujoco` wheel on PyPI, the one source of the
+//! runtime that needs no hand install and no host beyond the package index.
 //!
 //! mujoco-rs (without its `auto-download-mujoco` feature, whose host we
 //! cannot rely on) links `libmujoco.so` from the absolute directory in

@@ -27,11 +27,15 @@ fn rk4_error(scenario: &Scenario, dt: f64, sample: f64) -> f64 {
 
 #[test]
 fn rk4_at_1e3_matches_the_adaptive_reference_on_locked() {
-    // The foundation issue's acceptance check: 1e-9 over the whole run.
+    // The RK4 engine's stated accuracy, over the whole run.
     let scenario = models::builtin("locked").unwrap();
     let error = rk4_error(&scenario, 1e-3, scenario.sample);
+    let bound = analytic::RK4_ACCURACY.agreement.limit;
     println!("locked: RK4 dt = 1e-3 vs DOP853: {error:.3e}");
-    assert!(error <= 1e-9, "RK4 differs from the reference by {error:e}");
+    assert!(
+        error <= bound,
+        "RK4 differs from the reference by {error:e}"
+    );
 }
 
 #[test]

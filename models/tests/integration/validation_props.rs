@@ -473,7 +473,7 @@ proptest! {
     }
 }
 
-/// Regression (issue 7): every parameter 1e300 or 1e-300 passed validation,
+/// Regression: every parameter 1e300 or 1e-300 passed validation,
 /// and every engine then stopped with `diverged at t = 0 s: x_dot = NaN`
 /// (exit 1) instead of refusing the input.
 #[test]
@@ -520,7 +520,7 @@ fn two_step_without_stages_is_rejected_by_name() {
     assert!(e.starts_with("control.stages: "), "{e}");
 }
 
-/// Regression (issue 7): a key or value quoting a carriage return put a raw
+/// Regression, found by fuzzing: a key or value quoting a carriage return put a raw
 /// CR in the one-line error, which on a terminal overwrote the start of the
 /// line (`landfish: test.toml: line 2: unknown field ...`).
 #[test]
