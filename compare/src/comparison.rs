@@ -11,6 +11,7 @@ use crate::error::CompareError;
 use crate::gates::{self, GateResult, Kind, ReferenceFacts};
 use crate::metrics::{self, EngineMetrics};
 use crate::reference;
+use crate::shadow::{self, Shadow};
 
 /// An engine to be measured, with the accuracy it states of itself.
 pub struct EngineUnderTest {
@@ -31,6 +32,24 @@ pub struct EngineOutcome {
     pub failure: Option<String>,
     #[serde(skip)]
     pub trajectory: Option<Trajectory>,
+    /// Every shadow window, for plots; the summary is in the metrics.
+    #[serde(skip)]
+    pub shadow: Option<Shadow>,
+}
+
+/// How a comparison is made.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// Shadow window length (s); a whole number of the scenario's samples.
+    pub window: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            window: crate::shadow::DEFAULT_WINDOW,
+        }
+    }
 }
 
 /// One scenario on every engine asked for.
@@ -52,7 +71,11 @@ impl Comparison {
 /// Runs the reference, then every engine in parallel. A failed engine run
 /// is recorded and the others go on; a failed reference is an error, since
 /// nothing can be measured without it.
-pub fn run(scenario: &Scenario, engines: &[EngineUnderTest]) -> Result<Comparison, CompareError> {
+pub fn run(
+    scenario: &Scenario,
+    engines: &[EngineUnderTest],
+    settings: &Settings,
+) -> Result<Comparison, CompareError> {
     let reference = reference::run(scenario)?;
     let amplification = match Kind::of(scenario) {
         Kind::ClosedLoop => Some(amplification(scenario, &reference)?),
@@ -61,8 +84,8 @@ pub fn run(scenario: &Scenario, engines: &[EngineUnderTest]) -> Result<Compariso
     let facts = facts(scenario, &reference);
     let outcomes = engines
         .par_iter()
-        .map(|e| outcome(e, scenario, &reference, amplification, &facts))
-        .collect();
+        .map(|e| outcome(e, scenario, &reference, amplification, &facts, settings))
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(Comparison {
         scenario: scenario.clone(),
         reference,
@@ -77,12 +100,15 @@ fn outcome(
     reference: &Trajectory,
     amplification: Option<f64>,
     facts: &ReferenceFacts,
-) -> EngineOutcome {
+    settings: &Settings,
+) -> Result<EngineOutcome, CompareError> {
     let engine = under_test.engine.as_ref();
     let run = metrics::timed_run(engine, scenario);
-    match run.result {
+    Ok(match run.result {
         Ok(trajectory) => {
-            let m = metrics::measure(scenario, &trajectory, reference, run.wall_time);
+            let mut m = metrics::measure(scenario, &trajectory, reference, run.wall_time);
+            let shadow = shadow::shadow(scenario, &trajectory, settings.window)?;
+            m.shadow = Some((&shadow).into());
             let gates = gates::evaluate(&under_test.accuracy, scenario, &m, amplification, facts);
             EngineOutcome {
                 engine: engine.name().to_string(),
@@ -91,6 +117,7 @@ fn outcome(
                 gates,
                 failure: None,
                 trajectory: Some(trajectory),
+                shadow: Some(shadow),
             }
         }
         Err(e) => EngineOutcome {
@@ -100,8 +127,9 @@ fn outcome(
             gates_passed: false,
             failure: Some(e.to_string()),
             trajectory: None,
+            shadow: None,
         },
-    }
+    })
 }
 
 /// Whether the reference ends within the settling band of the final θ_d,

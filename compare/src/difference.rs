@@ -73,6 +73,13 @@ pub struct Summary {
     pub last: PerQuantity,
 }
 
+impl Summary {
+    /// The larger of `a` and `b`, quantity by quantity.
+    pub fn fold_max(a: PerQuantity, b: PerQuantity) -> PerQuantity {
+        a.zip(b, f64::max)
+    }
+}
+
 impl Differences {
     /// Adds one pair of samples taken at the same time.
     ///

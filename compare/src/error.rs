@@ -11,6 +11,9 @@ pub enum CompareError {
     /// A study's list of steps cannot be used.
     #[error("{0}")]
     Steps(String),
+    /// A shadow window that is not a whole number of samples.
+    #[error("{0}")]
+    Window(String),
     /// The reference run failed: nothing can be measured without it.
     #[error("{scenario}: the reference run failed: {source}")]
     Reference {

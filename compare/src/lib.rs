@@ -17,6 +17,9 @@
 //!   measured accuracy into limits; [`bands`]: the bands that give the
 //!   paper's words a number;
 //! - [`comparison`]: one scenario on several engines, measured and judged;
+//! - [`shadow`]: shadow windows, the reference restarted from the engine's
+//!   own state every W seconds, so that closed-loop errors are amplified
+//!   only over W;
 //! - [`convergence`]: error against dt, observed order and floor;
 //! - [`claims`]: the paper's qualitative claims, judged on one engine's
 //!   runs; [`series`]: the small statistics they use.
@@ -32,6 +35,7 @@ pub mod gates;
 pub mod metrics;
 pub mod reference;
 pub mod series;
+pub mod shadow;
 
-pub use comparison::{Comparison, EngineUnderTest};
+pub use comparison::{Comparison, EngineUnderTest, Settings};
 pub use error::CompareError;

@@ -9,6 +9,7 @@ use serde::Serialize;
 use crate::bands::HEADING_BAND;
 use crate::difference::{Differences, PerQuantity};
 use crate::series::settling_time;
+use crate::shadow::Shadow;
 
 /// Max and RMS of a quantity over a run.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
@@ -57,9 +58,37 @@ pub struct EngineMetrics {
     /// φ_engine − φ_commanded (rad).
     pub hinge_error: MaxRms,
     pub outcomes: Option<Outcomes>,
+    /// The shadow windows' summary (see [`crate::shadow`]).
+    pub shadow: Option<ShadowSummary>,
     /// Wall time of the run (s).
     pub wall_time: f64,
     pub steps_per_second: f64,
+}
+
+/// What metrics.json and tables show of the shadow windows.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ShadowSummary {
+    /// Window length (s).
+    pub window: f64,
+    /// Largest window error: max |ΔJ_LT|, |ΔJ_RW|, |Δθ| inside a window.
+    pub max: f64,
+    pub median: f64,
+    /// Start (s) of the window with the largest error.
+    pub t_max: f64,
+    /// Largest |lateral slip| (m/s) at a window start, which the restart drops.
+    pub dropped_slip: f64,
+}
+
+impl From<&Shadow> for ShadowSummary {
+    fn from(s: &Shadow) -> Self {
+        ShadowSummary {
+            window: s.window,
+            max: s.max,
+            median: s.median,
+            t_max: s.t_max,
+            dropped_slip: s.dropped_slip,
+        }
+    }
 }
 
 /// A run with its wall time.
@@ -110,6 +139,7 @@ pub fn measure(
         energy_drift,
         hinge_error: max_rms(run.samples.iter().map(|s| s.hinge_error)),
         outcomes: outcomes(scenario, run),
+        shadow: None,
         wall_time: seconds,
         steps_per_second: scenario.steps() as f64 / seconds.max(1e-9),
     }

@@ -46,6 +46,7 @@ impl From<CompareError> for CliError {
         match e {
             CompareError::Scenario(e) => e.into(),
             CompareError::Steps(reason) => CliError::Input(format!("--dts: {reason}")),
+            CompareError::Window(reason) => CliError::Input(format!("--window: {reason}")),
             e @ CompareError::Reference { .. } => CliError::Run(e.to_string()),
         }
     }

@@ -119,6 +119,35 @@ impl Control {
         }
     }
 
+    /// The same controller as seen by a run that starts at time `t0` (s) of
+    /// this one: the sine gait's phase advanced by ω·t0, two-step stages
+    /// that ended by `t0` dropped and the rest's `until` moved back by `t0`.
+    /// What a reference restarted mid-run integrates.
+    pub fn after(&self, t0: f64) -> Control {
+        match self {
+            Control::Sine {
+                amplitude,
+                omega,
+                phase,
+            } => Control::Sine {
+                amplitude: *amplitude,
+                omega: *omega,
+                phase: phase + omega * t0,
+            },
+            Control::TwoStep { stages } => Control::TwoStep {
+                stages: stages
+                    .iter()
+                    .filter(|s| s.until.is_none_or(|until| until > t0))
+                    .map(|s| Stage {
+                        until: s.until.map(|until| until - t0),
+                        ..*s
+                    })
+                    .collect(),
+            },
+            other => other.clone(),
+        }
+    }
+
     /// The heading (rad) a closed-loop controller finally aims for: its
     /// θ_d, or the last stage's; `None` in open loop.
     pub fn final_theta_d(&self) -> Option<f64> {
@@ -202,5 +231,48 @@ fn finite(field: &str, value: f64) -> Result<(), ModelError> {
             field,
             format!("{value} must be finite"),
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_controller_seen_from_later_applies_the_same_law() {
+        let sine = Control::Sine {
+            amplitude: 1.5,
+            omega: 2.0,
+            phase: 0.3,
+        };
+        let later = sine.after(3.0);
+        let law = |c: &Control| c.single_law();
+        let (t, theta) = (0.25, 0.4);
+        assert!(
+            (law(&later).alpha_dot(t, theta) - law(&sine).alpha_dot(t + 3.0, theta)).abs() < 1e-14
+        );
+        let two = Control::TwoStep {
+            stages: vec![
+                Stage {
+                    k: 10.0,
+                    theta_d: 0.2,
+                    until: Some(20.0),
+                },
+                Stage {
+                    k: 1.0,
+                    theta_d: 0.0,
+                    until: None,
+                },
+            ],
+        };
+        let Control::TwoStep { stages } = two.after(5.0) else {
+            panic!("stays two-step")
+        };
+        assert_eq!(stages[0].until, Some(15.0));
+        let Control::TwoStep { stages } = two.after(20.0) else {
+            panic!("stays two-step")
+        };
+        assert_eq!(stages.len(), 1);
+        assert_eq!(stages[0].k, 1.0);
     }
 }

@@ -2,7 +2,7 @@
 //! reference; exit 0 when every gate passes, 3 when one fails.
 
 use clap::Args;
-use compare::{comparison, Comparison};
+use compare::{comparison, Comparison, Settings};
 
 use super::scenario_args::ScenarioArgs;
 use crate::error::CliError;
@@ -16,6 +16,10 @@ pub struct CompareArgs {
     /// Comma-separated engines to compare (default: every engine but the reference).
     #[arg(long)]
     pub engines: Option<String>,
+    /// Shadow window (s): the reference is restarted from each engine's own
+    /// state every WINDOW seconds; a whole number of samples.
+    #[arg(long, default_value_t = compare::shadow::DEFAULT_WINDOW)]
+    pub window: f64,
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -24,7 +28,13 @@ pub struct CompareArgs {
 pub fn run(args: &CompareArgs) -> Result<(), CliError> {
     let scenario = args.scenario.load()?;
     let engines = engines::selected(args.engines.as_deref())?;
-    let result = comparison::run(&scenario, &engines)?;
+    let result = comparison::run(
+        &scenario,
+        &engines,
+        &Settings {
+            window: args.window,
+        },
+    )?;
     if args.json {
         println!("{}", json::comparison(&result));
     } else {
@@ -43,8 +53,8 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
 /// The comparison as a table, one row per engine, then the gates.
 pub fn text(c: &Comparison) -> String {
     let header = [
-        "engine", "|ΔJ_LT|", "|ΔJ_RW|", "|Δθ|", "|Δx|", "|Δy|", "|Δφ|", "slip", "hinge", "ΔT/T0",
-        "wall s", "steps/s", "gates",
+        "engine", "|ΔJ_LT|", "|ΔJ_RW|", "|Δθ|", "|Δx|", "|Δy|", "|Δφ|", "shadow", "slip", "hinge",
+        "ΔT/T0", "wall s", "steps/s", "gates",
     ];
     let rows: Vec<Vec<String>> = c
         .engines
@@ -60,6 +70,7 @@ pub fn text(c: &Comparison) -> String {
                     sci(Some(q.x)),
                     sci(Some(q.y)),
                     sci(Some(q.phi)),
+                    sci(m.shadow.map(|s| s.max)),
                     sci(Some(m.lateral_slip.max)),
                     sci(Some(m.hinge_error.max)),
                     sci(m.energy_drift),
@@ -70,7 +81,7 @@ pub fn text(c: &Comparison) -> String {
             }
             None => {
                 let mut row = vec![e.engine.clone()];
-                row.extend(std::iter::repeat_n("-".to_string(), 11));
+                row.extend(std::iter::repeat_n("-".to_string(), 12));
                 row.push("FAILED".to_string());
                 row
             }
@@ -86,6 +97,16 @@ pub fn text(c: &Comparison) -> String {
     if let Some(a) = c.amplification {
         out.push_str(&format!(
             "closed loop: a change of θ0 grows {a:.3e}-fold (max |ΔJ|, |Δθ| per rad)\n"
+        ));
+    }
+    if let Some(w) = c
+        .engines
+        .iter()
+        .find_map(|e| e.metrics.as_ref().and_then(|m| m.shadow))
+    {
+        out.push_str(&format!(
+            "shadow: the largest max |ΔJ|, |Δθ| inside a {} s window against the reference restarted from the engine's own state\n",
+            w.window
         ));
     }
     out.push_str(&render(&header, &rows));

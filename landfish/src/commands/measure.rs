@@ -166,7 +166,7 @@ fn rapier_variants(args: &RapierVariantsArgs) -> Result<(), CliError> {
             scenario.dt = dt;
             scenario.validate()?;
         }
-        let result = compare::comparison::run(&scenario, &engines)?;
+        let result = compare::comparison::run(&scenario, &engines, &compare::Settings::default())?;
         print!("{}", compare_command::text(&result));
     }
     Ok(())

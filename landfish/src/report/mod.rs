@@ -75,7 +75,7 @@ fn run_comparisons(
     scenarios
         .par_iter()
         .map(|s| {
-            let c = comparison::run(s, engines);
+            let c = comparison::run(s, engines, &compare::Settings::default());
             progress.inc((engines.len() + 2) as u64);
             Ok(c?)
         })
