@@ -45,9 +45,14 @@ impl Default for AdaptiveEngine {
     }
 }
 
+impl AdaptiveEngine {
+    /// The reference's name.
+    pub const NAME: &'static str = "analytic-adaptive";
+}
+
 impl Engine for AdaptiveEngine {
     fn name(&self) -> &'static str {
-        "analytic-adaptive"
+        Self::NAME
     }
 
     fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {

@@ -20,6 +20,8 @@
 //! - [`shadow`]: shadow windows, the reference restarted from the engine's
 //!   own state every W seconds, so that closed-loop errors are amplified
 //!   only over W;
+//! - [`mutant`]: engines run with deliberately wrong parameters, to
+//!   measure what the comparison can detect;
 //! - [`convergence`]: error against dt, observed order and floor;
 //! - [`claims`]: the paper's qualitative claims, judged on one engine's
 //!   runs; [`series`]: the small statistics they use.
@@ -33,6 +35,7 @@ pub mod difference;
 pub mod error;
 pub mod gates;
 pub mod metrics;
+pub mod mutant;
 pub mod reference;
 pub mod series;
 pub mod shadow;

@@ -2,7 +2,7 @@
 //! equations integrated by DOP853 at rtol = atol = 1e-12
 //! ([`analytic::AdaptiveEngine`]). The only engine this crate knows.
 
-use models::{Engine, Scenario, Trajectory};
+use models::{Scenario, Trajectory};
 
 use crate::error::CompareError;
 
@@ -13,7 +13,7 @@ pub fn engine() -> analytic::AdaptiveEngine {
 
 /// The reference engine's name.
 pub fn name() -> &'static str {
-    engine().name()
+    analytic::AdaptiveEngine::NAME
 }
 
 /// The reference run of `scenario`.

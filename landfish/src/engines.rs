@@ -3,6 +3,7 @@
 //! accuracy it is judged by, and its colour in plots. An engine cannot be
 //! compared without stating its accuracy: [`Role::Compared`] requires it.
 
+use compare::mutant::{Mutant, Param};
 use compare::EngineUnderTest;
 use models::{Accuracy, Engine};
 
@@ -81,22 +82,64 @@ pub fn reference() -> &'static Entry {
         .expect("the registry has a reference")
 }
 
-/// The engine called `name`, or an input error naming `flag` and listing
-/// the known engines.
-pub fn by_name(flag: &str, name: &str) -> Result<&'static Entry, CliError> {
-    entry(name).ok_or_else(|| {
+/// An engine chosen by name: a registry entry, or a mutant of one
+/// (`ENGINE+PARAM*FACTOR[+PARAM*FACTOR…]`, e.g. `rapier+i_h*1.02`), which
+/// runs ENGINE with those parameters scaled and keeps its role.
+pub struct Chosen {
+    pub entry: &'static Entry,
+    pub engine: Box<dyn Engine>,
+}
+
+/// The engine called `name`, or an input error naming `flag` and what is
+/// wrong with the name.
+pub fn by_name(flag: &str, name: &str) -> Result<Chosen, CliError> {
+    let mut parts = name.split('+');
+    let base = parts.next().unwrap_or_default();
+    let entry = entry(base).ok_or_else(|| {
         CliError::Input(format!(
-            "{flag}: unknown engine `{name}` (known: {})",
+            "{flag}: unknown engine `{base}` (known: {}; a mutant is ENGINE+PARAM*FACTOR)",
             names().join(", ")
         ))
-    })
+    })?;
+    let scales: Vec<(Param, f64)> = parts
+        .map(|part| mutation(flag, name, part))
+        .collect::<Result<_, _>>()?;
+    let engine = if scales.is_empty() {
+        (entry.build)()
+    } else {
+        Box::new(Mutant::new((entry.build)(), scales, Some(name.to_string())))
+    };
+    Ok(Chosen { entry, engine })
+}
+
+/// One `PARAM*FACTOR` of a mutant's name.
+fn mutation(flag: &str, name: &str, part: &str) -> Result<(Param, f64), CliError> {
+    let bad = |why: String| CliError::Input(format!("{flag}: `{name}`: {why}"));
+    let (param, factor) = part
+        .split_once('*')
+        .ok_or_else(|| bad(format!("`{part}` is not PARAM*FACTOR")))?;
+    let param = Param::from_name(param.trim()).ok_or_else(|| {
+        let known: Vec<&str> = Param::ALL.iter().map(|p| p.name()).collect();
+        bad(format!(
+            "unknown parameter `{param}` (known: {})",
+            known.join(", ")
+        ))
+    })?;
+    let factor = factor
+        .trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|f| f.is_finite() && *f > 0.0)
+        .ok_or_else(|| bad(format!("factor `{factor}` must be a number > 0")))?;
+    Ok((param, factor))
 }
 
 /// The engines a comparison measures: those named in a comma-separated
-/// list, or every engine but the reference. The reference itself cannot be
-/// measured against itself.
+/// list, or every engine but the reference. The reference cannot be
+/// measured against itself, and states no accuracy to judge a mutant of it
+/// by.
 pub fn selected(list: Option<&str>) -> Result<Vec<EngineUnderTest>, CliError> {
-    let entries: Vec<&Entry> = match list {
+    let chosen: Vec<Chosen> = match list {
         Some(list) => list
             .split(',')
             .map(|name| by_name("--engines", name.trim()))
@@ -104,27 +147,33 @@ pub fn selected(list: Option<&str>) -> Result<Vec<EngineUnderTest>, CliError> {
         None => ENGINES
             .iter()
             .filter(|e| e.role != Role::Reference)
+            .map(|e| Chosen {
+                entry: e,
+                engine: (e.build)(),
+            })
             .collect(),
     };
-    entries
+    chosen
         .into_iter()
-        .map(|e| match e.role {
+        .map(|c| match c.entry.role {
             Role::Compared(accuracy) => Ok(EngineUnderTest {
-                engine: (e.build)(),
+                engine: c.engine,
                 accuracy,
             }),
             Role::Reference => Err(CliError::Input(format!(
-                "--engines: `{}` is the reference every engine is measured against",
-                e.name
+                "--engines: `{}` is the reference every engine is measured against, \
+                 and states no accuracy to judge it or a mutant of it by",
+                c.engine.name()
             ))),
         })
         .collect()
 }
 
-/// An engine's plot colour; engines outside the registry (none today) get
-/// a neutral purple.
+/// An engine's plot colour, a mutant's that of its engine; names outside
+/// the registry (none today) get a neutral purple.
 pub fn color(name: &str) -> (u8, u8, u8) {
-    entry(name).map_or((148, 103, 189), |e| e.color)
+    let base = name.split('+').next().unwrap_or(name);
+    entry(base).map_or((148, 103, 189), |e| e.color)
 }
 
 #[cfg(test)]
@@ -146,6 +195,23 @@ mod tests {
             .map(|e| e.name)
             .collect();
         assert_eq!(references, [compare::reference::name()]);
+    }
+
+    #[test]
+    fn mutant_names_are_parsed_or_refused_by_name() {
+        let m = by_name("--engine", "rapier+a*0.98+b*1.02").unwrap();
+        assert_eq!(m.engine.name(), "rapier+a*0.98+b*1.02");
+        assert_eq!(m.entry.name, "rapier");
+        for (bad, needle) in [
+            ("nope+a*2", "unknown engine `nope`"),
+            ("rapier+q*2", "unknown parameter `q`"),
+            ("rapier+a", "`a` is not PARAM*FACTOR"),
+            ("rapier+a*-1", "factor `-1` must be a number > 0"),
+            ("rapier+a*nan", "factor `nan`"),
+        ] {
+            let e = by_name("--engine", bad).err().expect(bad).to_string();
+            assert!(e.contains(needle), "{bad}: {e}");
+        }
     }
 
     #[test]

@@ -8,6 +8,7 @@
 //! own state (closed loop), never on another engine's.
 
 use crate::momentum::Momenta;
+use crate::params::Params;
 use crate::scenario::Scenario;
 use crate::state::State;
 
@@ -26,9 +27,16 @@ pub const HINGE_LIMIT: f64 = 0.5;
 /// An engine that can run scenarios.
 pub trait Engine: Send + Sync {
     /// The name users select it by (`--engine NAME`).
-    fn name(&self) -> &'static str;
+    fn name(&self) -> &str;
     /// Builds the engine's model of the scenario at its initial state.
     fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError>;
+    /// The parameters the engine's model of `scenario` is built with, through
+    /// which its samples' momenta, slip and energy are computed: the
+    /// scenario's own, unless the engine deliberately runs others (a mutant
+    /// engine of the comparison).
+    fn model_params(&self, scenario: &Scenario) -> Params {
+        scenario.params
+    }
 }
 
 /// One run in progress.
@@ -105,13 +113,14 @@ impl Trajectory {
 /// at the final time.
 pub fn run(engine: &dyn Engine, scenario: &Scenario) -> Result<Trajectory, EngineError> {
     let mut sim = engine.start(scenario)?;
+    let params = engine.model_params(scenario);
     let sample_steps = scenario.sample_steps();
     let mut samples = Vec::with_capacity(sample_steps.len());
     let mut done = 0;
     for &step in &sample_steps {
         sim.advance(step - done)?;
         done = step;
-        let sample = observe(engine.name(), scenario, sim.as_ref())?;
+        let sample = observe(engine.name(), &params, sim.as_ref())?;
         samples.push(sample);
     }
     Ok(Trajectory {
@@ -121,9 +130,8 @@ pub fn run(engine: &dyn Engine, scenario: &Scenario) -> Result<Trajectory, Engin
     })
 }
 
-fn observe(engine: &str, scenario: &Scenario, sim: &dyn Simulation) -> Result<Sample, EngineError> {
+fn observe(engine: &str, params: &Params, sim: &dyn Simulation) -> Result<Sample, EngineError> {
     let state = sim.state();
-    let params = &scenario.params;
     let sample = Sample {
         state,
         momenta: params.momenta(&state),

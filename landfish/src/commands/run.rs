@@ -23,7 +23,7 @@ pub struct RunArgs {
 }
 
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
-    let engine = (engines::by_name("--engine", &args.engine)?.build)();
+    let engine = engines::by_name("--engine", &args.engine)?.engine;
     let scenario = args.scenario.load()?;
     // Open the output before running, so an unwritable path fails at once.
     let out = args.out.as_deref().map(AtomicFile::create).transpose()?;
