@@ -1,6 +1,8 @@
 //! The accuracy the MuJoCo model states of itself at dt = 1e-3 s, measured
 //! against the analytic reference; the comparison's gates are built from
-//! these numbers (tests in `tests/` re-measure each).
+//! these numbers. The integration tests re-measure each by applying those
+//! gates to every built-in (`tests/integration/agreement.rs`); the
+//! measurements are collected in `docs/mujoco-model.md`, *Accuracy*.
 
 use models::{Accuracy, Measured};
 

@@ -1,13 +1,13 @@
 //! The exported MJCF: deterministic, self-contained, loadable from disk by
 //! plain MuJoCo, and the same model the engine runs.
 
-mod common;
-
-use common::{builtin, reference};
-use models::{Params, Simulation};
-use mujoco_model::{export_mjcf, MujocoSimulation};
+use compare::difference::Differences;
+use models::{Params, Sample, Simulation};
+use mujoco_model::{export_mjcf, MujocoSimulation, ACCURACY};
 use mujoco_rs::mujoco_c::_mjtObjBase;
 use mujoco_rs::prelude::{MjData, MjModel};
+
+use crate::common::{builtin, reference};
 
 #[test]
 fn export_is_byte_deterministic() {
@@ -125,7 +125,9 @@ fn a_run_from_the_file_matches_the_in_process_run() {
 
 /// Stock MuJoCo, no harness: load the file, reset to `initial`, step. The
 /// head is held by the keyframe's ctrl alone, and the run still matches the
-/// reference to the open-loop target (measured 2.3e-4).
+/// reference within the stated open-loop accuracy: measured max |ΔJ_LT|,
+/// |ΔJ_RW|, |Δθ| 2.15e-4, the harness's own run's value (the harness adds
+/// nothing with the head locked: its ctrl stays at φ0, α0 = 0).
 #[test]
 fn stock_mujoco_reproduces_locked_from_the_file_alone() {
     let s = builtin("locked");
@@ -135,15 +137,12 @@ fn stock_mujoco_reproduces_locked_from_the_file_alone() {
     data.reset_keyframe(key).unwrap();
     let r = reference(&s);
     let per_sample = s.steps_per_sample();
-    let mut worst: f64 = 0.0;
-    for sample in &r.samples[1..] {
-        for _ in 0..per_sample {
-            data.step();
-        }
+    let mut differences = Differences::default();
+    let mut observe = |t: f64, data: &MjData<&MjModel>, reference: &Sample| {
         let q = data.qpos();
         let v = data.qvel();
         let state = models::State {
-            t: sample.state.t,
+            t,
             x: q[0],
             y: q[1],
             theta: q[2],
@@ -153,11 +152,26 @@ fn stock_mujoco_reproduces_locked_from_the_file_alone() {
             y_dot: v[1],
             theta_dot: v[2],
         };
-        let j = s.params.momenta(&state);
-        worst = worst
-            .max((j.j_lt - sample.momenta.j_lt).abs())
-            .max((j.j_rw - sample.momenta.j_rw).abs())
-            .max((state.theta - sample.state.theta).abs());
+        let sample = Sample {
+            state,
+            momenta: s.params.momenta(&state),
+            lateral_slip: state.lateral_slip(&s.params),
+            kinetic_energy: state.kinetic_energy(&s.params),
+            hinge_error: state.phi - s.initial.phi,
+        };
+        differences.push(&sample, reference);
+    };
+    observe(0.0, &data, &r.samples[0]);
+    for sample in &r.samples[1..] {
+        for _ in 0..per_sample {
+            data.step();
+        }
+        observe(sample.state.t, &data, sample);
     }
-    assert!(worst <= 1e-3, "max difference {worst:e}");
+    let worst = differences.momentum_heading();
+    println!("stock MuJoCo, locked: {:?}", differences.summary().max);
+    assert!(
+        worst <= ACCURACY.agreement.limit,
+        "max difference {worst:e}"
+    );
 }

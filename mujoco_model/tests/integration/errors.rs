@@ -1,10 +1,9 @@
 //! Failures are reported, in one line naming the cause, never hidden.
 
-mod common;
-
-use common::builtin;
 use models::{Engine, EngineError};
 use mujoco_model::{MjcfError, MujocoEngine, Settings};
+
+use crate::common::builtin;
 
 #[test]
 fn an_uncompensable_wheel_is_refused_in_one_line() {
@@ -13,7 +12,7 @@ fn an_uncompensable_wheel_is_refused_in_one_line() {
         wheel_mass_fraction: 1.0,
         ..Default::default()
     };
-    let err = mujoco_model::engine::build(&builtin("locked"), &settings)
+    let err = mujoco_model::compile::build(&builtin("locked"), &settings)
         .err()
         .unwrap();
     assert!(matches!(err, MjcfError::Infeasible(_)), "{err:?}");

@@ -1,12 +1,12 @@
 //! Lateral slip at the wheel, hinge tracking error, and how the errors
-//! behave as dt is refined. Bounds are the values measured at dt = 1e-3
-//! (`cargo run --release -p mujoco_model --example measure`) with 25 %
-//! headroom for platform rounding; a change to the model that makes the
-//! wheel slide or the servo lag more than that fails here.
+//! behave as dt is refined, measured as the comparison measures them
+//! (`compare::metrics`). Bounds are the values measured at dt = 1e-3
+//! (`cargo test -p mujoco_model --release --test integration diagnostics --
+//! --nocapture` prints them) with 25 % headroom for platform rounding; a
+//! change to the model that makes the wheel slide or the servo lag more
+//! than that fails here.
 
-mod common;
-
-use common::{agreement, builtin};
+use crate::common::{builtin, measure, metrics_of, reference, run_on};
 
 /// (scenario, measured max |slip| (m/s), measured max |φ − φ_c| (rad)).
 const MEASURED: &[(&str, f64, f64)] = &[
@@ -22,14 +22,11 @@ const HEADROOM: f64 = 1.25;
 #[test]
 fn slip_and_hinge_error_stay_at_their_measured_levels() {
     for (name, slip, hinge) in MEASURED {
-        let a = agreement(&builtin(name));
-        println!("{name}: slip {:.3e} m/s, hinge {:.3e} rad", a.slip, a.hinge);
-        assert!(a.slip <= slip * HEADROOM, "{name}: slip {:e} m/s", a.slip);
-        assert!(
-            a.hinge <= hinge * HEADROOM,
-            "{name}: hinge error {:e} rad",
-            a.hinge
-        );
+        let m = measure(&builtin(name));
+        let (s, h) = (m.lateral_slip.max, m.hinge_error.max);
+        println!("{name}: slip {s:.3e} m/s, hinge {h:.3e} rad");
+        assert!(s <= slip * HEADROOM, "{name}: slip {s:e} m/s");
+        assert!(h <= hinge * HEADROOM, "{name}: hinge error {h:e} rad");
     }
 }
 
@@ -47,7 +44,7 @@ fn every_builtin_has_measured_diagnostics() {
 /// θ differences and the slip: first order, MuJoCo's Euler step. The hinge
 /// error falls fourfold: the servo's lag is second order. Measured ratios
 /// dt = 1e-3 → 5e-4: locked 1.93 / 2.04 / 2.02 (J_LT / J_RW / θ), slip
-/// 2.00, hinge 3.99; sine 2.00 / 2.00 / 2.01, slip 2.00, hinge 4.00. The
+/// 2.00, hinge 4.00; sine 2.00 / 1.99 / 2.01, slip 2.00, hinge 4.00. The
 /// bands below accept first and second order and nothing else.
 #[test]
 fn errors_are_first_order_and_hinge_error_second_order_in_dt() {
@@ -55,15 +52,16 @@ fn errors_are_first_order_and_hinge_error_second_order_in_dt() {
         let coarse_s = builtin(name);
         let mut fine_s = coarse_s.clone();
         fine_s.dt /= 2.0;
-        let coarse = agreement(&coarse_s);
-        let fine = agreement(&fine_s);
+        let coarse = measure(&coarse_s);
+        let fine = measure(&fine_s);
+        let (c, f) = (coarse.max_abs_error, fine.max_abs_error);
         let ratios = [
-            coarse.j_lt / fine.j_lt,
-            coarse.j_rw / fine.j_rw,
-            coarse.theta / fine.theta,
-            coarse.slip / fine.slip,
+            c.j_lt / f.j_lt,
+            c.j_rw / f.j_rw,
+            c.theta / f.theta,
+            coarse.lateral_slip.max / fine.lateral_slip.max,
         ];
-        let hinge = coarse.hinge / fine.hinge;
+        let hinge = coarse.hinge_error.max / fine.hinge_error.max;
         println!("{name}: ratios {ratios:?}, hinge {hinge}");
         for r in ratios {
             assert!(
@@ -87,7 +85,7 @@ fn the_wheel_stays_in_contact_well_inside_its_friction_cone() {
     use models::Simulation;
     for name in models::builtin_names() {
         let s = builtin(name);
-        let model = mujoco_model::engine::build(&s, &Default::default())
+        let model = mujoco_model::compile::build(&s, &Default::default())
             .unwrap()
             .model;
         let mut sim = mujoco_model::MujocoSimulation::new(&s, model).unwrap();
@@ -118,10 +116,11 @@ fn the_wheel_stays_in_contact_well_inside_its_friction_cone() {
     }
 }
 
-/// What sets the floor the issue saw: the friction rows' velocity
-/// stabilisation time constant, not dt (mjcf.rs, note 1). With MuJoCo's
-/// default timeconst 0.02 s the locked run is off by ~3e-3 whatever dt;
-/// tied to 2·dt it is 10× smaller. (At timeconst 0.02 s MuJoCo's default
+/// What sets the ~3e-3 floor MuJoCo's defaults leave: the friction rows'
+/// velocity stabilisation time constant, not dt (`docs/mujoco-model.md`,
+/// *The friction time constant*). With MuJoCo's default timeconst 0.02 s
+/// the locked run is off by ~3e-3 whatever dt; tied to 2·dt it is 10×
+/// smaller. (At timeconst 0.02 s MuJoCo's default
 /// solimp lets the 1000 N preload sink the wheel beyond half its radius, so
 /// this comparison uses the stiffer d = 0.99–0.999, which at 2·dt gives the
 /// same agreement as the default, 2.30e-4 against 2.15e-4.) Measured
@@ -138,8 +137,8 @@ fn the_floor_is_set_by_the_friction_timeconst_not_by_dt() {
             ..Default::default()
         };
         let engine = mujoco_model::MujocoEngine { settings };
-        let mj = models::run(&engine, &s).unwrap();
-        common::differences(&mj, &common::reference(&s))
+        let run = run_on(&engine, &s);
+        metrics_of(&s, &run, &reference(&s)).max_abs_error
     };
     let floor = run(1e-3, 0.02);
     let floor_half_dt = run(5e-4, 0.02);
@@ -152,7 +151,7 @@ fn the_floor_is_set_by_the_friction_timeconst_not_by_dt() {
         "halving dt changed the floor by {ratio}"
     );
     assert!(floor.j_lt > 2e-3, "floor {:e}", floor.j_lt);
-    // ...the time constant sets it (measured 13.7x).
+    // ...the time constant sets it (measured 13.6x).
     assert!(
         floor.j_lt > 10.0 * tied.j_lt,
         "{:e} vs {:e}",

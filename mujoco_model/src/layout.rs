@@ -1,0 +1,201 @@
+//! The modelling choices that are not the paper's parameters ([`Settings`])
+//! and the numbers derived from them, the parameters and dt ([`Layout`]):
+//! plain arithmetic, no XML and no MuJoCo.
+//!
+//! Why each default is what it is, with the measurements behind it, is in
+//! `docs/mujoco-model.md` (section *Settings*).
+
+use models::Params;
+
+use crate::error::MjcfError;
+
+/// The modelling choices that are not the paper's parameters. The defaults
+/// are the measured best (`docs/mujoco-model.md`); each is written into the
+/// MJCF, so the file alone reproduces the run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// Wheel mass as a fraction of min(m_t, i_t/a²): 0.1 leaves the tail at
+    /// least 90 % of m_t and 89 % of i_t after compensation.
+    pub wheel_mass_fraction: f64,
+    /// Wheel (sphere) radius as a fraction of a.
+    pub wheel_radius_fraction: f64,
+    /// Wheel inertia I_w (isotropic) as a fraction of M·r²: the added
+    /// rolling mass I_w/r² relative to M.
+    pub wheel_inertia_fraction: f64,
+    /// Preload per unit wheel mass (m/s²): load = this × m_w (1000 N for
+    /// the paper's parameters), far more than the friction ever needs
+    /// (|f_t|/f_n ≤ 0.02 with μ = 1, measured); 1e3 to 1e5 give the same
+    /// results, 1e6 sinks the wheel too deep (docs: *Wheel mass, load and
+    /// start*).
+    pub load_per_wheel_mass: f64,
+    /// Contact friction coefficient μ (both tangent directions).
+    pub friction: f64,
+    /// solref time constant as a multiple of dt: 2 is MuJoCo's smallest
+    /// safe value and dead-beat; MuJoCo's default 0.02 s leaves a slip floor
+    /// of ~3e-3 in J whatever dt (docs: *The friction time constant*).
+    pub timeconst_steps: f64,
+    /// solimp (d0, d_width, width) of the contact: MuJoCo's default (docs:
+    /// *Noslip*).
+    pub solimp: [f64; 3],
+    /// impratio: MuJoCo's default (docs: *Noslip*).
+    pub impratio: f64,
+    /// Noslip iterations and tolerance (docs: *Noslip*).
+    pub noslip_iterations: u32,
+    pub noslip_tolerance: f64,
+    /// Main solver tolerance and iteration cap.
+    pub tolerance: f64,
+    pub iterations: u32,
+    /// MuJoCo's integrator, as written in the MJCF: "Euler" (docs: *The
+    /// integrator*).
+    pub integrator: &'static str,
+    /// Hinge servo gains, kv = kv_steps·I_φ/dt and kp = kp_steps·I_φ/dt²,
+    /// with I_φ the hinge's effective inertia when x, y, θ are free,
+    /// 1/I_φ = 1/i_t + 1/(i_h + m_h·b²·m_t/M) (the wheel's constraint only
+    /// adds to it). Both gains are explicit under the Euler integrator;
+    /// semi-implicit Euler on I·ë + kv·ė + kp·e = 0 is stable for
+    /// kp_steps < 2·(2 − kv_steps), and 1, 0.5 give ω·dt ≤ 0.7 and damping
+    /// ratio ≥ 0.7.
+    pub kv_steps: f64,
+    pub kp_steps: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            wheel_mass_fraction: 0.1,
+            wheel_radius_fraction: 0.05,
+            wheel_inertia_fraction: 1e-5,
+            load_per_wheel_mass: 1e4,
+            friction: 1.0,
+            timeconst_steps: 2.0,
+            solimp: [0.9, 0.95, 0.001],
+            impratio: 1.0,
+            noslip_iterations: 30,
+            noslip_tolerance: 1e-10,
+            tolerance: 1e-12,
+            iterations: 100,
+            integrator: "Euler",
+            kv_steps: 1.0,
+            kp_steps: 0.5,
+        }
+    }
+}
+
+/// Stretch of the preload spring (m): the spring's rest position sits this
+/// far below the ground, so that the load varies by only depth/stretch
+/// (< 1e-3) as the wheel settles.
+pub const SPRING_STRETCH: f64 = 1.0;
+
+/// The derived numbers that go into the file (SI units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Layout {
+    pub wheel_mass: f64,
+    pub wheel_radius: f64,
+    pub wheel_inertia: f64,
+    /// The wheel's preload (N).
+    pub load: f64,
+    /// The preload spring on `wheel_z`: stiffness (N/m) and rest position
+    /// (m), load/[`SPRING_STRETCH`] and −[`SPRING_STRETCH`].
+    pub spring_stiffness: f64,
+    pub spring_rest: f64,
+    /// Tail body after compensation: mass, forward offset of its centre
+    /// from T, inertia about its own centre (z).
+    pub tail_mass: f64,
+    pub tail_com: f64,
+    pub tail_inertia: f64,
+    pub kp: f64,
+    pub kv: f64,
+    /// The contact's solref time constant (s).
+    pub timeconst: f64,
+}
+
+impl Layout {
+    /// The numbers for `params` at step `dt` (s) under `s`; refused when the
+    /// wheel's compensation leaves the tail no positive mass or inertia.
+    pub fn new(params: &Params, dt: f64, s: &Settings) -> Result<Layout, MjcfError> {
+        let (m_t, i_t, a) = (params.m_t, params.i_t, params.a);
+        let wheel_mass = s.wheel_mass_fraction * m_t.min(i_t / (a * a));
+        let wheel_radius = s.wheel_radius_fraction * a;
+        let wheel_inertia = s.wheel_inertia_fraction * params.total_mass() * wheel_radius.powi(2);
+        let tail_mass = m_t - wheel_mass;
+        let tail_com = a * wheel_mass / tail_mass;
+        let tail_inertia =
+            i_t - wheel_inertia - wheel_mass * a * a - tail_mass * tail_com * tail_com;
+        if !(tail_mass > 0.0 && tail_inertia > 0.0) {
+            return Err(MjcfError::Infeasible(format!(
+                "tail mass {tail_mass} kg and inertia {tail_inertia} kg·m² must stay > 0 \
+                 (wheel {wheel_mass} kg at a = {a} m)"
+            )));
+        }
+        let i_head_free = params.i_h + params.m_h * params.b * params.b * m_t / params.total_mass();
+        let i_hinge = 1.0 / (1.0 / i_t + 1.0 / i_head_free);
+        let load = s.load_per_wheel_mass * wheel_mass;
+        Ok(Layout {
+            wheel_mass,
+            wheel_radius,
+            wheel_inertia,
+            load,
+            spring_stiffness: load / SPRING_STRETCH,
+            spring_rest: -SPRING_STRETCH,
+            tail_mass,
+            tail_com,
+            tail_inertia,
+            kp: s.kp_steps * i_hinge / (dt * dt),
+            kv: s.kv_steps * i_hinge / dt,
+            timeconst: s.timeconst_steps * dt,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper() -> Params {
+        models::builtin("locked").expect("built-in").params
+    }
+
+    /// Tail + wheel must be the paper's tail: mass m_t, centre at T and
+    /// inertia i_t about T.
+    #[test]
+    fn tail_and_wheel_together_are_the_papers_tail() {
+        let p = paper();
+        let l = Layout::new(&p, 1e-3, &Settings::default()).unwrap();
+        let a = p.a;
+        let mass = l.tail_mass + l.wheel_mass;
+        let moment = l.tail_mass * l.tail_com - l.wheel_mass * a;
+        let inertia = l.tail_inertia
+            + l.tail_mass * l.tail_com * l.tail_com
+            + l.wheel_inertia
+            + l.wheel_mass * a * a;
+        assert!((mass - p.m_t).abs() <= 1e-15 * p.m_t, "mass {mass}");
+        assert!(moment.abs() <= 1e-15, "first moment {moment}");
+        assert!(
+            (inertia - p.i_t).abs() <= 1e-15 * p.i_t,
+            "inertia {inertia}"
+        );
+    }
+
+    #[test]
+    fn gains_and_time_constant_scale_with_dt() {
+        let p = paper();
+        let s = Settings::default();
+        let coarse = Layout::new(&p, 2e-3, &s).unwrap();
+        let fine = Layout::new(&p, 1e-3, &s).unwrap();
+        assert!((fine.kp / coarse.kp - 4.0).abs() < 1e-12);
+        assert!((fine.kv / coarse.kv - 2.0).abs() < 1e-12);
+        assert_eq!(fine.timeconst, 2e-3);
+        assert_eq!(fine.spring_stiffness, fine.load);
+        assert_eq!(fine.spring_rest, -SPRING_STRETCH);
+    }
+
+    #[test]
+    fn a_wheel_as_heavy_as_the_tail_is_refused() {
+        let s = Settings {
+            wheel_mass_fraction: 1.0,
+            ..Default::default()
+        };
+        let err = Layout::new(&paper(), 1e-3, &s).unwrap_err();
+        assert!(matches!(err, MjcfError::Infeasible(_)), "{err:?}");
+    }
+}

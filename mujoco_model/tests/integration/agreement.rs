@@ -1,0 +1,210 @@
+//! MuJoCo against the reference at each scenario's dt = 1e-3, over the
+//! whole run, sampled every 0.01 s, judged by the gates the comparison
+//! builds from [`ACCURACY`]: open loop the limit is the stated agreement,
+//! ACCURACY.agreement.limit = 1e-3; closed loop it is that times the
+//! scenario's amplification A (`compare::amplification`, a change of θ0 by
+//! 1e-8 on the reference).
+//!
+//! Every number below was measured with
+//! `cargo test -p mujoco_model --release --test integration agreement -- --nocapture`,
+//! which prints each one.
+
+use compare::gates::GateResult;
+use models::Scenario;
+use mujoco_model::ACCURACY;
+
+use crate::common::{builtin, judge, measure, random_open_loop};
+
+/// Asserts `value` lies within ±[`BAND`] of `measured`: used where a run
+/// is known to exceed its bound, so that the excess is pinned rather than
+/// skipped, and where a gate cannot fail; either way a change is noticed.
+///
+/// The band: two-step's first stage and the random sine gaits moved by at
+/// most 6e-5 relative when sampled every 1e-3 s instead of 0.01 s,
+/// translated by (3, −2) m, or rotated by +1 or −0.7 rad (θ0 and every
+/// θ_d); they, heading-k10 and two-step did not move in five digits with
+/// 60 noslip iterations, noslip tolerance 1e-12 or solver tolerance 1e-10.
+/// ±5 % is over 500 times that spread, room for another platform's
+/// rounding, and still notices a change of the error by a twentieth.
+fn assert_at_measured(what: &str, value: f64, measured: f64) {
+    let relative = value / measured - 1.0;
+    assert!(
+        relative.abs() <= BAND,
+        "{what}: {value:.5e} is {:+.2} % from the measured {measured:.5e}",
+        100.0 * relative
+    );
+}
+
+const BAND: f64 = 0.05;
+
+fn print_gates(name: &str, amplification: Option<f64>, gates: &[GateResult]) {
+    println!("{name}: A = {amplification:?}");
+    for g in gates {
+        println!(
+            "  {:?}: {:.4e} / limit {:.4e} = {:.4}{}",
+            g.quantity,
+            g.value,
+            g.limit,
+            g.value / g.limit,
+            if g.vacuous { " (cannot fail here)" } else { "" }
+        );
+    }
+}
+
+/// Measured max |ΔJ_LT| / |ΔJ_RW| / |Δθ| at dt = 1e-3: locked 2.15e-4 /
+/// 1.15e-4 / 1.78e-4, sine 4.75e-4 / 2.45e-4 / 8.5e-5, locked-c1-negative
+/// 2.12e-4 / 1.50e-4 / 3.77e-4. The other gates, measured: slip over its
+/// first-order scale 0.950 (locked and locked-c1-negative), 0.271 (sine);
+/// energy drift 2.50e-5 (locked), 1.62e-4 (locked-c1-negative, 60 s);
+/// hinge error ≤ 1.8e-6 rad.
+#[test]
+fn open_loop_builtins_pass_every_gate_of_the_stated_accuracy() {
+    for name in models::builtin_names() {
+        let s = builtin(name);
+        if s.control.is_closed_loop() {
+            continue;
+        }
+        let judged = judge(&s);
+        let d = judged.metrics.max_abs_error;
+        print_gates(name, judged.amplification, &judged.gates);
+        println!(
+            "  |ΔJ_LT| {:.3e}, |ΔJ_RW| {:.3e}, |Δθ| {:.3e}",
+            d.j_lt, d.j_rw, d.theta
+        );
+        for (what, value) in [("|ΔJ_LT|", d.j_lt), ("|ΔJ_RW|", d.j_rw), ("|Δθ|", d.theta)] {
+            assert!(
+                value <= ACCURACY.agreement.limit,
+                "{name}: {what} = {value:e}"
+            );
+        }
+        for g in &judged.gates {
+            assert!(g.passed, "{name}: {g:?}");
+        }
+    }
+}
+
+/// Measured, agreement gate (max |ΔJ_LT|, |ΔJ_RW|, |Δθ| over 1e-3·A):
+/// heading-k5 0.4934 / 1.327 (A = 1327) = 0.372; heading-k10 7.599 / 28.44
+/// (A = 2.844e4) = 0.267; two-step 4.564 / 35.37 (A = 3.537e4) = 0.129.
+/// On heading-k10 and two-step the limit exceeds the range the reference
+/// sweeps (9.25 and 10.2), so the gate cannot fail there and says so; for
+/// those two the test pins the measured value instead (±[`BAND`]), the
+/// only way a change would be noticed. Final headings are within the
+/// settling band: 8.6e-3 rad (heading-k5), 7.3e-4 rad (heading-k10).
+#[test]
+fn closed_loop_builtins_pass_every_gate_of_the_stated_accuracy_times_the_amplification() {
+    let vacuous_measured = [("heading-k10", 7.599), ("two-step", 4.564)];
+    for name in models::builtin_names() {
+        let s = builtin(name);
+        if !s.control.is_closed_loop() {
+            continue;
+        }
+        let judged = judge(&s);
+        print_gates(name, judged.amplification, &judged.gates);
+        for g in &judged.gates {
+            assert!(g.passed, "{name}: {g:?}");
+        }
+        let agreement = judged.agreement();
+        match vacuous_measured.iter().find(|(n, _)| *n == name) {
+            Some((_, measured)) => {
+                assert!(agreement.vacuous, "{name}: {agreement:?}");
+                assert_at_measured(name, agreement.value, *measured);
+            }
+            None => assert!(!agreement.vacuous, "{name}: {agreement:?}"),
+        }
+    }
+}
+
+/// two-step up to its switch at t = 20 s, where the head spins up fastest.
+fn two_step_first_stage() -> Scenario {
+    let mut s = builtin("two-step");
+    s.name = "two-step (first stage)".to_string();
+    s.duration = 20.0;
+    s
+}
+
+/// A known limit: on two-step's first 20 s MuJoCo's error exceeds the
+/// amplified accuracy. Measured at dt = 1e-3: A = 366.7, limit 1e-3·A =
+/// 0.3667, max |ΔJ_RW| 0.6406 (|ΔJ_LT| 0.158, |Δθ| 0.109), so the value is
+/// 1.747 times the limit. The amplification model takes MuJoCo's error as
+/// a heading error of the open-loop size, 1e-3, made early in the run; in
+/// this stage MuJoCo's first-order error per unit time is larger than in
+/// the open-loop runs that bound was read from. It is first order in dt:
+/// at dt = 5e-4 the value is 0.3154 (0.860 of the limit, which then
+/// passes), at 2.5e-4 0.1567. (Over the whole 60 s run the gate passes,
+/// but vacuously: see above.)
+#[test]
+fn two_step_first_stage_exceeds_the_amplified_accuracy_by_the_measured_amount() {
+    let s = two_step_first_stage();
+    let judged = judge(&s);
+    print_gates(&s.name, judged.amplification, &judged.gates);
+    let agreement = judged.agreement();
+    assert!(!agreement.vacuous, "{agreement:?}");
+    assert!(!agreement.passed, "it passes now: {agreement:?}");
+    assert_at_measured(&s.name, agreement.value / agreement.limit, 1.747);
+}
+
+/// Seeds of `random_open_loop`: even ones lock the head, odd ones drive it
+/// with a sine gait.
+const LOCKED_SEEDS: [u64; 3] = [2, 4, 6];
+const SINE_SEEDS: [u64; 3] = [1, 3, 7];
+
+/// Measured max |ΔJ_LT|, |ΔJ_RW|, |Δθ| 1.22e-5, 1.76e-5, 2.09e-5 (seeds 2,
+/// 4, 6).
+#[test]
+fn random_locked_scenarios_agree_within_the_stated_accuracy() {
+    for seed in LOCKED_SEEDS {
+        let s = random_open_loop(seed);
+        let d = measure(&s).max_abs_error;
+        println!("{}: {d:?}", s.name);
+        assert!(
+            d.momentum_heading() <= ACCURACY.agreement.limit,
+            "{}: {d:?}",
+            s.name
+        );
+    }
+}
+
+/// A known limit: at dt = 1e-3 these random gaits (faster than the
+/// paper's) exceed the open-loop bound of 1e-3. Measured max |ΔJ_LT|,
+/// |ΔJ_RW|, |Δθ|: 1.186e-3 (seed 1, in J_LT), 2.863e-3 (seed 3, J_LT),
+/// 2.103e-3 (seed 7, J_RW). The excess is MuJoCo's first-order Euler
+/// integration error, not slip (a smaller slip by a 1.5× faster friction
+/// correction left |ΔJ| unchanged): a quarter of dt divides it by 3.96 to
+/// 4.02, see `random_sine_gaits_agree_within_the_stated_accuracy_at_quarter_dt`.
+#[test]
+fn random_sine_gaits_exceed_1e3_at_dt_1e3_by_the_measured_amount() {
+    let measured = [1.186e-3, 2.863e-3, 2.103e-3];
+    // Every seed is run and printed before any assertion, so one run
+    // reports all the measured values.
+    let values: Vec<(String, f64)> = SINE_SEEDS
+        .iter()
+        .map(|&seed| {
+            let s = random_open_loop(seed);
+            let d = measure(&s).max_abs_error;
+            println!("{}: {d:?}", s.name);
+            (s.name, d.momentum_heading())
+        })
+        .collect();
+    for ((name, value), measured) in values.iter().zip(measured) {
+        assert!(value > &ACCURACY.agreement.limit, "{name}: {value:e}");
+        assert_at_measured(name, *value, measured);
+    }
+}
+
+/// Measured max |ΔJ_LT|, |ΔJ_RW|, |Δθ| at dt = 2.5e-4: 2.95e-4, 7.13e-4,
+/// 5.31e-4 (seeds 1, 3, 7).
+#[test]
+fn random_sine_gaits_agree_within_the_stated_accuracy_at_quarter_dt() {
+    for seed in SINE_SEEDS {
+        let mut s = random_open_loop(seed);
+        s.dt /= 4.0;
+        let d = measure(&s).max_abs_error;
+        println!("{} at dt = {}: {d:?}", s.name, s.dt);
+        assert!(
+            d.momentum_heading() <= ACCURACY.agreement.limit,
+            "{}: {d:?}",
+            s.name
+        );
+    }
+}
