@@ -22,6 +22,8 @@
 //!   only over W;
 //! - [`mutant`]: engines run with deliberately wrong parameters, to
 //!   measure what the comparison can detect;
+//! - [`extrapolation`]: model error apart from step error (Richardson from
+//!   dt, dt/2, dt/4);
 //! - [`convergence`]: error against dt, observed order and floor;
 //! - [`claims`]: the paper's qualitative claims, judged on one engine's
 //!   runs; [`series`]: the small statistics they use.
@@ -33,6 +35,7 @@ pub mod comparison;
 pub mod convergence;
 pub mod difference;
 pub mod error;
+pub mod extrapolation;
 pub mod gates;
 pub mod metrics;
 pub mod mutant;

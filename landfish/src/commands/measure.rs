@@ -30,6 +30,23 @@ pub enum Measurement {
     /// The rapier engines with other solver settings or without the
     /// multibody workarounds, against the reference.
     RapierVariants(RapierVariantsArgs),
+    /// Each engine's model error: its runs at dt, dt/2, dt/4 extrapolated to
+    /// dt → 0 and compared with the reference.
+    ModelError(ModelErrorArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct ModelErrorArgs {
+    /// Scenarios (built-in names or files); default: every built-in.
+    #[arg(long = "scenario")]
+    pub scenarios: Vec<String>,
+    /// Comma-separated engines, mutants included (default: every engine but
+    /// the reference).
+    #[arg(long)]
+    pub engines: Option<String>,
+    /// The order the extrapolation assumes.
+    #[arg(long, default_value_t = 1)]
+    pub order: u32,
 }
 
 #[derive(Debug, Args)]
@@ -70,6 +87,7 @@ pub fn run(args: &MeasureArgs) -> Result<(), CliError> {
     match &args.measurement {
         Measurement::Sensitivity(a) => sensitivity(a),
         Measurement::RapierVariants(a) => rapier_variants(a),
+        Measurement::ModelError(a) => model_error(a),
     }
 }
 
@@ -168,6 +186,41 @@ fn rapier_variants(args: &RapierVariantsArgs) -> Result<(), CliError> {
         }
         let result = compare::comparison::run(&scenario, &engines, &compare::Settings::default())?;
         print!("{}", compare_command::text(&result));
+    }
+    Ok(())
+}
+
+fn model_error(args: &ModelErrorArgs) -> Result<(), CliError> {
+    let engines = crate::engines::selected(args.engines.as_deref())?;
+    println!("scenario engine ratio asymptotic step_error model_error uncertainty");
+    for scenario in scenarios(&args.scenarios)? {
+        let reference = compare::reference::run(&scenario)?;
+        for e in &engines {
+            let engine = e.engine.as_ref();
+            let base = match models::run(engine, &scenario) {
+                Ok(run) => run,
+                Err(err) => {
+                    println!("{} {} failed: {err}", scenario.name, engine.name());
+                    continue;
+                }
+            };
+            match compare::extrapolation::model_error(
+                engine, &scenario, &base, &reference, args.order,
+            )? {
+                Ok(m) => println!(
+                    "{} {} {:.3} {} {:.3e} {} {:.3e}",
+                    scenario.name,
+                    engine.name(),
+                    m.ratio,
+                    m.asymptotic,
+                    m.step_error,
+                    m.model_error
+                        .map_or("-".to_string(), |v| format!("{v:.3e}")),
+                    m.uncertainty
+                ),
+                Err(err) => println!("{} {} failed: {err}", scenario.name, engine.name()),
+            }
+        }
     }
     Ok(())
 }
