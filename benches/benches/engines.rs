@@ -87,8 +87,8 @@ fn engines(c: &mut Criterion<ThreadCpuTime>) {
     paired_ratios(&scenario);
 }
 
-/// The target ratios once more, from paired runs (see
-/// [`common::paired_ratio`]): printed, not asserted.
+/// The harness-to-raw ratios (and RK4 against raw MuJoCo) once more, from
+/// paired runs (see [`common::paired_ratio`]): printed, not asserted.
 fn paired_ratios(scenario: &Scenario) {
     const PAIRS: usize = 30;
     let rapier = RapierEngine::default();

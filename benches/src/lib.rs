@@ -1,34 +1,41 @@
-//! Shared set-up of landfish's criterion benches (issue 6): the benchmark
-//! scenario, and each physics engine's own stepping loop ("raw") over the
-//! same model and control as its harness engine, written directly against
-//! rapier2d and mujoco-rs, so that the benches measure what the harness
+//! Shared set-up of landfish's criterion benches: the benchmark scenario,
+//! and each physics engine's own stepping loop ("raw") over the same model
+//! and control as its harness engine, stepped directly with rapier2d and
+//! mujoco-rs, so that the benches measure what the harness
 //! (`models::Engine` / `Simulation`) adds to a step.
 //!
 //! - [`scenario`]: one simulated second of the built-in `sine` at a given dt.
-//! - [`RawRapier`]: the `rapier` engine's multibody (free tail root, the
-//!   root angle seeded, joint damping zeroed, lateral-lock wheel joint
-//!   re-anchored every step, hinge velocity motor) built and stepped with
-//!   rapier alone.
+//! - [`RawRapier`]: the `rapier` engine's multibody, built by the engine's
+//!   own [`RapierEngine::build`] (so the set-up is written once) and stepped
+//!   with rapier alone: the hinge motor's target, the wheel's re-anchoring,
+//!   `PhysicsWorld::step`.
 //! - [`RawMujoco`]: the exported MJCF loaded and stepped with mujoco-rs
 //!   alone, the two servos' ctrl set every step.
 //! - [`check_raw_matches_harness`]: the raw loops reproduce their harness
-//!   engines bit for bit; the benches call it before timing anything.
+//!   engines bit for bit; `tests/raw_matches_harness.rs` checks it (so
+//!   `cargo xtask test` sees drift), and the `engines` bench again before
+//!   timing anything.
 //!
-//! The bench targets: `engines` (the six ids of issue 6, plus the target
-//! ratios from paired runs), `scaling` (cost per simulated second against
-//! dt; one against two cores) and `profile` (a fixed amount of work for
-//! callgrind or perf). `scripts/ratios.py` summarises a run from criterion's
-//! JSON, `scripts/mujoco_rollout.py` times MuJoCo's own C loop
-//! (`mujoco.rollout`) on the exported model.
+//! The bench targets: `engines` (analytic/rk4, analytic/adaptive,
+//! rapier/harness, rapier/raw, mujoco/harness, mujoco/raw, plus the
+//! harness-to-raw ratios from paired runs), `scaling` (cost per simulated
+//! second against dt; one against two cores) and `profile` (a fixed
+//! amount of work for callgrind or perf). `scripts/ratios.py` summarises a
+//! run from criterion's JSON, `scripts/mujoco_rollout.py` times MuJoCo's
+//! own C loop (`mujoco.rollout`) on the exported model.
 //!
 //! Both raw loops drive the hinge with the harness's own command
 //! integrator, [`models::HingeCommand`], evaluated each step on the
 //! engine's own heading, as the harness engines do.
 
 use models::{Engine, HingeCommand, Scenario, Simulation, State};
+use mujoco_model::MujocoEngine;
 use mujoco_rs::mujoco_c::_mjtObjBase;
 use mujoco_rs::prelude::{MjData, MjModel};
-use rapier2d_f64::prelude::*;
+use rapier2d_f64::prelude::JointAxis;
+use rapier_model::hinge::{motor_target, HINGE_MOTOR_DAMPING};
+use rapier_model::multibody::{ANGLE_COORD, THETA_DOF};
+use rapier_model::{MultibodyWorld, RapierEngine};
 
 /// The step of the `engines` bench (s).
 pub const BENCH_DT: f64 = 1e-3;
@@ -63,16 +70,11 @@ pub fn run_harness(engine: &dyn Engine, scenario: &Scenario) -> State {
     sim.state()
 }
 
-use rapier_model::hinge::{motor_target, HINGE_MOTOR_DAMPING};
-
-/// The `rapier` engine's model, built and stepped by rapier alone.
+/// The `rapier` engine's model, stepped by rapier alone: the world comes
+/// from [`RapierEngine::build`], the one builder the engine uses too; the
+/// loop is this crate's own.
 pub struct RawRapier {
-    world: PhysicsWorld,
-    tail: RigidBodyHandle,
-    hinge: MultibodyJointHandle,
-    tail_link: usize,
-    wheel: ImpulseJointHandle,
-    a: f64,
+    model: MultibodyWorld,
     dt: f64,
     steps_done: u64,
     command: HingeCommand,
@@ -80,86 +82,11 @@ pub struct RawRapier {
 
 impl RawRapier {
     pub fn new(scenario: &Scenario) -> RawRapier {
-        let p = scenario.params;
-        let s = scenario.initial.state(&p);
-        let mut world = PhysicsWorld::new();
-        world.gravity = Vector::ZERO;
-        world.integration_parameters.dt = scenario.dt;
-        let psi = s.theta + s.phi;
-        let psi_dot = s.theta_dot + s.alpha;
-        let (head_x, head_y) = s.head_position(&p);
-        let body = |x: f64, y: f64, angle: f64, m: f64, i: f64, vx: f64, vy: f64, w: f64| {
-            RigidBodyBuilder::dynamic()
-                .pose(Pose::new(Vector::new(x, y), angle))
-                .additional_mass_properties(MassProperties::new(Vector::ZERO, m, i))
-                .linvel(Vector::new(vx, vy))
-                .angvel(w)
-                .can_sleep(false)
-                .allow_fast_rotation(true)
-                .build()
-        };
-        let tail = world.bodies.insert(body(
-            s.x,
-            s.y,
-            s.theta,
-            p.m_t,
-            p.i_t,
-            s.x_dot,
-            s.y_dot,
-            s.theta_dot,
-        ));
-        let head = world.bodies.insert(body(
-            head_x,
-            head_y,
-            psi,
-            p.m_h,
-            p.i_h,
-            s.x_dot - p.b * psi.sin() * psi_dot,
-            s.y_dot + p.b * psi.cos() * psi_dot,
-            psi_dot,
-        ));
-        let hinge_joint = RevoluteJointBuilder::new()
-            .local_anchor1(Vector::ZERO)
-            .local_anchor2(Vector::new(-p.b, 0.0))
-            .contacts_enabled(false)
-            .build();
-        let hinge = world
-            .multibody_joints
-            .insert(tail, head, hinge_joint, true)
-            .expect("rapier takes the hinge");
-        let tail_link = world
-            .multibody_joints
-            .rigid_body_link(tail)
-            .expect("the tail is a link")
-            .id;
-        {
-            let (multibody, _) = world.multibody_joints.get_mut(hinge).expect("inserted");
-            multibody.forward_kinematics(&world.bodies, true);
-            multibody.damping_mut().fill(0.0);
-            multibody.apply_displacements(&[0.0, 0.0, s.theta, s.phi]);
-            multibody.forward_kinematics(&world.bodies, true);
-            multibody.update_rigid_bodies(&mut world.bodies, true);
-            multibody.generalized_velocity_mut().copy_from_slice(&[
-                s.x_dot,
-                s.y_dot,
-                s.theta_dot,
-                s.alpha,
-            ]);
-        }
-        let ground = world.bodies.insert(RigidBodyBuilder::fixed().build());
-        let mut wheel = GenericJointBuilder::new(JointAxesMask::LIN_Y)
-            .local_frame1(Pose::from_translation(Vector::new(-p.a, 0.0)))
-            .softness(SpringCoefficients::new(0.0, 1.0))
-            .build();
-        wheel.set_local_frame2(contact_frame(world.bodies[tail].position(), p.a));
-        let wheel = world.impulse_joints.insert(tail, ground, wheel, true);
+        let model = RapierEngine::default()
+            .build(scenario)
+            .expect("rapier builds the landfish");
         RawRapier {
-            world,
-            tail,
-            hinge,
-            tail_link,
-            wheel,
-            a: p.a,
+            model,
             dt: scenario.dt,
             steps_done: 0,
             command: HingeCommand::new(scenario),
@@ -168,65 +95,36 @@ impl RawRapier {
 
     /// Takes `steps` steps.
     pub fn run(&mut self, steps: u64) {
+        let model = &mut self.model;
         for _ in 0..steps {
-            let (multibody, head_link) = self
+            let (multibody, head_link) = model
                 .world
                 .multibody_joints
-                .get_mut(self.hinge)
+                .get_mut(model.hinge)
                 .expect("the hinge multibody");
             let theta = multibody
-                .link(self.tail_link)
+                .link(model.tail_link)
                 .expect("tail")
                 .joint()
-                .coords()[2];
-            let theta_dot = multibody.generalized_velocity()[2];
+                .coords()[ANGLE_COORD];
+            let theta_dot = multibody.generalized_velocity()[THETA_DOF];
             let head = multibody.link_mut(head_link).expect("head");
-            let phi = head.joint().coords()[2];
+            let phi = head.joint().coords()[ANGLE_COORD];
             let command = self.command.advance(theta, theta_dot);
             let target = motor_target(&command, phi, self.dt);
             head.joint
                 .data
                 .set_motor(JointAxis::AngX, 0.0, target, 0.0, HINGE_MOTOR_DAMPING);
-            let frame = contact_frame(self.world.bodies[self.tail].position(), self.a);
-            self.world
-                .impulse_joints
-                .get_mut(self.wheel, false)
-                .expect("the wheel joint")
-                .data
-                .set_local_frame2(frame);
-            self.world.step();
+            model.wheel.reanchor(&mut model.world, model.tail);
+            model.world.step();
             self.steps_done += 1;
         }
     }
 
     /// The state in the common frame.
     pub fn state(&self) -> State {
-        let (multibody, head_link) = self
-            .world
-            .multibody_joints
-            .get(self.hinge)
-            .expect("the hinge multibody");
-        let angle = |link: usize| multibody.link(link).expect("a link").joint().coords()[2];
-        let v = multibody.generalized_velocity();
-        let t_pos = self.world.bodies[self.tail].translation();
-        State {
-            t: self.steps_done as f64 * self.dt,
-            x: t_pos.x,
-            y: t_pos.y,
-            theta: angle(self.tail_link),
-            phi: angle(head_link),
-            alpha: v[3],
-            x_dot: v[0],
-            y_dot: v[1],
-            theta_dot: v[2],
-        }
+        self.model.state(self.steps_done as f64 * self.dt)
     }
-}
-
-/// The wheel's contact point, `a` behind the tail's origin, with the tail's
-/// heading: the ground frame of the wheel joint.
-fn contact_frame(tail: &Pose, a: f64) -> Pose {
-    Pose::from_parts(tail.transform_point(Vector::new(-a, 0.0)), tail.rotation)
 }
 
 /// The scenario's exported MJCF (`landfish export-mjcf`), compiled.
@@ -309,12 +207,26 @@ impl RawMujoco {
 /// time the same computation.
 pub fn check_raw_matches_harness(scenario: &Scenario) {
     let steps = scenario.steps();
-    let mut rapier = RawRapier::new(scenario);
-    rapier.run(steps);
-    let harness = run_harness(&rapier_model::RapierEngine::default(), scenario);
-    assert_eq!(rapier.state(), harness, "raw rapier differs from `rapier`");
-    let mut mujoco = RawMujoco::new(scenario, mujoco_model(scenario));
-    mujoco.run(steps);
-    let harness = run_harness(&mujoco_model::MujocoEngine::default(), scenario);
-    assert_eq!(mujoco.state(), harness, "raw MuJoCo differs from `mujoco`");
+    let rapier = RapierEngine::default();
+    let mut raw = RawRapier::new(scenario);
+    raw.run(steps);
+    let harness = run_harness(&rapier, scenario);
+    assert_eq!(
+        raw.state(),
+        harness,
+        "raw rapier differs from `{}` on {}",
+        rapier.name(),
+        scenario.name
+    );
+    let mujoco = MujocoEngine::default();
+    let mut raw = RawMujoco::new(scenario, mujoco_model(scenario));
+    raw.run(steps);
+    let harness = run_harness(&mujoco, scenario);
+    assert_eq!(
+        raw.state(),
+        harness,
+        "raw MuJoCo differs from `{}` on {}",
+        mujoco.name(),
+        scenario.name
+    );
 }

@@ -38,7 +38,7 @@ pub const MULTIBODY_ACCURACY: Accuracy = Accuracy {
 };
 
 /// `rapier-impulse`: one PGS sweep per substep leaves one step's residual
-/// in the hinge motor's row: measured ≤ 5.8e-6 rad (two-step), 3.3e-6
+/// in the hinge motor's row: measured ≤ 5.75e-6 rad (two-step), 3.3e-6
 /// (heading-k10), 4e-9 (locked).
 pub const IMPULSE_ACCURACY: Accuracy = Accuracy {
     agreement: AGREEMENT,
@@ -46,6 +46,6 @@ pub const IMPULSE_ACCURACY: Accuracy = Accuracy {
     energy_drift: Some(ENERGY),
     hinge_error: Some(Measured::new(
         1.2e-5,
-        "one step's PGS residual: measured ≤ 5.8e-6",
+        "one step's PGS residual: measured ≤ 5.75e-6",
     )),
 };

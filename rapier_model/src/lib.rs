@@ -22,15 +22,16 @@
 //! by rapier's joint solver, with the same wheel and the same hinge command.
 //! A plain multibody build fails (|ΔJ_LT| ≈ 2 on `locked`): rapier 0.36.1
 //! drops a free 2D root's initial rotation on the first step and damps
-//! multibody angular degrees of freedom by default; [`multibody`] explains
-//! both and how they are worked around, `tests/rapier_defects.rs`
-//! reproduces them.
+//! multibody angular degrees of freedom by default; [`multibody`] works
+//! around both.
 //!
 //! Measured at dt = 1e-3 (rapier's default 4 substeps × 1 PGS sweep), both
 //! variants agree with the adaptive reference to ≤ 3e-4 in J_LT, J_RW and
 //! θ over every open-loop built-in; the error is first order in dt, and the
-//! wheel's largest lateral slip is at most dt·max|v|(|θ̇| + |α|)/2 (see the
-//! tests for the closed-loop bounds and every number).
+//! wheel's largest lateral slip is at most dt·max|v|(|θ̇| + |α|)/2. The
+//! bounds each variant states of itself are in [`accuracy`]; the model, the
+//! two workarounds and every measured number, with the test or command
+//! that reproduces it, are in `docs/rapier-model.md`.
 
 pub mod accuracy;
 pub mod hinge;
@@ -42,4 +43,5 @@ pub mod wheel;
 pub use accuracy::{IMPULSE_ACCURACY, MULTIBODY_ACCURACY};
 pub use impulse::{ImpulseSimulation, RapierImpulseEngine};
 pub use model::SolverSettings;
-pub use multibody::{MultibodyFixes, MultibodyRoot, RapierEngine};
+pub use multibody::{MultibodyFixes, MultibodyRoot, MultibodyWorld, RapierEngine};
+pub use wheel::Wheel;

@@ -23,22 +23,16 @@ use rapier2d_f64::prelude::*;
 /// defaults, 4 substeps of one PGS sweep each.
 ///
 /// Kept at the defaults because they measured best among the settings
-/// tried (`examples/agreement.rs --substeps N --pgs N`, dt = 1e-3, locked
-/// and sine): one substep left 7× larger momentum errors (2.2e-4 against
-/// 3.3e-5 in J_LT, locked), because the multibody's mass matrix and
-/// Coriolis terms and every body's position are then updated once per step
-/// instead of four times; more PGS sweeps changed the open-loop errors by
-/// less than 2× and only moved the hinge residual of `rapier-impulse`,
-/// already below 6e-6 rad with one sweep.
+/// tried: one substep left 8× larger momentum errors (the multibody's
+/// mass matrix and every body's position are then updated once per step
+/// instead of four times), four PGS sweeps changed the open-loop errors by
+/// less than 1.3×. The numbers, and how to reproduce them, are in
+/// `docs/rapier-model.md`.
 ///
-/// Substeps interact with the wheel's re-anchoring (see [`crate::wheel`]):
-/// the anchor is placed once per step, and rapier applies the wheel's
-/// impulse at the ground anchor, so in substep k (of n) it acts a distance
-/// v·(k−1)·dt/n behind the contact point, while each substep's position
-/// update turns the lateral axis by θ̇·dt/n after the velocity solve. The two
-/// first-order slips have opposite signs: the last substep leaves a slip of
-/// about θ̇·v·dt·(n−2)/n, half the single-substep value for n = 4 (the
-/// tests measure it).
+/// The substeps also shape the wheel's slip (see [`crate::wheel`]): the
+/// anchor is placed once per step while each substep turns the lateral
+/// axis, and of n substeps the last leaves a slip of about θ̇·v·dt·(n−2)/n,
+/// half the single-substep value for n = 4.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverSettings {
     /// rapier substeps per step (`IntegrationParameters::num_solver_iterations`).

@@ -8,34 +8,23 @@
 //! α = φ̇. The hinge cannot come apart: it is a coordinate, not a
 //! constraint.
 //!
-//! Two trees give these coordinates ([`MultibodyRoot`]):
-//! - `FreeTail` (the default): the tail is the root, a dynamic body, so
-//!   rapier gives it a free joint (x, y, θ); the head hangs from it by a
-//!   revolute multibody joint at T;
-//! - `GroundChain`: a fixed ground body is the root, as in MuJoCo's tree:
-//!   two massless sliders (world x, then world y), the tail on a revolute
-//!   joint (θ), the head on the hinge (φ). It never uses rapier's free
-//!   joint, costs two more links (about twice the time per step), and
-//!   reproduces `FreeTail`'s runs bit for bit (`tests/multibody_designs.rs`).
+//! Two trees give these coordinates ([`MultibodyRoot`]): the tail as the
+//! root on rapier's free joint (`FreeTail`, the default), or a chain from a
+//! fixed ground body through two massless sliders and a revolute joint
+//! (`GroundChain`, MuJoCo's tree), which never uses the free joint and
+//! reproduces `FreeTail`'s runs bit for bit.
 //!
-//! Two things must be set up that a plain build gets wrong (both measured;
-//! see `tests/rapier_defects.rs`):
-//! - rapier 0.36.1 (2D) forgets a free root's orientation. The free joint
-//!   keeps the root's angle twice: as a rotation, which it takes from the
-//!   root body at the start of every step, and as an angle coordinate, from
-//!   which its integrator rebuilds the rotation (`joint_rot =
-//!   rotation_from_angle(coords[2])`). Only the rotation is ever taken from
-//!   the body; the angle coordinate starts at 0. So the first substep turns
-//!   the tail from θ0 to θ̇·dt/4, keeping its world-frame velocity: the
-//!   landfish is rotated by about −θ0 with its velocities left behind. We
-//!   seed the angle coordinate with θ0 through
-//!   [`Multibody::apply_displacements`], after which rotation and
-//!   coordinate agree for good. (The chain needs its coordinates set the
-//!   same way, there being nothing else to pose a chain by.)
-//! - rapier gives every free angular degree of freedom of a multibody a
-//!   default joint damping of 0.1 (N·m·s/rad; `default_damping`), here the
-//!   tail's θ̇ and the hinge's α. That is a viscous torque on the heading,
-//!   which the landfish does not have. We zero the damping vector.
+//! A plain build of rapier 0.36.1's multibody gets two things wrong, and
+//! [`MultibodyFixes`] sets both right: the free root's angle coordinate
+//! starts at 0 whatever the body's rotation, so the first substep turns
+//! the tail back to θ ≈ 0 (we seed the coordinate with θ0), and every
+//! angular degree of freedom gets a default joint damping of 0.1 N·m·s/rad,
+//! a viscous torque the landfish does not have (we zero it). How each
+//! defect arises in rapier, what the naive build measures and the
+//! reproductions are in `docs/rapier-model.md`.
+//!
+//! [`RapierEngine::build`] builds the world once for both the engine and
+//! the benches' raw rapier loop, so the two step the same model.
 
 use models::{Engine, EngineError, HingeCommand, Scenario, Simulation, State};
 use rapier2d_f64::prelude::*;
@@ -48,11 +37,13 @@ use crate::wheel::Wheel;
 /// the same in both trees: after the free root's two linear degrees of
 /// freedom, or after the two sliders of the chain (whose fixed root has
 /// none).
-const THETA_DOF: usize = 2;
+pub const THETA_DOF: usize = 2;
 /// Index of the hinge rate α among the generalized velocities.
-const PHI_DOF: usize = 3;
-/// Index of the angle within a joint's spatial coordinates (2D: x, y, angle).
-const ANGLE_COORD: usize = 2;
+pub const PHI_DOF: usize = 3;
+/// Index of the angle within a joint's spatial coordinates (2D: x, y,
+/// angle): `coords()[ANGLE_COORD]` of the tail's link is θ, of the head's
+/// link φ.
+pub const ANGLE_COORD: usize = 2;
 
 /// The two set-ups a plain multibody build gets wrong; both on by default.
 /// They exist so that the failure of the naive build can be reproduced and
@@ -99,41 +90,59 @@ impl Engine for RapierEngine {
     }
 
     fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
-        MultibodySimulation::new(scenario, self).map(|sim| Box::new(sim) as Box<dyn Simulation>)
+        let sim = MultibodySimulation {
+            model: self.build(scenario)?,
+            dt: scenario.dt,
+            command: HingeCommand::new(scenario),
+            steps_done: 0,
+        };
+        Ok(Box::new(sim))
     }
 }
 
-struct MultibodySimulation {
-    world: PhysicsWorld,
-    dt: f64,
-    tail: RigidBodyHandle,
-    /// The hinge's multibody joint; also the handle of the multibody.
-    hinge: MultibodyJointHandle,
+/// The `rapier` engine's model of a scenario, built at its initial state
+/// and not yet stepped: the world, and the handles a stepping loop needs.
+///
+/// One step of the engine, which any other loop over this world must
+/// repeat to step the same model: read θ, φ (`coords()[ANGLE_COORD]` of
+/// `tail_link` and of the hinge's link) and θ̇ (`generalized_velocity()
+/// [THETA_DOF]`), advance the [`HingeCommand`], set the hinge link's
+/// `JointAxis::AngX` motor to [`hinge::motor_target`] with damping
+/// [`HINGE_MOTOR_DAMPING`], [`Wheel::reanchor`], then `world.step()`.
+pub struct MultibodyWorld {
+    pub world: PhysicsWorld,
+    /// The tail's body; T is its origin.
+    pub tail: RigidBodyHandle,
+    /// The hinge's multibody joint; also the handle of the multibody
+    /// (`world.multibody_joints.get(hinge)` gives it with the hinge's link).
+    pub hinge: MultibodyJointHandle,
     /// The tail's link in the multibody (its joint's angle coordinate is θ).
-    tail_link: usize,
-    wheel: Wheel,
-    command: HingeCommand,
-    steps_done: u64,
+    pub tail_link: usize,
+    /// The no-slip wheel, to be re-anchored before every step.
+    pub wheel: Wheel,
 }
 
-impl MultibodySimulation {
-    fn new(scenario: &Scenario, engine: &RapierEngine) -> Result<Self, EngineError> {
+impl RapierEngine {
+    /// This engine's world for `scenario`, at the scenario's initial state,
+    /// with its settings, fixes and tree. [`Engine::start`] steps it; so do
+    /// the benches' raw rapier loop.
+    pub fn build(&self, scenario: &Scenario) -> Result<MultibodyWorld, EngineError> {
         let params = scenario.params;
         let initial = scenario.initial.state(&params);
-        let mut world = model::world(scenario.dt, engine.settings);
+        let mut world = model::world(scenario.dt, self.settings);
         let tail = world.bodies.insert(model::tail_body(&params, &initial));
         let head = world.bodies.insert(model::head_body(&params, &initial));
         let refused = |what: &str| EngineError::Failed {
-            engine: "rapier".to_string(),
+            engine: self.name().to_string(),
             reason: format!("rapier refused the {what} multibody joint"),
         };
         // Generalized coordinates (x, y, θ, φ), velocities (ẋ, ẏ, θ̇, α) in
         // either tree. A free root takes x, y and its rotation from the tail
         // body, its angle coordinate starts at 0 and is displaced to θ0 (see
         // the module docs); the chain's coordinates all start at 0.
-        let displacement = match engine.root {
+        let displacement = match self.root {
             MultibodyRoot::FreeTail => {
-                let root_angle = if engine.fixes.seed_root_angle {
+                let root_angle = if self.fixes.seed_root_angle {
                     initial.theta
                 } else {
                     0.0
@@ -197,7 +206,7 @@ impl MultibodySimulation {
             // forward kinematics makes the chain's fixed ground root
             // degree-of-freedom-less, so the four coordinates below exist.
             multibody.forward_kinematics(bodies, true);
-            if engine.fixes.zero_joint_damping {
+            if self.fixes.zero_joint_damping {
                 multibody.damping_mut().fill(0.0);
             }
             multibody.apply_displacements(&displacement);
@@ -211,29 +220,27 @@ impl MultibodySimulation {
             ]);
         }
         let wheel = Wheel::attach(&mut world, &params, tail);
-        Ok(MultibodySimulation {
+        Ok(MultibodyWorld {
             world,
-            dt: scenario.dt,
             tail,
             hinge,
             tail_link,
             wheel,
-            command: HingeCommand::new(scenario),
-            steps_done: 0,
         })
     }
+}
 
-    fn multibody(&self) -> &Multibody {
+impl MultibodyWorld {
+    fn multibody(&self) -> (&Multibody, usize) {
         self.world
             .multibody_joints
             .get(self.hinge)
             .expect("the hinge multibody is never removed")
-            .0
     }
 
     /// Generalized coordinates (θ, φ), unwrapped (rad).
-    fn angles(&self) -> (f64, f64) {
-        let multibody = self.multibody();
+    pub fn angles(&self) -> (f64, f64) {
+        let (multibody, head_link) = self.multibody();
         let angle = |link: usize| {
             multibody
                 .link(link)
@@ -241,24 +248,54 @@ impl MultibodySimulation {
                 .joint()
                 .coords()[ANGLE_COORD]
         };
-        let head_link = self
-            .world
-            .multibody_joints
-            .get(self.hinge)
-            .expect("the hinge multibody is never removed")
-            .1;
         (angle(self.tail_link), angle(head_link))
     }
 
-    fn step(&mut self) {
+    /// Generalized velocities (ẋ, ẏ, θ̇, α).
+    pub fn velocities(&self) -> [f64; 4] {
+        let v = self.multibody().0.generalized_velocity();
+        [v[0], v[1], v[THETA_DOF], v[PHI_DOF]]
+    }
+
+    /// The state in the common frame at time `t` (s).
+    pub fn state(&self, t: f64) -> State {
+        let [x_dot, y_dot, theta_dot, alpha] = self.velocities();
+        // T is the tail's origin, placed by rapier's forward kinematics.
+        let t_pos = self.world.bodies[self.tail].translation();
         let (theta, phi) = self.angles();
-        let theta_dot = self.multibody().generalized_velocity()[THETA_DOF];
+        State {
+            t,
+            x: t_pos.x,
+            y: t_pos.y,
+            theta,
+            phi,
+            alpha,
+            x_dot,
+            y_dot,
+            theta_dot,
+        }
+    }
+}
+
+/// A running `rapier` simulation: the built world and the hinge command.
+struct MultibodySimulation {
+    model: MultibodyWorld,
+    dt: f64,
+    command: HingeCommand,
+    steps_done: u64,
+}
+
+impl MultibodySimulation {
+    fn step(&mut self) {
+        let model = &mut self.model;
+        let (theta, phi) = model.angles();
+        let [_, _, theta_dot, _] = model.velocities();
         let command = self.command.advance(theta, theta_dot);
         let target = hinge::motor_target(&command, phi, self.dt);
-        let (multibody, head_link) = self
+        let (multibody, head_link) = model
             .world
             .multibody_joints
-            .get_mut(self.hinge)
+            .get_mut(model.hinge)
             .expect("the hinge multibody is never removed");
         multibody
             .link_mut(head_link)
@@ -266,8 +303,8 @@ impl MultibodySimulation {
             .joint
             .data
             .set_motor(JointAxis::AngX, 0.0, target, 0.0, HINGE_MOTOR_DAMPING);
-        self.wheel.reanchor(&mut self.world, self.tail);
-        self.world.step();
+        model.wheel.reanchor(&mut model.world, model.tail);
+        model.world.step();
         self.steps_done += 1;
     }
 }
@@ -281,24 +318,10 @@ impl Simulation for MultibodySimulation {
     }
 
     fn state(&self) -> State {
-        let v = self.multibody().generalized_velocity();
-        // T is the tail's origin, placed by rapier's forward kinematics.
-        let t_pos = self.world.bodies[self.tail].translation();
-        let (theta, phi) = self.angles();
-        State {
-            t: model::time_at(self.steps_done, self.dt),
-            x: t_pos.x,
-            y: t_pos.y,
-            theta,
-            phi,
-            alpha: v[PHI_DOF],
-            x_dot: v[0],
-            y_dot: v[1],
-            theta_dot: v[THETA_DOF],
-        }
+        self.model.state(model::time_at(self.steps_done, self.dt))
     }
 
     fn hinge_error(&self) -> f64 {
-        self.angles().1 - self.command.phi()
+        self.model.angles().1 - self.command.phi()
     }
 }

@@ -32,7 +32,7 @@ use rapier2d_f64::prelude::*;
 
 /// The wheel joint and the ground body it holds on to.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Wheel {
+pub struct Wheel {
     joint: ImpulseJointHandle,
     /// Distance a (m) from the contact point back to T.
     a: f64,
@@ -60,7 +60,7 @@ impl Wheel {
 
     /// Moves the ground anchor to the tail's current contact point and
     /// heading. Call before every step.
-    pub(crate) fn reanchor(&self, world: &mut PhysicsWorld, tail: RigidBodyHandle) {
+    pub fn reanchor(&self, world: &mut PhysicsWorld, tail: RigidBodyHandle) {
         let frame = contact_frame(world, tail, self.a);
         let joint = world
             .impulse_joints

@@ -4,11 +4,11 @@
 //! which never uses rapier's free joint. Their agreement shows the seeded
 //! free root is the same system, not a second approximation.
 
-mod common;
-
-use common::{builtin, Deviation};
+use compare::difference::Differences;
 use models::run;
 use rapier_model::{MultibodyRoot, RapierEngine};
+
+use crate::common::builtin;
 
 /// Largest difference between the two trees (in J_LT, J_RW, θ) allowed.
 /// Measured: 0.0 on all three scenarios, bit for bit — the massless sliders
@@ -27,8 +27,12 @@ fn free_root_and_ground_chain_agree() {
             ..RapierEngine::default()
         };
         let chain = run(&chain_engine, &scenario).expect("runs");
-        let d = Deviation::between(&chain, &free);
-        println!("{name}: free root vs ground chain {d:?}");
-        assert!(d.max() <= TREES_DIFFERENCE, "{name}: {d:?}");
+        let d = Differences::of(&chain, &free);
+        println!("{name}: free root vs ground chain {:?}", d.summary().max);
+        assert!(
+            d.momentum_heading() <= TREES_DIFFERENCE,
+            "{name}: {:?}",
+            d.summary().max
+        );
     }
 }

@@ -1,17 +1,18 @@
 //! Minimal reproductions of the two rapier 0.36.1 behaviours that broke the
-//! naive multibody landfish (issue 3), and the check that `RapierEngine`'s
-//! work-arounds are what fixes it.
+//! naive multibody landfish (its momenta and heading off by about 2 on
+//! `locked`), and the check that `RapierEngine`'s workarounds are what
+//! fixes it.
 //!
 //! These tests assert rapier's behaviour as it is. If one fails after a
 //! rapier upgrade, rapier has changed: re-measure, and drop the matching
-//! work-around in `rapier_model::multibody` if it is no longer needed.
+//! workaround in `rapier_model::multibody` if it is no longer needed.
 
-mod common;
-
-use common::{builtin, reference, Deviation};
+use compare::difference::Differences;
 use models::run;
 use rapier2d_f64::prelude::*;
 use rapier_model::{MultibodyFixes, RapierEngine};
+
+use crate::common::{builtin, reference};
 
 /// Two unit bodies, gravity off, at rest, the root turned by `root_angle`,
 /// joined by a revolute multibody joint; returns the world and the root.
@@ -55,7 +56,7 @@ fn a_free_multibody_root_loses_its_initial_rotation() {
     assert!(angle.abs() < 1e-12, "rapier kept the rotation: {angle}");
 }
 
-/// The work-around: displacing the root's angle coordinate by the initial
+/// The workaround: displacing the root's angle coordinate by the initial
 /// angle makes coordinate and rotation agree, and the rotation is kept.
 #[test]
 fn seeding_the_root_angle_coordinate_keeps_the_rotation() {
@@ -89,8 +90,8 @@ fn multibody_angular_dofs_are_damped_by_default() {
     assert!(spin < 0.99, "not damped: {spin}");
 }
 
-/// The landfish built as a plain multibody (neither work-around) fails as
-/// issue 3 reports on `locked`. Measured max |ΔJ_LT|, |ΔJ_RW|, |Δθ| and slip:
+/// The landfish built as a plain multibody (neither workaround) fails on
+/// `locked`. Measured max |ΔJ_LT|, |ΔJ_RW|, |Δθ| and slip:
 /// - neither: 1.97, 2.19, 4.97, slip 3.5e-2 m/s. The tail starts at θ0 = π
 ///   and the first substep turns it to 0 with its velocity kept, so the
 ///   first step's no-slip solve was for a contact point now at the other
@@ -112,17 +113,18 @@ fn the_naive_multibody_fails_and_both_fixes_are_needed() {
             ..RapierEngine::default()
         };
         let traj = run(&engine, &scenario).expect("runs");
-        let d = Deviation::between(&traj, &reference);
+        let d = Differences::of(&traj, &reference);
         let slip = traj
             .samples
             .iter()
             .map(|s| s.lateral_slip.abs())
             .fold(0.0, f64::max);
         println!(
-            "seed root angle {seed_root_angle}, zero damping {zero_joint_damping}: {d:?}, \
-             max slip {slip:.2e} m/s"
+            "seed root angle {seed_root_angle}, zero damping {zero_joint_damping}: {:?}, \
+             max slip {slip:.2e} m/s",
+            d.summary().max
         );
-        d.max()
+        d.momentum_heading()
     };
     assert!(deviation(false, false) > 0.5);
     assert!(deviation(true, false) > 1e-2);

@@ -1,26 +1,28 @@
-//! Convergence: the deviation from the analytic reference falls at first
+//! Convergence: the difference from the analytic reference falls at first
 //! order as dt is halved (2e-3 → 1e-3 → 5e-4), for both variants, in open
 //! loop (locked, sine) and closed loop (heading-k5); so do the lateral slip
 //! and, with the head locked, the kinetic-energy drift.
 //!
 //! Observed order log2(E(dt)/E(dt/2)) of max(|ΔJ_LT|, |ΔJ_RW|, |Δθ|):
 //! 1.00 (locked, sine) for both variants, 0.96–0.98 (heading-k5, rapier)
-//! and 1.01–1.02 (heading-k5, rapier-impulse); slip and KE drift 1.00. rapier is semi-implicit Euler, first order: the
-//! asserted minimum, 0.9, allows for the closed loop still approaching its
-//! asymptotic constant at these steps.
+//! and 1.01–1.02 (heading-k5, rapier-impulse); slip and KE drift 1.00.
+//! rapier is semi-implicit Euler, first order: the asserted minimum, 0.9,
+//! allows for the closed loop still approaching its asymptotic constant at
+//! these steps.
 
-mod common;
+use compare::difference::max_momentum_heading_error;
+use models::{run, Engine, Scenario, Trajectory};
 
-use common::{builtin, engines, reference, Deviation};
-use models::{run, Engine, Scenario};
+use crate::common::{builtin, engines, reference};
 
 const DTS: [f64; 3] = [2e-3, 1e-3, 5e-4];
 const MIN_ORDER: f64 = 0.9;
 
-/// The deviation, max lateral slip and max KE drift of one run.
-fn errors(engine: &dyn Engine, scenario: &Scenario) -> [f64; 3] {
+/// The difference from the reference, max lateral slip and max KE drift
+/// of one run.
+fn errors(engine: &dyn Engine, scenario: &Scenario, reference: &Trajectory) -> [f64; 3] {
     let traj = run(engine, scenario).expect("rapier runs");
-    let deviation = Deviation::between(&traj, &reference(scenario)).max();
+    let difference = max_momentum_heading_error(&traj, reference);
     let slip = traj
         .samples
         .iter()
@@ -32,7 +34,7 @@ fn errors(engine: &dyn Engine, scenario: &Scenario) -> [f64; 3] {
         .iter()
         .map(|s| (s.kinetic_energy - ke0).abs())
         .fold(0.0, f64::max);
-    [deviation, slip, drift]
+    [difference, slip, drift]
 }
 
 fn orders(errors: &[[f64; 3]], which: usize) -> Vec<f64> {
@@ -43,22 +45,35 @@ fn orders(errors: &[[f64; 3]], which: usize) -> Vec<f64> {
 }
 
 fn assert_first_order(name: &str, check_ke: bool) {
-    for (engine_name, engine) in engines() {
-        let errors: Vec<[f64; 3]> = DTS
+    let scenarios: Vec<(Scenario, Trajectory)> = DTS
+        .iter()
+        .map(|&dt| {
+            let scenario = builtin(name, dt);
+            let reference = reference(&scenario);
+            (scenario, reference)
+        })
+        .collect();
+    for under_test in engines() {
+        let engine = under_test.engine.as_ref();
+        let errors: Vec<[f64; 3]> = scenarios
             .iter()
-            .map(|&dt| errors(engine.as_ref(), &builtin(name, dt)))
+            .map(|(scenario, reference)| errors(engine, scenario, reference))
             .collect();
-        let mut checked = vec![("deviation", 0), ("slip", 1)];
+        let mut checked = vec![("difference", 0), ("slip", 1)];
         if check_ke {
             checked.push(("KE drift", 2));
         }
         for (quantity, which) in checked {
             let p = orders(&errors, which);
             let values: Vec<String> = errors.iter().map(|e| format!("{:.3e}", e[which])).collect();
-            println!("{name} {engine_name} {quantity}: at dt {DTS:?} {values:?}, orders {p:.3?}");
+            println!(
+                "{name} {}: {quantity} at dt {DTS:?} {values:?}, orders {p:.3?}",
+                engine.name()
+            );
             assert!(
                 p.iter().all(|&p| p >= MIN_ORDER),
-                "{name} on {engine_name}: {quantity} order {p:?} below {MIN_ORDER}"
+                "{name} on {}: {quantity} order {p:?} below {MIN_ORDER}",
+                engine.name()
             );
         }
     }

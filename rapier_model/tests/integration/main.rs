@@ -1,0 +1,24 @@
+//! The integration tests of rapier_model, in one test binary (one link of
+//! rapier, the reference and `compare` instead of one per file):
+//!
+//! - [`open_loop`], [`closed_loop`]: agreement with the analytic reference,
+//!   judged by `compare`'s gate policy from the accuracy each variant
+//!   states of itself (`rapier_model::accuracy`);
+//! - [`convergence`]: first order in dt;
+//! - [`diagnostics`]: slip, hinge tracking, energy drift, the impulse
+//!   hinge's separation;
+//! - [`multibody_designs`]: the two multibody trees give the same run;
+//! - [`rapier_defects`]: reproductions of the two rapier 0.36.1 behaviours
+//!   the multibody works around.
+//!
+//! `cargo test -p rapier_model --release NAME -- --nocapture` runs one test
+//! and prints what it measures.
+
+mod common;
+
+mod closed_loop;
+mod convergence;
+mod diagnostics;
+mod multibody_designs;
+mod open_loop;
+mod rapier_defects;
