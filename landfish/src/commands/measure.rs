@@ -192,7 +192,9 @@ fn rapier_variants(args: &RapierVariantsArgs) -> Result<(), CliError> {
 
 fn model_error(args: &ModelErrorArgs) -> Result<(), CliError> {
     let engines = crate::engines::selected(args.engines.as_deref())?;
-    println!("scenario engine ratio asymptotic step_error model_error uncertainty");
+    println!(
+        "scenario engine ratio asymptotic step_error model_error uncertainty shadow(dt) shadow(dt/2) shadow(dt/4)"
+    );
     for scenario in scenarios(&args.scenarios)? {
         let reference = compare::reference::run(&scenario)?;
         for e in &engines {
@@ -207,17 +209,30 @@ fn model_error(args: &ModelErrorArgs) -> Result<(), CliError> {
             match compare::extrapolation::model_error(
                 engine, &scenario, &base, &reference, args.order,
             )? {
-                Ok(m) => println!(
-                    "{} {} {:.3} {} {:.3e} {} {:.3e}",
-                    scenario.name,
-                    engine.name(),
-                    m.ratio,
-                    m.asymptotic,
-                    m.step_error,
-                    m.model_error
-                        .map_or("-".to_string(), |v| format!("{v:.3e}")),
-                    m.uncertainty
-                ),
+                Ok(m) => {
+                    let mut shadows = Vec::new();
+                    for divisor in [1.0, 2.0, 4.0] {
+                        let s = models::Scenario {
+                            dt: scenario.dt / divisor,
+                            ..scenario.clone()
+                        };
+                        let run = models::run(engine, &s)?;
+                        let w = compare::shadow::shadow(&s, &run, compare::shadow::DEFAULT_WINDOW)?;
+                        shadows.push(format!("{:.3e}", w.max));
+                    }
+                    println!(
+                        "{} {} {:.3} {} {:.3e} {} {:.3e} {}",
+                        scenario.name,
+                        engine.name(),
+                        m.ratio,
+                        m.asymptotic,
+                        m.step_error,
+                        m.model_error
+                            .map_or("-".to_string(), |v| format!("{v:.3e}")),
+                        m.uncertainty,
+                        shadows.join(" ")
+                    )
+                }
                 Err(err) => println!("{} {} failed: {err}", scenario.name, engine.name()),
             }
         }
