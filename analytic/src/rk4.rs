@@ -24,6 +24,8 @@ pub const RK4_ACCURACY: Accuracy = Accuracy {
     slip_relative: None,
     energy_drift: None,
     hinge_error: None,
+    // At rounding level already: no step error to extrapolate away.
+    convergence: None,
 };
 
 /// The analytic engine by name: RK4 on eq. (8) at the scenario's dt.

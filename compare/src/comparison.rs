@@ -8,7 +8,8 @@ use serde::Serialize;
 use crate::amplification::amplification;
 use crate::bands::HEADING_BAND;
 use crate::error::CompareError;
-use crate::gates::{self, GateResult, Kind, ReferenceFacts};
+use crate::extrapolation::{self, Scalar};
+use crate::gates::{self, Evidence, GateResult, Kind, ReferenceFacts, Refinement};
 use crate::metrics::{self, EngineMetrics};
 use crate::reference;
 use crate::shadow::{self, Shadow};
@@ -26,6 +27,9 @@ pub struct EngineOutcome {
     /// `None` when the run did not finish; `failure` says why.
     #[serde(flatten)]
     pub metrics: Option<EngineMetrics>,
+    /// The runs at dt/2 and dt/4: model error apart from step error.
+    #[serde(rename = "model_error")]
+    pub refinement: Option<Refinement>,
     pub gates: Vec<GateResult>,
     /// Every gate passed, and the run finished.
     pub gates_passed: bool,
@@ -42,12 +46,16 @@ pub struct EngineOutcome {
 pub struct Settings {
     /// Shadow window length (s); a whole number of the scenario's samples.
     pub window: f64,
+    /// Also run each engine that states its convergence at dt/2 and dt/4,
+    /// for the model-error gates (7× the engine's run time).
+    pub refine: bool,
 }
 
 impl Default for Settings {
     fn default() -> Self {
         Settings {
             window: crate::shadow::DEFAULT_WINDOW,
+            refine: true,
         }
     }
 }
@@ -109,27 +117,81 @@ fn outcome(
             let mut m = metrics::measure(scenario, &trajectory, reference, run.wall_time);
             let shadow = shadow::shadow(scenario, &trajectory, settings.window)?;
             m.shadow = Some((&shadow).into());
-            let gates = gates::evaluate(&under_test.accuracy, scenario, &m, amplification, facts);
+            let refinement = match (settings.refine, under_test.accuracy.convergence) {
+                (true, Some(c)) => {
+                    match refine(
+                        engine,
+                        scenario,
+                        &trajectory,
+                        reference,
+                        &shadow,
+                        c.order,
+                        settings,
+                    )? {
+                        Ok(r) => Some(r),
+                        Err(e) => return Ok(failed(engine, format!("at a finer step: {e}"))),
+                    }
+                }
+                _ => None,
+            };
+            let evidence = Evidence {
+                metrics: &m,
+                amplification,
+                reference: facts,
+                refinement: refinement.as_ref(),
+            };
+            let gates = gates::evaluate(&under_test.accuracy, scenario, &evidence);
             EngineOutcome {
                 engine: engine.name().to_string(),
                 gates_passed: gates.iter().all(|g| g.passed),
                 metrics: Some(m),
+                refinement,
                 gates,
                 failure: None,
                 trajectory: Some(trajectory),
                 shadow: Some(shadow),
             }
         }
-        Err(e) => EngineOutcome {
-            engine: engine.name().to_string(),
-            metrics: None,
-            gates: Vec::new(),
-            gates_passed: false,
-            failure: Some(e.to_string()),
-            trajectory: None,
-            shadow: None,
-        },
+        Err(e) => failed(engine, e.to_string()),
     })
+}
+
+fn failed(engine: &dyn Engine, failure: String) -> EngineOutcome {
+    EngineOutcome {
+        engine: engine.name().to_string(),
+        metrics: None,
+        refinement: None,
+        gates: Vec::new(),
+        gates_passed: false,
+        failure: Some(failure),
+        trajectory: None,
+        shadow: None,
+    }
+}
+
+/// Runs the engine at dt/2 and dt/4 beside its run at dt, for the model
+/// error of its trajectory and of its shadow windows.
+fn refine(
+    engine: &dyn Engine,
+    scenario: &Scenario,
+    base: &Trajectory,
+    reference: &Trajectory,
+    base_shadow: &Shadow,
+    order: u32,
+    settings: &Settings,
+) -> Result<Result<Refinement, models::EngineError>, CompareError> {
+    let half = extrapolation::at(scenario, scenario.dt / 2.0)?;
+    let quarter = extrapolation::at(scenario, scenario.dt / 4.0)?;
+    let (h, q) = match (models::run(engine, &half), models::run(engine, &quarter)) {
+        (Ok(h), Ok(q)) => (h, q),
+        (Err(e), _) | (_, Err(e)) => return Ok(Err(e)),
+    };
+    let shadow_h = shadow::shadow(&half, &h, settings.window)?;
+    let shadow_q = shadow::shadow(&quarter, &q, settings.window)?;
+    Ok(Ok(Refinement {
+        trajectory: extrapolation::model_error([base, &h, &q], reference, order),
+        shadow: Scalar::new([base_shadow.max, shadow_h.max, shadow_q.max], order),
+    }))
 }
 
 /// Whether the reference ends within the settling band of the final θ_d,

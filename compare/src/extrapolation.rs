@@ -18,7 +18,7 @@
 //! and its uncertainty max |q*(dt) − q*(dt/2)|, the change of the
 //! extrapolation itself when the steps are halved.
 
-use models::{Engine, Sample, Scenario, Trajectory};
+use models::{Sample, Scenario, Trajectory};
 use serde::Serialize;
 
 use crate::difference::Differences;
@@ -75,8 +75,62 @@ fn extrapolate(coarse: &[Sample], fine: &[Sample], order: u32) -> Vec<Sample> {
         .collect()
 }
 
+/// A scalar measured at dt, dt/2 and dt/4, extrapolated to dt → 0.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Scalar {
+    /// The values at dt, dt/2, dt/4.
+    pub values: [f64; 3],
+    /// (v(dt) − v(dt/2)) / (v(dt/2) − v(dt/4)).
+    pub ratio: f64,
+    /// The ratio lies within [`STEADY_RATIO`] of 2^p.
+    pub asymptotic: bool,
+    /// v(dt/2) + (v(dt/2) − v(dt))/(2^p − 1).
+    pub extrapolated: f64,
+    /// |extrapolated − the same from dt/2 and dt/4|.
+    pub uncertainty: f64,
+}
+
+impl Scalar {
+    pub fn new(values: [f64; 3], order: u32) -> Scalar {
+        let [v1, v2, v4] = values;
+        let k = 1.0 / (2f64.powi(order as i32) - 1.0);
+        let ratio = (v1 - v2) / (v2 - v4);
+        let extrapolated = v2 + k * (v2 - v1);
+        let finer = v4 + k * (v4 - v2);
+        Scalar {
+            values,
+            ratio,
+            asymptotic: steady(ratio, order),
+            extrapolated,
+            uncertainty: (extrapolated - finer).abs(),
+        }
+    }
+}
+
+fn steady(ratio: f64, order: u32) -> bool {
+    ratio.is_finite() && (ratio / 2f64.powi(order as i32) - 1.0).abs() <= STEADY_RATIO
+}
+
+/// The trajectory extrapolation of runs at dt, dt/2 and dt/4 of one engine,
+/// compared with the reference.
+pub fn model_error(runs: [&Trajectory; 3], reference: &Trajectory, order: u32) -> ModelError {
+    let [q1, q2, q4] = runs.map(|r| r.samples.as_slice());
+    let ratio = distance(q1, q2) / distance(q2, q4);
+    let asymptotic = steady(ratio, order);
+    let star = extrapolate(q1, q2, order);
+    let star_fine = extrapolate(q2, q4, order);
+    ModelError {
+        order,
+        ratio,
+        asymptotic,
+        step_error: distance(q1, &reference.samples),
+        model_error: asymptotic.then(|| distance(&star, &reference.samples)),
+        uncertainty: distance(&star, &star_fine),
+    }
+}
+
 /// The scenario at step `dt`, sampled as before.
-fn at(scenario: &Scenario, dt: f64) -> Result<Scenario, CompareError> {
+pub fn at(scenario: &Scenario, dt: f64) -> Result<Scenario, CompareError> {
     let s = Scenario {
         dt,
         ..scenario.clone()
@@ -85,34 +139,25 @@ fn at(scenario: &Scenario, dt: f64) -> Result<Scenario, CompareError> {
     Ok(s)
 }
 
-/// Runs `engine` at dt/2 and dt/4 beside its run `base` at the scenario's
-/// dt, and extrapolates at `order`. An engine run that fails is an error
-/// of the engine, reported as such.
-pub fn model_error(
-    engine: &dyn Engine,
-    scenario: &Scenario,
-    base: &Trajectory,
-    reference: &Trajectory,
-    order: u32,
-) -> Result<Result<ModelError, models::EngineError>, CompareError> {
-    let half = at(scenario, scenario.dt / 2.0)?;
-    let quarter = at(scenario, scenario.dt / 4.0)?;
-    let (h, q) = match (models::run(engine, &half), models::run(engine, &quarter)) {
-        (Ok(h), Ok(q)) => (h, q),
-        (Err(e), _) | (_, Err(e)) => return Ok(Err(e)),
-    };
-    let (q1, q2, q4) = (&base.samples, &h.samples, &q.samples);
-    let ratio = distance(q1, q2) / distance(q2, q4);
-    let expected = 2f64.powi(order as i32);
-    let asymptotic = ratio.is_finite() && (ratio / expected - 1.0).abs() <= STEADY_RATIO;
-    let star = extrapolate(q1, q2, order);
-    let star_fine = extrapolate(q2, q4, order);
-    Ok(Ok(ModelError {
-        order,
-        ratio,
-        asymptotic,
-        step_error: distance(q1, &reference.samples),
-        model_error: asymptotic.then(|| distance(&star, &reference.samples)),
-        uncertainty: distance(&star, &star_fine),
-    }))
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_first_order_scalar_extrapolates_to_its_limit() {
+        // v = 3 + 2h + 5h²: the extrapolation keeps −5h²/2.
+        let v = |h: f64| 3.0 + 2.0 * h + 5.0 * h * h;
+        let h = 1e-2;
+        let s = Scalar::new([v(h), v(h / 2.0), v(h / 4.0)], 1);
+        assert!(s.asymptotic, "{s:?}");
+        assert!(
+            (s.extrapolated - (3.0 - 2.5 * h * h)).abs() < 1e-12,
+            "{s:?}"
+        );
+        // Model error over uncertainty: (1/2)/(3/8) = 4/3.
+        let error = (s.extrapolated - 3.0).abs();
+        assert!((error / s.uncertainty - 4.0 / 3.0).abs() < 1e-6, "{s:?}");
+        // A value that does not move with h is not in a first-order range.
+        assert!(!Scalar::new([1.0, 1.0, 1.0], 1).asymptotic);
+    }
 }

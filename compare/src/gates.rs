@@ -8,17 +8,37 @@
 //! - closed loop, it is that bound scaled by the scenario's measured
 //!   amplification A ([`crate::amplification`]): an engine whose open-loop
 //!   error is ε differs from the reference by up to about A·ε once the
-//!   heading is fed back. Where A·ε exceeds the range the reference sweeps,
-//!   the gate cannot fail, and says so;
+//!   heading is fed back;
 //! - slip, hinge error and energy drift apply where the engine states them
 //!   (energy only with a locked head);
-//! - a closed loop whose reference settles must settle too.
+//! - a closed loop whose reference settles must settle too;
+//! - where the engine states its convergence, its model error (the
+//!   trajectory extrapolated to dt → 0, [`crate::extrapolation`]) and its
+//!   shadow windows' model error (the largest window error extrapolated to
+//!   dt → 0, [`crate::shadow`]) may not exceed the stated model error (× A
+//!   for the trajectory in closed loop) plus [`EXTRAPOLATION_MARGIN`] times
+//!   the extrapolation's own uncertainty. These separate a wrong model from
+//!   a coarse step, so they can fail where pointwise agreement cannot.
+//!
+//! Every result says whether it could have failed on this run
+//! ([`GateResult::can_fail`]): a limit beyond the range the reference
+//! sweeps, or an extrapolation outside the engine's asymptotic range,
+//! passes whatever the engine does, and is reported as such.
 
 use models::{Accuracy, Measured, Scenario};
 use serde::Serialize;
 
 use crate::bands::HEADING_BAND;
+use crate::extrapolation::{ModelError, Scalar};
 use crate::metrics::EngineMetrics;
+
+/// How many times the extrapolation's own uncertainty (its change when the
+/// steps are halved) a model error may reach. A correct first-order engine
+/// with a smooth error expansion sits at 4/3 (derived); measured 0.85–1.72
+/// for both rapier engines over the built-ins, and 19 to 4e6 for the 2 %
+/// parameter mutants of rapier. 3 stands 1.7× above the worst correct
+/// engine and 6× below the weakest mutant.
+pub const EXTRAPOLATION_MARGIN: f64 = 3.0;
 
 /// Open-loop (locked, sine) or closed-loop (heading, two-step) scenarios.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -54,6 +74,10 @@ pub enum Quantity {
     HingeError,
     /// Largest |T − T₀|/T₀ with a locked head.
     EnergyDrift,
+    /// max |ΔJ_LT|, |ΔJ_RW|, |Δθ| of the trajectory extrapolated to dt → 0.
+    ModelError,
+    /// The largest shadow-window error extrapolated to dt → 0.
+    ShadowModelError,
 }
 
 impl Quantity {
@@ -65,11 +89,13 @@ impl Quantity {
             Quantity::FinalHeadingError => "final |θ − θ_d|",
             Quantity::HingeError => "max |hinge error|",
             Quantity::EnergyDrift => "max |ΔT|/T0",
+            Quantity::ModelError => "model error (dt → 0)",
+            Quantity::ShadowModelError => "shadow window error (dt → 0)",
         }
     }
 }
 
-/// A limit on one measured quantity, before any scaling by A.
+/// A limit on one measured quantity, before any scaling.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gate {
     pub quantity: Quantity,
@@ -85,8 +111,11 @@ const SETTLES: Measured = Measured::new(
 /// The gates an engine of this accuracy is judged by, in table order.
 pub fn gates_for(accuracy: &Accuracy) -> Vec<Gate> {
     let gate = |quantity, bound: Option<Measured>| bound.map(|bound| Gate { quantity, bound });
+    let model = accuracy.convergence.map(|c| c.model_error);
     [
         gate(Quantity::MomentumHeadingError, Some(accuracy.agreement)),
+        gate(Quantity::ModelError, model),
+        gate(Quantity::ShadowModelError, model),
         gate(Quantity::LateralSlipRelative, accuracy.slip_relative),
         gate(Quantity::EnergyDrift, accuracy.energy_drift),
         gate(Quantity::FinalHeadingError, Some(SETTLES)),
@@ -104,11 +133,14 @@ pub struct GateResult {
     pub value: f64,
     pub limit: f64,
     pub passed: bool,
-    /// Where the limit comes from; says so when the gate cannot fail here.
+    /// Where the limit comes from; says why when the gate cannot fail here.
     pub basis: String,
-    /// The limit is beyond anything the run could show: the gate passes
-    /// whatever the engine does, and is reported as such.
-    pub vacuous: bool,
+    /// Whether an engine that follows the reference's kind of motion could
+    /// fail this gate on this run: false where the limit exceeds the range
+    /// the reference sweeps (only an engine that leaves that range entirely
+    /// fails), or where an extrapolation is outside the asymptotic range
+    /// (not judged: the gate passes and says why).
+    pub can_fail: bool,
 }
 
 /// What the gates need to know of the reference run.
@@ -120,84 +152,160 @@ pub struct ReferenceFacts {
     pub range: f64,
 }
 
-/// Whether a gate applies to this run: energy only with a locked head,
-/// the final heading only in closed loops whose reference settles.
-fn applies(g: &Gate, scenario: &Scenario, metrics: &EngineMetrics, facts: &ReferenceFacts) -> bool {
+/// What the runs at dt/2 and dt/4 showed, for the convergence gates.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Refinement {
+    /// The trajectory extrapolated to dt → 0.
+    pub trajectory: ModelError,
+    /// The largest shadow-window error at dt, dt/2, dt/4, extrapolated.
+    pub shadow: Scalar,
+}
+
+/// What a run offers the gates beyond its metrics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evidence<'a> {
+    pub metrics: &'a EngineMetrics,
+    /// The scenario's measured amplification A, for closed loops.
+    pub amplification: Option<f64>,
+    pub reference: &'a ReferenceFacts,
+    /// `None` where the engine was not run at dt/2 and dt/4.
+    pub refinement: Option<&'a Refinement>,
+}
+
+/// Whether a gate applies to this run: energy only with a locked head, the
+/// final heading only in closed loops whose reference settles, the
+/// convergence gates only where the refinement runs were made.
+fn applies(g: &Gate, scenario: &Scenario, e: &Evidence) -> bool {
     match g.quantity {
-        Quantity::EnergyDrift => metrics.energy_drift.is_some(),
-        Quantity::FinalHeadingError => Kind::of(scenario) == Kind::ClosedLoop && facts.settles,
+        Quantity::EnergyDrift => e.metrics.energy_drift.is_some(),
+        Quantity::FinalHeadingError => {
+            Kind::of(scenario) == Kind::ClosedLoop && e.reference.settles
+        }
+        Quantity::ModelError | Quantity::ShadowModelError => e.refinement.is_some(),
         _ => true,
     }
 }
 
-/// Applies the gates of an engine of `accuracy` to its metrics on
-/// `scenario`; `amplification` is the scenario's measured A, for closed
-/// loops; `reference` what the reference did.
-pub fn evaluate(
-    accuracy: &Accuracy,
-    scenario: &Scenario,
-    metrics: &EngineMetrics,
-    amplification: Option<f64>,
-    reference: &ReferenceFacts,
-) -> Vec<GateResult> {
-    let theta_d = scenario.control.final_theta_d();
+/// Applies the gates of an engine of `accuracy` to the evidence of its run
+/// of `scenario`.
+pub fn evaluate(accuracy: &Accuracy, scenario: &Scenario, e: &Evidence) -> Vec<GateResult> {
     gates_for(accuracy)
         .iter()
-        .filter(|g| applies(g, scenario, metrics, reference))
-        .map(|g| {
-            let value = value_of(g.quantity, metrics, theta_d);
-            let (limit, mut basis) = (g.bound.limit, g.bound.basis.to_string());
-            let mut vacuous = false;
-            let limit = match (g.quantity, Kind::of(scenario), amplification) {
-                (Quantity::MomentumHeadingError, Kind::ClosedLoop, Some(a)) => {
-                    let scaled = limit * a;
-                    basis.push_str(&format!(" × measured amplification A = {a:.3e}"));
-                    if scaled >= reference.range {
-                        vacuous = true;
-                        basis.push_str(&format!(
-                            "; exceeds the range the reference sweeps ({:.2e}), so it cannot fail here",
-                            reference.range
-                        ));
-                    }
-                    scaled
-                }
-                _ => limit,
-            };
-            GateResult {
-                quantity: g.quantity,
-                value,
-                limit,
-                // NaN fails: a comparison with NaN is false.
-                passed: value <= limit,
-                basis,
-                vacuous,
-            }
-        })
+        .filter(|g| applies(g, scenario, e))
+        .map(|g| judge(g, scenario, e))
         .collect()
 }
 
-fn value_of(quantity: Quantity, m: &EngineMetrics, theta_d: Option<f64>) -> f64 {
-    match quantity {
-        Quantity::MomentumHeadingError => m.max_abs_error.momentum_heading(),
-        Quantity::LateralSlipRelative => m.lateral_slip.max / m.slip_scale.max(f64::MIN_POSITIVE),
-        Quantity::FinalHeadingError => match (m.outcomes, theta_d) {
-            (Some(o), Some(d)) => (o.final_heading - d).abs(),
-            _ => f64::NAN,
-        },
-        Quantity::HingeError => m.hinge_error.max,
-        Quantity::EnergyDrift => m.energy_drift.unwrap_or(0.0),
+fn judge(g: &Gate, scenario: &Scenario, e: &Evidence) -> GateResult {
+    let closed = Kind::of(scenario) == Kind::ClosedLoop;
+    let amplified = |limit: f64, basis: &mut String| match (closed, e.amplification) {
+        (true, Some(a)) => {
+            basis.push_str(&format!(" × measured amplification A = {a:.3e}"));
+            limit * a
+        }
+        _ => limit,
+    };
+    let mut basis = g.bound.basis.to_string();
+    let mut can_fail = true;
+    // Outside the asymptotic range there is no model error to judge.
+    let mut judged = true;
+    let (value, limit) = match g.quantity {
+        Quantity::MomentumHeadingError => (
+            e.metrics.max_abs_error.momentum_heading(),
+            amplified(g.bound.limit, &mut basis),
+        ),
+        Quantity::ModelError => {
+            let m = &e
+                .refinement
+                .expect("applies only with a refinement")
+                .trajectory;
+            let stated = amplified(g.bound.limit, &mut basis);
+            basis.push_str(&format!(
+                " + {EXTRAPOLATION_MARGIN} × the extrapolation's uncertainty {:.2e}",
+                m.uncertainty
+            ));
+            let limit = stated + EXTRAPOLATION_MARGIN * m.uncertainty;
+            match m.model_error {
+                Some(v) => (v, limit),
+                None => {
+                    can_fail = false;
+                    judged = false;
+                    basis = not_asymptotic(m.ratio, m.order);
+                    (m.step_error, limit)
+                }
+            }
+        }
+        Quantity::ShadowModelError => {
+            let s = &e.refinement.expect("applies only with a refinement").shadow;
+            basis.push_str(&format!(
+                " + {EXTRAPOLATION_MARGIN} × the extrapolation's uncertainty {:.2e}",
+                s.uncertainty
+            ));
+            let limit = g.bound.limit + EXTRAPOLATION_MARGIN * s.uncertainty;
+            if !s.asymptotic {
+                can_fail = false;
+                judged = false;
+                let order = e.refinement.map_or(1, |r| r.trajectory.order);
+                basis = not_asymptotic(s.ratio, order);
+            }
+            (s.extrapolated.abs(), limit)
+        }
+        Quantity::LateralSlipRelative => (
+            e.metrics.lateral_slip.max / e.metrics.slip_scale.max(f64::MIN_POSITIVE),
+            g.bound.limit,
+        ),
+        Quantity::FinalHeadingError => (
+            match (e.metrics.outcomes, scenario.control.final_theta_d()) {
+                (Some(o), Some(d)) => (o.final_heading - d).abs(),
+                _ => f64::NAN,
+            },
+            g.bound.limit,
+        ),
+        Quantity::HingeError => (e.metrics.hinge_error.max, g.bound.limit),
+        Quantity::EnergyDrift => (e.metrics.energy_drift.unwrap_or(0.0), g.bound.limit),
+    };
+    let bounded_by_range = matches!(
+        g.quantity,
+        Quantity::MomentumHeadingError | Quantity::ModelError | Quantity::ShadowModelError
+    );
+    if can_fail && bounded_by_range && limit >= e.reference.range {
+        can_fail = false;
+        basis.push_str(&format!(
+            "; exceeds the range the reference sweeps ({:.2e}), so it cannot fail here",
+            e.reference.range
+        ));
     }
+    GateResult {
+        quantity: g.quantity,
+        value,
+        limit,
+        // NaN fails: a comparison with NaN is false. A limit beyond the
+        // reference's range is still applied (an engine far off fails it),
+        // only it cannot tell a near miss.
+        passed: !judged || value <= limit,
+        basis,
+        can_fail,
+    }
+}
+
+fn not_asymptotic(ratio: f64, order: u32) -> String {
+    format!(
+        "not in the asymptotic range: the differences at dt, dt/2, dt/4 fall by {ratio:.2}, not {} ± 30 %, so no model error is given",
+        2u32.pow(order)
+    )
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use models::Convergence;
 
     const EXACT: Accuracy = Accuracy {
         agreement: Measured::new(1e-9, "test"),
         slip_relative: None,
         energy_drift: None,
         hinge_error: None,
+        convergence: None,
     };
 
     #[test]
@@ -211,8 +319,12 @@ mod tests {
             slip_relative: Some(Measured::new(0.5, "s")),
             energy_drift: Some(Measured::new(1e-3, "e")),
             hinge_error: Some(Measured::new(1e-4, "h")),
+            convergence: Some(Convergence {
+                order: 1,
+                model_error: Measured::new(0.0, "m"),
+            }),
             ..EXACT
         };
-        assert_eq!(gates_for(&full).len(), 5);
+        assert_eq!(gates_for(&full).len(), 7);
     }
 }

@@ -5,7 +5,7 @@
 //! trait objects with the [`models::Accuracy`] each states of itself.
 //! Output: typed results with their own error type, [`CompareError`].
 //!
-//! This crate knows no engine but the reference ([`reference`], the
+//! This crate knows no engine but the reference ([`mod@reference`], the
 //! analytic model's DOP853 path), and nothing of any front end: no command
 //! line, no files, no exit codes.
 //!

@@ -35,4 +35,20 @@ pub struct Accuracy {
     /// Largest |φ_engine − φ_commanded| (rad). `None` for engines that
     /// impose φ exactly.
     pub hinge_error: Option<Measured>,
+    /// How the engine converges as dt → 0, for the gates that separate its
+    /// model error from its step error. `None` for an engine whose error is
+    /// at rounding level already (nothing to extrapolate).
+    pub convergence: Option<Convergence>,
+}
+
+/// An engine's convergence in dt.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Convergence {
+    /// The measured order p: the error falls as dt^p.
+    pub order: u32,
+    /// What the engine's model may differ from the reduced equations as
+    /// dt → 0, in open loop: max |ΔJ_LT|, |ΔJ_RW|, |Δθ| of its trajectory
+    /// extrapolated to dt → 0. Zero for a model whose equations are the
+    /// paper's.
+    pub model_error: Measured,
 }

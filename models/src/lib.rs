@@ -29,7 +29,7 @@ pub mod scenario;
 pub mod schedule;
 pub mod state;
 
-pub use accuracy::{Accuracy, Measured};
+pub use accuracy::{Accuracy, Convergence, Measured};
 pub use control::{Control, Law, Stage};
 pub use engine::{
     check_limits, run, Engine, EngineError, Sample, Simulation, Trajectory, HINGE_LIMIT, SLIP_LIMIT,

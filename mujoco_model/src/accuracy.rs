@@ -4,7 +4,7 @@
 //! gates to every built-in (`tests/integration/agreement.rs`); the
 //! measurements are collected in `docs/mujoco-model.md`, *Accuracy*.
 
-use models::{Accuracy, Measured};
+use models::{Accuracy, Convergence, Measured};
 
 /// - Agreement: measured max |ΔJ_LT|, |ΔJ_RW|, |Δθ| 2.2e-4 (locked), 4.8e-4
 ///   (sine), 3.8e-4 (locked-c1-negative); the bound is the project's
@@ -19,6 +19,12 @@ use models::{Accuracy, Measured};
 /// - Hinge: position and velocity servos with gains from the hinge's
 ///   effective inertia over dt: second order in dt, measured ≤ 5.1e-5 rad
 ///   (two-step).
+/// - Convergence: first order (error ratios 1.93–2.04 per halving). The
+///   trajectory extrapolated to dt → 0 from dt, dt/2, dt/4 still differs
+///   from the reference in open loop: measured 1.2e-5 (locked), 1.8e-5
+///   (sine), 4.1e-5 (locked-c1-negative), against the extrapolation's own
+///   uncertainty of 3e-8 to 2e-6: MuJoCo's model is not exactly the reduced
+///   equations at that level. The bound, 1e-4, is 2.4 × the largest.
 pub const ACCURACY: Accuracy = Accuracy {
     agreement: Measured::new(
         1e-3,
@@ -36,4 +42,11 @@ pub const ACCURACY: Accuracy = Accuracy {
         1e-4,
         "servo lag, second order: measured ≤ 5.1e-5",
     )),
+    convergence: Some(Convergence {
+        order: 1,
+        model_error: Measured::new(
+            1e-4,
+            "extrapolated to dt → 0: measured ≤ 4.1e-5 in open loop",
+        ),
+    }),
 };

@@ -2,7 +2,7 @@
 //! measured against the analytic reference; the comparison's gates are
 //! built from these numbers (tests in `tests/` re-measure each).
 
-use models::{Accuracy, Measured};
+use models::{Accuracy, Convergence, Measured};
 
 /// Open-loop agreement: measured max |ΔJ_LT|, |ΔJ_RW|, |Δθ| 1.9e-4
 /// (rapier, sine), 1.5e-4 (rapier-impulse, sine), ≤ 2.8e-4 over
@@ -27,6 +27,20 @@ const SLIP: Measured = Measured::new(
 /// locked), 3.2e-4 (rapier, locked-c1-negative, 60 s).
 const ENERGY: Measured = Measured::new(1e-3, "measured ≤ 3.2e-4 (locked-c1-negative, 60 s)");
 
+/// Both variants converge at first order (measured 0.96–1.02), and their
+/// equations are the paper's: the trajectory extrapolated to dt → 0 from
+/// dt, dt/2, dt/4 differs from the reference by 0.85–1.72 × the
+/// extrapolation's own change on halving the steps (4/3 derived for a
+/// smooth first-order expansion) on every built-in, so no model error is
+/// stated beyond that uncertainty.
+const CONVERGENCE: Convergence = Convergence {
+    order: 1,
+    model_error: Measured::new(
+        0.0,
+        "the paper's equations: extrapolated error measured 0.85–1.72 × its uncertainty",
+    ),
+};
+
 /// `rapier` (multibody): the hinge is a generalized coordinate driven by a
 /// rigid velocity row, so only rounding is left in its tracking error:
 /// measured ≤ 2.8e-14 (two-step, 60 s).
@@ -35,6 +49,7 @@ pub const MULTIBODY_ACCURACY: Accuracy = Accuracy {
     slip_relative: Some(SLIP),
     energy_drift: Some(ENERGY),
     hinge_error: Some(Measured::new(1e-12, "rounding only: measured ≤ 2.8e-14")),
+    convergence: Some(CONVERGENCE),
 };
 
 /// `rapier-impulse`: one PGS sweep per substep leaves one step's residual
@@ -48,4 +63,5 @@ pub const IMPULSE_ACCURACY: Accuracy = Accuracy {
         1.2e-5,
         "one step's PGS residual: measured ≤ 5.75e-6",
     )),
+    convergence: Some(CONVERGENCE),
 };

@@ -70,6 +70,9 @@ fn setup(root: &Path) -> Result<()> {
     mujoco_runtime::ensure(root)
 }
 
+/// A checking stage: its name, cargo's arguments, extra environment.
+type Stage<'a> = (&'a str, &'a [&'a str], &'a [(&'a str, &'a str)]);
+
 /// The checks CI runs, in order of cost, each timed; every stage runs even
 /// when an earlier one fails, so one run reports every problem. `extra`
 /// goes to `cargo test`.
@@ -78,7 +81,7 @@ fn test(root: &Path, extra: &[String]) -> Result<()> {
     if !stage("setup", || setup(root)) {
         bail!("setup failed: nothing else can build");
     }
-    let stages: [(&str, &[&str], &[(&str, &str)]); 4] = [
+    let stages: [Stage; 4] = [
         ("format", &["fmt", "--all", "--check"], &[]),
         (
             "clippy",

@@ -20,6 +20,10 @@ pub struct CompareArgs {
     /// state every WINDOW seconds; a whole number of samples.
     #[arg(long, default_value_t = compare::shadow::DEFAULT_WINDOW)]
     pub window: f64,
+    /// Skip the runs at dt/2 and dt/4 that separate each engine's model
+    /// error from its step error (faster; those gates are then not applied).
+    #[arg(long)]
+    pub no_refine: bool,
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -33,6 +37,7 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
         &engines,
         &Settings {
             window: args.window,
+            refine: !args.no_refine,
         },
     )?;
     if args.json {
@@ -115,10 +120,10 @@ pub fn text(c: &Comparison) -> String {
             out.push_str(&format!("{}: run failed: {reason}\n", e.engine));
         }
         for g in &e.gates {
-            let verdict = match (g.passed, g.vacuous) {
-                (_, true) => "<= (cannot fail)",
-                (true, false) => "<=",
-                (false, false) => "EXCEEDS",
+            let verdict = match (g.passed, g.can_fail) {
+                (_, false) => "(cannot fail)",
+                (true, true) => "<=",
+                (false, true) => "EXCEEDS",
             };
             out.push_str(&format!(
                 "{}: {} = {:.3e} {verdict} {:.1e} ({})\n",

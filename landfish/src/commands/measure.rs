@@ -199,42 +199,32 @@ fn model_error(args: &ModelErrorArgs) -> Result<(), CliError> {
         let reference = compare::reference::run(&scenario)?;
         for e in &engines {
             let engine = e.engine.as_ref();
-            let base = match models::run(engine, &scenario) {
-                Ok(run) => run,
-                Err(err) => {
-                    println!("{} {} failed: {err}", scenario.name, engine.name());
-                    continue;
-                }
-            };
-            match compare::extrapolation::model_error(
-                engine, &scenario, &base, &reference, args.order,
-            )? {
-                Ok(m) => {
-                    let mut shadows = Vec::new();
-                    for divisor in [1.0, 2.0, 4.0] {
-                        let s = models::Scenario {
-                            dt: scenario.dt / divisor,
-                            ..scenario.clone()
-                        };
-                        let run = models::run(engine, &s)?;
-                        let w = compare::shadow::shadow(&s, &run, compare::shadow::DEFAULT_WINDOW)?;
-                        shadows.push(format!("{:.3e}", w.max));
-                    }
-                    println!(
-                        "{} {} {:.3} {} {:.3e} {} {:.3e} {}",
-                        scenario.name,
-                        engine.name(),
-                        m.ratio,
-                        m.asymptotic,
-                        m.step_error,
-                        m.model_error
-                            .map_or("-".to_string(), |v| format!("{v:.3e}")),
-                        m.uncertainty,
-                        shadows.join(" ")
-                    )
-                }
-                Err(err) => println!("{} {} failed: {err}", scenario.name, engine.name()),
+            let mut runs = Vec::new();
+            let mut shadows = Vec::new();
+            for divisor in [1.0, 2.0, 4.0] {
+                let s = compare::extrapolation::at(&scenario, scenario.dt / divisor)?;
+                let run = models::run(engine, &s)?;
+                let w = compare::shadow::shadow(&s, &run, compare::shadow::DEFAULT_WINDOW)?;
+                shadows.push(format!("{:.3e}", w.max));
+                runs.push(run);
             }
+            let m = compare::extrapolation::model_error(
+                [&runs[0], &runs[1], &runs[2]],
+                &reference,
+                args.order,
+            );
+            println!(
+                "{} {} {:.3} {} {:.3e} {} {:.3e} {}",
+                scenario.name,
+                engine.name(),
+                m.ratio,
+                m.asymptotic,
+                m.step_error,
+                m.model_error
+                    .map_or("-".to_string(), |v| format!("{v:.3e}")),
+                m.uncertainty,
+                shadows.join(" ")
+            );
         }
     }
     Ok(())

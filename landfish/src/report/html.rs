@@ -166,7 +166,7 @@ fn gate_cell(e: &EngineOutcome) -> String {
                 g.value,
                 if g.passed { "≤" } else { "&gt;" },
                 g.limit,
-                if g.vacuous { " (cannot fail)" } else { "" }
+                if g.can_fail { "" } else { " (cannot fail)" }
             )
         })
         .collect();
@@ -245,7 +245,7 @@ fn scenario_section(h: &mut String, c: &Comparison, figures: &[(String, String)]
 
 fn metrics_table(h: &mut String, c: &Comparison) {
     h.push_str("<table><tr><th>engine</th><th>max |ΔJ_LT|</th><th>max |ΔJ_RW|</th><th>max |Δθ|</th><th>max |Δx|</th>\
-                <th>max |Δy|</th><th>RMS |ΔJ_LT|</th><th>final |ΔJ_LT|</th><th>max slip</th><th>max hinge error</th><th>ΔT/T0</th>\
+                <th>max |Δy|</th><th>RMS |ΔJ_LT|</th><th>final |ΔJ_LT|</th><th>shadow window max</th><th>model error (dt → 0)</th><th>max slip</th><th>max hinge error</th><th>ΔT/T0</th>\
                 <th>final θ</th><th>settling (s)</th><th>wall (s)</th><th>steps/s</th></tr>\n");
     for e in &c.engines {
         let _ = write!(h, "<tr><td>{}</td>", escape(&e.engine));
@@ -260,6 +260,14 @@ fn metrics_table(h: &mut String, c: &Comparison) {
                     sci(Some(q.y)),
                     sci(Some(m.rms_error.j_lt)),
                     sci(Some(m.final_error.j_lt)),
+                    sci(m.shadow.map(|s| s.max)),
+                    match &e.refinement {
+                        Some(r) => r
+                            .trajectory
+                            .model_error
+                            .map_or_else(|| "not asymptotic".to_string(), |v| sci(Some(v))),
+                        None => "-".to_string(),
+                    },
                     sci(Some(m.lateral_slip.max)),
                     sci(Some(m.hinge_error.max)),
                     sci(m.energy_drift),
@@ -278,7 +286,7 @@ fn metrics_table(h: &mut String, c: &Comparison) {
             None => {
                 let _ = write!(
                     h,
-                    "<td colspan=\"14\" class=\"fail\">run failed: {}</td>",
+                    "<td colspan=\"16\" class=\"fail\">run failed: {}</td>",
                     escape(e.failure.as_deref().unwrap_or(""))
                 );
             }

@@ -4,7 +4,7 @@
 //! CSV of every comparison run.
 //!
 //! Stages: [`collect`] runs everything (in parallel, with a progress bar),
-//! [`write`] lays the results out on disk; `plots` draws, `html` composes.
+//! [`write()`] lays the results out on disk; `plots` draws, `html` composes.
 
 mod html;
 mod plots;

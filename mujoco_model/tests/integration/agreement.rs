@@ -46,7 +46,11 @@ fn print_gates(name: &str, amplification: Option<f64>, gates: &[GateResult]) {
             g.value,
             g.limit,
             g.value / g.limit,
-            if g.vacuous { " (cannot fail here)" } else { "" }
+            if g.can_fail {
+                ""
+            } else {
+                " (cannot fail here)"
+            }
         );
     }
 }
@@ -107,10 +111,10 @@ fn closed_loop_builtins_pass_every_gate_of_the_stated_accuracy_times_the_amplifi
         let agreement = judged.agreement();
         match vacuous_measured.iter().find(|(n, _)| *n == name) {
             Some((_, measured)) => {
-                assert!(agreement.vacuous, "{name}: {agreement:?}");
+                assert!(!agreement.can_fail, "{name}: {agreement:?}");
                 assert_at_measured(name, agreement.value, *measured);
             }
-            None => assert!(!agreement.vacuous, "{name}: {agreement:?}"),
+            None => assert!(agreement.can_fail, "{name}: {agreement:?}"),
         }
     }
 }
@@ -139,7 +143,7 @@ fn two_step_first_stage_exceeds_the_amplified_accuracy_by_the_measured_amount() 
     let judged = judge(&s);
     print_gates(&s.name, judged.amplification, &judged.gates);
     let agreement = judged.agreement();
-    assert!(!agreement.vacuous, "{agreement:?}");
+    assert!(agreement.can_fail, "{agreement:?}");
     assert!(!agreement.passed, "it passes now: {agreement:?}");
     assert_at_measured(&s.name, agreement.value / agreement.limit, 1.747);
 }

@@ -67,7 +67,15 @@ pub fn judge(s: &Scenario) -> Judged {
     });
     let metrics = metrics_of(s, &mujoco(s), &reference);
     let facts = compare::comparison::facts(s, &reference);
-    let gates = gates::evaluate(&ACCURACY, s, &metrics, amplification, &facts);
+    // The agreement gates only: the model-error gates need runs at dt/2 and
+    // dt/4, which `compare::comparison::run` makes.
+    let evidence = gates::Evidence {
+        metrics: &metrics,
+        amplification,
+        reference: &facts,
+        refinement: None,
+    };
+    let gates = gates::evaluate(&ACCURACY, s, &evidence);
     Judged {
         metrics,
         amplification,

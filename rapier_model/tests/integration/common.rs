@@ -7,7 +7,7 @@ use std::time::Duration;
 
 use compare::amplification::amplification;
 use compare::difference::PerQuantity;
-use compare::gates::{evaluate, GateResult, Kind, Quantity};
+use compare::gates::{evaluate, Evidence, GateResult, Kind, Quantity};
 use compare::metrics::{measure, EngineMetrics};
 use compare::EngineUnderTest;
 use models::{Control, Initial, Params, Scenario, Trajectory};
@@ -124,13 +124,15 @@ pub fn judge(scenario: &Scenario) -> Judgement {
             let trajectory = models::run(under_test.engine.as_ref(), scenario)
                 .unwrap_or_else(|e| panic!("{} on {engine}: {e}", scenario.name));
             let metrics = measure(scenario, &trajectory, &reference, Duration::ZERO);
-            let gates = evaluate(
-                &under_test.accuracy,
-                scenario,
-                &metrics,
+            // The agreement gates only: the model-error gates need runs at
+            // dt/2 and dt/4, which `compare::comparison::run` makes.
+            let evidence = Evidence {
+                metrics: &metrics,
                 amplification,
-                &facts,
-            );
+                reference: &facts,
+                refinement: None,
+            };
+            let gates = evaluate(&under_test.accuracy, scenario, &evidence);
             Judged {
                 engine,
                 metrics,
@@ -165,7 +167,7 @@ pub fn agreement_of(judgement: &Judgement) -> Vec<Agreement> {
                 max: run.metrics.max_abs_error,
                 value: gate.value,
                 limit: gate.limit,
-                vacuous: gate.vacuous,
+                vacuous: !gate.can_fail,
             };
             println!("{a}");
             a
