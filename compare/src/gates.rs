@@ -17,8 +17,11 @@
 //!   shadow windows' model error (the largest window error extrapolated to
 //!   dt → 0, [`crate::shadow`]) may not exceed the stated model error (× A
 //!   for the trajectory in closed loop) plus [`EXTRAPOLATION_MARGIN`] times
-//!   the extrapolation's own uncertainty. These separate a wrong model from
-//!   a coarse step, so they can fail where pointwise agreement cannot.
+//!   the extrapolation's own uncertainty plus [`EXTRAPOLATION_RESOLUTION`]
+//!   times the error extrapolated away. These separate a wrong model from a
+//!   coarse step, so they can fail where pointwise agreement cannot. The
+//!   trajectory's is judged only in the asymptotic range; the windows', short
+//!   enough to be amplified little, always.
 //!
 //! Every result says whether it could have failed on this run
 //! ([`GateResult::can_fail`]): a limit beyond the range the reference
@@ -39,6 +42,15 @@ use crate::metrics::EngineMetrics;
 /// parameter mutants of rapier. 3 stands 1.7× above the worst correct
 /// engine and 6× below the weakest mutant.
 pub const EXTRAPOLATION_MARGIN: f64 = 3.0;
+
+/// The smallest fraction of the step error it removes that an
+/// extrapolation resolves: below it, what is left is the engines' solver
+/// residuals and rounding, not a model. Measured on the open-loop built-ins
+/// for correct engines, extrapolated window error over the window error at
+/// dt: ≤ 1.3e-4 (rapier-impulse, locked; its hinge residual is 4e-9 rad).
+/// 1e-3 stands 7.7× above it; a mutant's error does not fall with dt, so
+/// its ratio is near 1.
+pub const EXTRAPOLATION_RESOLUTION: f64 = 1e-3;
 
 /// Open-loop (locked, sine) or closed-loop (heading, two-step) scenarios.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -221,10 +233,12 @@ fn judge(g: &Gate, scenario: &Scenario, e: &Evidence) -> GateResult {
                 .trajectory;
             let stated = amplified(g.bound.limit, &mut basis);
             basis.push_str(&format!(
-                " + {EXTRAPOLATION_MARGIN} × the extrapolation's uncertainty {:.2e}",
-                m.uncertainty
+                " + {EXTRAPOLATION_MARGIN} × the extrapolation's uncertainty {:.2e} + {EXTRAPOLATION_RESOLUTION} × the step error {:.2e}",
+                m.uncertainty, m.step_error
             ));
-            let limit = stated + EXTRAPOLATION_MARGIN * m.uncertainty;
+            let limit = stated
+                + EXTRAPOLATION_MARGIN * m.uncertainty
+                + EXTRAPOLATION_RESOLUTION * m.step_error;
             match m.model_error {
                 Some(v) => (v, limit),
                 None => {
@@ -238,15 +252,22 @@ fn judge(g: &Gate, scenario: &Scenario, e: &Evidence) -> GateResult {
         Quantity::ShadowModelError => {
             let s = &e.refinement.expect("applies only with a refinement").shadow;
             basis.push_str(&format!(
-                " + {EXTRAPOLATION_MARGIN} × the extrapolation's uncertainty {:.2e}",
-                s.uncertainty
+                " + {EXTRAPOLATION_MARGIN} × the extrapolation's uncertainty {:.2e} + {EXTRAPOLATION_RESOLUTION} × the window error {:.2e}",
+                s.uncertainty, s.values[0]
             ));
-            let limit = g.bound.limit + EXTRAPOLATION_MARGIN * s.uncertainty;
+            let limit = g.bound.limit
+                + EXTRAPOLATION_MARGIN * s.uncertainty
+                + EXTRAPOLATION_RESOLUTION * s.values[0];
+            // Judged in and out of the asymptotic range: where the window
+            // errors do not fall steadily the uncertainty is large and the
+            // limit with it; where they do not fall at all (a wrong model)
+            // the uncertainty is small and the extrapolated value is the
+            // window error itself.
             if !s.asymptotic {
-                can_fail = false;
-                judged = false;
-                let order = e.refinement.map_or(1, |r| r.trajectory.order);
-                basis = not_asymptotic(s.ratio, order);
+                basis.push_str(&format!(
+                    "; outside the asymptotic range (ratio {:.2})",
+                    s.ratio
+                ));
             }
             (s.extrapolated.abs(), limit)
         }
