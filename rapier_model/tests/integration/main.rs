@@ -8,6 +8,7 @@
 //! - [`diagnostics`]: slip, hinge tracking, energy drift, the impulse
 //!   hinge's separation;
 //! - [`multibody_designs`]: the two multibody trees give the same run;
+//! - [`mutants`]: the defaults pass every gate, 2 % parameter mutants fail;
 //! - [`rapier_defects`]: reproductions of the two rapier 0.36.1 behaviours
 //!   the multibody works around.
 //!
@@ -20,5 +21,6 @@ mod closed_loop;
 mod convergence;
 mod diagnostics;
 mod multibody_designs;
+mod mutants;
 mod open_loop;
 mod rapier_defects;

@@ -1,0 +1,119 @@
+//! The comparison can tell a wrong landfish from a right one: both rapier
+//! engines at their defaults pass every gate, and the same engines with one
+//! parameter 2 % off (`compare::mutant`) fail one, on every built-in and on
+//! random scenarios of every control kind. What catches the closed-loop
+//! mutants are the model-error gates (runs at dt/2 and dt/4), since
+//! pointwise agreement there cannot fail.
+
+use compare::gates::Quantity;
+use compare::mutant::{Mutant, Param};
+use compare::{comparison, EngineUnderTest, Settings};
+use models::Scenario;
+use rapier_model::{RapierEngine, RapierImpulseEngine, IMPULSE_ACCURACY, MULTIBODY_ACCURACY};
+
+use crate::common::{builtins, engines, random_closed_loop, random_open_loop};
+
+/// The relative parameter error every mutant carries.
+const FACTOR: f64 = 1.02;
+
+/// Both engines, each with every parameter scaled by [`FACTOR`] in turn.
+fn mutants() -> Vec<EngineUnderTest> {
+    let mut out = Vec::new();
+    for param in Param::ALL {
+        out.push(EngineUnderTest {
+            engine: Box::new(Mutant::new(
+                Box::new(RapierEngine::default()),
+                vec![(param, FACTOR)],
+                None,
+            )),
+            accuracy: MULTIBODY_ACCURACY,
+        });
+        out.push(EngineUnderTest {
+            engine: Box::new(Mutant::new(
+                Box::new(RapierImpulseEngine::default()),
+                vec![(param, FACTOR)],
+                None,
+            )),
+            accuracy: IMPULSE_ACCURACY,
+        });
+    }
+    out
+}
+
+/// The names of the engines of `engines` that pass every gate on
+/// `scenario`, printing each engine's failed gates.
+fn passing(scenario: &Scenario, engines: &[EngineUnderTest]) -> Vec<String> {
+    let c = comparison::run(scenario, engines, &Settings::default())
+        .unwrap_or_else(|e| panic!("{}: {e}", scenario.name));
+    c.engines
+        .iter()
+        .filter_map(|e| {
+            let failed: Vec<String> = e
+                .gates
+                .iter()
+                .filter(|g| !g.passed)
+                .map(|g| format!("{:?} {:.2e} > {:.2e}", g.quantity, g.value, g.limit))
+                .collect();
+            println!("{} {}: {failed:?}", scenario.name, e.engine);
+            assert!(e.failure.is_none(), "{}: {:?}", e.engine, e.failure);
+            e.gates_passed.then(|| e.engine.clone())
+        })
+        .collect()
+}
+
+#[test]
+fn both_engines_pass_every_gate_on_every_builtin() {
+    for s in builtins() {
+        assert_eq!(passing(&s, &engines()).len(), 2, "{}", s.name);
+    }
+}
+
+/// Measured at dt = 1e-3: every 2 % mutant fails on every built-in except
+/// rapier-impulse's mutants of b and i_t on two-step, where rapier-impulse
+/// itself is not in its asymptotic range at dt = 1e-3 (its largest window
+/// error falls 3.2× from dt to dt/2, then 2.0×), so the extrapolation's
+/// uncertainty (2.8e-2) covers their model error. Asserted as measured, so
+/// that a change either way is noticed.
+#[test]
+fn two_percent_mutants_fail_on_every_builtin() {
+    for s in builtins() {
+        let mut undetected = passing(&s, &mutants());
+        undetected.sort();
+        let expected: &[&str] = match s.name.as_str() {
+            "two-step" => &["rapier-impulse+b*1.02", "rapier-impulse+i_t*1.02"],
+            _ => &[],
+        };
+        assert_eq!(undetected, expected, "{}", s.name);
+    }
+}
+
+/// On random scenarios every gate that judges the model passes at the
+/// defaults and fails for every 2 % mutant. The pointwise agreement gate is
+/// left out of the first half: its limit is an absolute number measured on
+/// the built-ins (× A in closed loop) and does not carry over. Measured with
+/// a correct model: random-open-21-1, a sine gait faster than the paper's,
+/// at 2.15e-3 (rapier) and 1.96e-3 (rapier-impulse) against 1e-3;
+/// random-closed-22-0 over 10 s at 1.25 × its amplified limit (A = 38).
+#[test]
+fn on_random_scenarios_the_defaults_pass_and_the_mutants_fail() {
+    let mut scenarios = random_open_loop(21, 2, 1e-3);
+    scenarios.extend(random_closed_loop(22, 2, 1e-3, 0.8));
+    for mut s in scenarios {
+        s.duration = 10.0;
+        let c = comparison::run(&s, &engines(), &Settings::default())
+            .unwrap_or_else(|e| panic!("{}: {e}", s.name));
+        for e in &c.engines {
+            for g in &e.gates {
+                println!(
+                    "{} {}: {:?} {:.3e} (limit {:.3e})",
+                    s.name, e.engine, g.quantity, g.value, g.limit
+                );
+                if g.quantity != Quantity::MomentumHeadingError {
+                    assert!(g.passed, "{} {}: {g:?}", s.name, e.engine);
+                }
+            }
+        }
+        let undetected = passing(&s, &mutants());
+        assert!(undetected.is_empty(), "{}: {undetected:?}", s.name);
+    }
+}
