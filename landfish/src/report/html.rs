@@ -37,6 +37,15 @@ pub fn figures(results: &Results) -> Result<Vec<(String, String)>, String> {
             format!("{name}-error"),
             plots::error_against_time(&c.reference, &runs[1..])?,
         ));
+        let shadows: Vec<(&str, &compare::shadow::Shadow)> = c
+            .engines
+            .iter()
+            .filter_map(|e| e.shadow.as_ref().map(|s| (e.engine.as_str(), s)))
+            .collect();
+        out.push((
+            format!("{name}-shadow"),
+            plots::shadow_windows(c.scenario.duration, &shadows)?,
+        ));
     }
     for (name, studies) in &results.studies {
         out.push((
@@ -234,7 +243,7 @@ fn scenario_section(h: &mut String, c: &Comparison, figures: &[(String, String)]
     }
     h.push_str("</p>\n");
     metrics_table(h, c);
-    for kind in ["trajectory", "j_lt", "j_rw", "error"] {
+    for kind in ["trajectory", "j_lt", "j_rw", "error", "shadow"] {
         let _ = writeln!(
             h,
             "<figure>{}</figure>",

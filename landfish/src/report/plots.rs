@@ -7,6 +7,8 @@ use plotters::prelude::*;
 use models::{Params, Sample, Trajectory};
 
 use compare::convergence::{Point, Study};
+use compare::difference::PerQuantity;
+use compare::shadow::Shadow;
 
 const WIDTH: u32 = 900;
 const HEIGHT: u32 = 420;
@@ -218,47 +220,84 @@ pub fn against_time(
 /// Error against the reference over time, on a log axis: max of |ΔJ_LT|,
 /// |ΔJ_RW|, |Δθ| at each sample.
 pub fn error_against_time(reference: &Trajectory, runs: &[&Trajectory]) -> Result<String, String> {
+    let series: Vec<(String, Vec<(f64, f64)>)> = runs
+        .iter()
+        .map(|t| {
+            let pts = t
+                .samples
+                .iter()
+                .zip(&reference.samples)
+                .map(|(a, b)| (a.state.t, PerQuantity::between(a, b).momentum_heading()))
+                .collect();
+            (t.engine.clone(), pts)
+        })
+        .collect();
+    let t_end = reference.last().state.t;
+    log_against_time(
+        "error against the reference",
+        "max |ΔJ_LT|, |ΔJ_RW|, |Δθ|",
+        t_end,
+        &series,
+    )
+}
+
+/// Each engine's shadow-window errors against the window's start, on a log
+/// axis.
+pub fn shadow_windows(t_end: f64, shadows: &[(&str, &Shadow)]) -> Result<String, String> {
+    let series: Vec<(String, Vec<(f64, f64)>)> = shadows
+        .iter()
+        .map(|(engine, s)| {
+            let pts = s.windows.iter().map(|w| (w.start, w.error)).collect();
+            (engine.to_string(), pts)
+        })
+        .collect();
+    log_against_time(
+        "shadow windows: error over each window against the reference restarted there",
+        "window's max |ΔJ_LT|, |ΔJ_RW|, |Δθ|",
+        t_end,
+        &series,
+    )
+}
+
+/// Lines of (t, value) per engine on a log value axis; values below
+/// [`LOG_FLOOR`] are drawn at it.
+fn log_against_time(
+    caption: &str,
+    y_desc: &str,
+    t_end: f64,
+    series: &[(String, Vec<(f64, f64)>)],
+) -> Result<String, String> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
         root.fill(&WHITE).map_err(draw_err)?;
-        let series: Vec<(String, Vec<(f64, f64)>)> = runs
-            .iter()
-            .map(|t| {
-                let pts = t
-                    .samples
-                    .iter()
-                    .zip(&reference.samples)
-                    .map(|(a, b)| {
-                        let e = (a.momenta.j_lt - b.momenta.j_lt)
-                            .abs()
-                            .max((a.momenta.j_rw - b.momenta.j_rw).abs())
-                            .max((a.state.theta - b.state.theta).abs());
-                        (a.state.t, e.max(LOG_FLOOR))
-                    })
-                    .collect();
-                (t.engine.clone(), pts)
-            })
-            .collect();
-        let t_end = reference.last().state.t.max(1e-9);
-        let (lo, hi) = log_range(series.iter().flat_map(|(_, p)| p.iter().map(|q| q.1)));
+        let floored = |v: f64| v.max(LOG_FLOOR);
+        let (lo, hi) = log_range(
+            series
+                .iter()
+                .flat_map(|(_, p)| p.iter().map(|q| floored(q.1))),
+        );
         let mut chart = ChartBuilder::on(&root)
-            .caption("error against the reference", ("sans-serif", 18))
+            .caption(caption, ("sans-serif", 18))
             .margin(10)
             .x_label_area_size(30)
             .y_label_area_size(60)
-            .build_cartesian_2d(0.0..t_end, (lo..hi).log_scale())
+            .build_cartesian_2d(0.0..t_end.max(1e-9), (lo..hi).log_scale())
             .map_err(draw_err)?;
         chart
             .configure_mesh()
             .x_desc("t (s)")
-            .y_desc("max |ΔJ_LT|, |ΔJ_RW|, |Δθ|")
+            .y_desc(y_desc)
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .draw()
             .map_err(draw_err)?;
-        for (engine, pts) in &series {
+        for (engine, pts) in series {
             let every = pts.len().div_ceil(MAX_POINTS).max(1);
-            engine_line(&mut chart, engine, pts.iter().step_by(every).copied())?;
+            engine_line(
+                &mut chart,
+                engine,
+                pts.iter().step_by(every).map(|&(t, v)| (t, floored(v))),
+            )?;
         }
         legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         root.present().map_err(draw_err)?;
