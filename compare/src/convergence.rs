@@ -9,6 +9,7 @@ use crate::difference::max_momentum_heading_error;
 use crate::error::CompareError;
 use crate::metrics::timed_run;
 use crate::reference;
+use crate::shadow;
 
 /// The dts of a convergence study unless the user gives others (s).
 pub const DEFAULT_DTS: [f64; 5] = [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4];
@@ -26,6 +27,10 @@ pub struct Point {
     pub order: Option<f64>,
     /// Wall time per simulated second (s/s).
     pub cost: Option<f64>,
+    /// The largest shadow-window error (windows of about 1 s, a whole
+    /// number of samples), and its observed order from the previous dt.
+    pub shadow: Option<f64>,
+    pub shadow_order: Option<f64>,
     pub failure: Option<String>,
 }
 
@@ -86,6 +91,7 @@ pub fn study(engine: &dyn Engine, scenario: &Scenario, dts: &[f64]) -> Result<St
         Ok(s)
     };
     let reference = reference::run(&at(dts[0])?)?;
+    let window = (shadow::DEFAULT_WINDOW / sample).round().max(1.0) * sample;
     let mut points: Vec<Point> = Vec::new();
     for &dt in dts {
         let s = at(dt)?;
@@ -93,15 +99,16 @@ pub fn study(engine: &dyn Engine, scenario: &Scenario, dts: &[f64]) -> Result<St
         let point = match run.result {
             Ok(trajectory) => {
                 let error = max_momentum_heading_error(&trajectory, &reference);
-                let order = points
-                    .last()
-                    .and_then(|p| p.error)
-                    .map(|prev| order(prev, error, points.last().unwrap().dt, dt));
+                let shadow = shadow::shadow(&s, &trajectory, window)?.max;
+                let previous = points.last();
                 Point {
                     dt,
                     error: Some(error),
-                    order,
+                    order: previous.and_then(|p| p.error.map(|e| order(e, error, p.dt, dt))),
                     cost: Some(run.wall_time.as_secs_f64() / s.duration),
+                    shadow: Some(shadow),
+                    shadow_order: previous
+                        .and_then(|p| p.shadow.map(|e| order(e, shadow, p.dt, dt))),
                     failure: None,
                 }
             }
@@ -110,6 +117,8 @@ pub fn study(engine: &dyn Engine, scenario: &Scenario, dts: &[f64]) -> Result<St
                 error: None,
                 order: None,
                 cost: None,
+                shadow: None,
+                shadow_order: None,
                 failure: Some(e.to_string()),
             },
         };
@@ -179,6 +188,8 @@ mod tests {
             error: Some(error),
             order: None,
             cost: None,
+            shadow: None,
+            shadow_order: None,
             failure: None,
         }
     }

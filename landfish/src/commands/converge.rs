@@ -64,7 +64,15 @@ fn parse_dts(list: &str) -> Result<Vec<f64>, CliError> {
 
 /// The studies as a table, then each engine's order and floor.
 pub fn text(name: &str, studies: &[Study]) -> String {
-    let header = ["engine", "dt", "max |ΔJ|,|Δθ|", "order", "wall s per sim s"];
+    let header = [
+        "engine",
+        "dt",
+        "max |ΔJ|,|Δθ|",
+        "order",
+        "shadow max",
+        "shadow order",
+        "wall s per sim s",
+    ];
     let rows: Vec<Vec<String>> = studies
         .iter()
         .flat_map(|s| {
@@ -76,6 +84,9 @@ pub fn text(name: &str, studies: &[Study]) -> String {
                         .as_ref()
                         .map_or(sci(p.error), |_| "FAILED".to_string()),
                     p.order.map_or("-".to_string(), |o| format!("{o:.2}")),
+                    sci(p.shadow),
+                    p.shadow_order
+                        .map_or("-".to_string(), |o| format!("{o:.2}")),
                     sci(p.cost),
                 ]
             })
