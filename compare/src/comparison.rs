@@ -76,28 +76,70 @@ impl Comparison {
     }
 }
 
+/// What every engine of one scenario is measured against: the reference
+/// run, the closed loop's amplification and what the gates need of the
+/// reference; made once, used for any number of engines.
+#[derive(Debug, Clone)]
+pub struct Context {
+    pub scenario: Scenario,
+    pub reference: Trajectory,
+    pub amplification: Option<f64>,
+    pub facts: ReferenceFacts,
+}
+
+impl Context {
+    /// Runs the reference (and, in closed loop, its perturbed twin). A
+    /// failed reference is an error, since nothing can be measured without
+    /// it.
+    pub fn new(scenario: &Scenario) -> Result<Context, CompareError> {
+        let reference = reference::run(scenario)?;
+        let amplification = match Kind::of(scenario) {
+            Kind::ClosedLoop => Some(amplification(scenario, &reference)?),
+            Kind::OpenLoop => None,
+        };
+        let facts = facts(scenario, &reference);
+        Ok(Context {
+            scenario: scenario.clone(),
+            reference,
+            amplification,
+            facts,
+        })
+    }
+
+    /// One engine's run, measured and judged. A failed engine run is
+    /// recorded in the outcome.
+    pub fn judge(
+        &self,
+        under_test: &EngineUnderTest,
+        settings: &Settings,
+    ) -> Result<EngineOutcome, CompareError> {
+        outcome(
+            under_test,
+            &self.scenario,
+            &self.reference,
+            self.amplification,
+            &self.facts,
+            settings,
+        )
+    }
+}
+
 /// Runs the reference, then every engine in parallel. A failed engine run
-/// is recorded and the others go on; a failed reference is an error, since
-/// nothing can be measured without it.
+/// is recorded and the others go on; a failed reference is an error.
 pub fn run(
     scenario: &Scenario,
     engines: &[EngineUnderTest],
     settings: &Settings,
 ) -> Result<Comparison, CompareError> {
-    let reference = reference::run(scenario)?;
-    let amplification = match Kind::of(scenario) {
-        Kind::ClosedLoop => Some(amplification(scenario, &reference)?),
-        Kind::OpenLoop => None,
-    };
-    let facts = facts(scenario, &reference);
+    let context = Context::new(scenario)?;
     let outcomes = engines
         .par_iter()
-        .map(|e| outcome(e, scenario, &reference, amplification, &facts, settings))
+        .map(|e| context.judge(e, settings))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(Comparison {
-        scenario: scenario.clone(),
-        reference,
-        amplification,
+        scenario: context.scenario,
+        reference: context.reference,
+        amplification: context.amplification,
         engines: outcomes,
     })
 }

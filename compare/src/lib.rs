@@ -24,6 +24,7 @@
 //!   measure what the comparison can detect;
 //! - [`extrapolation`]: model error apart from step error (Richardson from
 //!   dt, dt/2, dt/4);
+//! - [`power`]: the smallest parameter error each engine's gates detect;
 //! - [`convergence`]: error against dt, observed order and floor;
 //! - [`claims`]: the paper's qualitative claims, judged on one engine's
 //!   runs; [`series`]: the small statistics they use.
@@ -39,6 +40,7 @@ pub mod extrapolation;
 pub mod gates;
 pub mod metrics;
 pub mod mutant;
+pub mod power;
 pub mod reference;
 pub mod series;
 pub mod shadow;

@@ -4,7 +4,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use crate::commands::{self, compare, converge, export, measure, report, run};
+use crate::commands::{self, compare, converge, export, measure, power, report, run};
 
 /// Cross-validation of the landfish's reduced model against rapier and MuJoCo.
 #[derive(Debug, Parser)]
@@ -33,6 +33,9 @@ enum Command {
     /// Write the scenario's landfish as a standalone MJCF file, with its
     /// initial state as the keyframe `initial`.
     ExportMjcf(export::ExportArgs),
+    /// Per engine and parameter, the smallest relative error that makes
+    /// some gate fail: how wrong a landfish must be before it is caught.
+    Power(power::PowerArgs),
     /// Lab measurements behind numbers the docs quote (`cargo xtask
     /// measure NAME`).
     #[command(hide = true)]
@@ -54,6 +57,7 @@ pub fn main() -> ExitCode {
         Command::Converge(args) => converge::run(&args),
         Command::Report(args) => report::run(&args),
         Command::ExportMjcf(args) => export::run(&args),
+        Command::Power(args) => power::run(&args),
         Command::Measure(args) => measure::run(&args),
     };
     match result {

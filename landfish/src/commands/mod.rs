@@ -4,6 +4,7 @@ pub mod compare;
 pub mod converge;
 pub mod export;
 pub mod measure;
+pub mod power;
 pub mod report;
 pub mod run;
 pub mod scenario_args;

@@ -1,0 +1,256 @@
+//! Detection power: the smallest relative error of each parameter that
+//! makes some gate fail, per engine and scenario — how wrong a landfish has
+//! to be before the comparison says so.
+//!
+//! For each parameter and sign the engine's mutant ([`crate::mutant`]) is
+//! judged at a probe error of 2 %, and the gate statistics, smooth in the
+//! factor, predict the threshold: with the largest value/limit ratio m(δ)
+//! of the gates that can fail, a statistic that grows linearly in δ crosses
+//! 1 at δ/m(δ). The prediction is then tested, 10 % above it, and refined
+//! until a failing error is found (at most [`ROUNDS`] evaluations), within
+//! [1e-4, 0.5]. The threshold reported is the smallest relative error seen
+//! to fail (an upper bound on the true threshold) beside the largest seen
+//! to pass below it.
+//!
+//! A parameter the scenario has no sensitivity to (the reference does not
+//! move when it is scaled by 1.5) is undetectable, and said so. With a
+//! locked head I_t and I_h act only through I_t + I_h: each is detectable,
+//! but the two are not separable, which is checked on the reference and
+//! said too.
+
+use models::{Accuracy, Engine, Scenario};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::comparison::{Context, EngineOutcome, EngineUnderTest, Settings};
+use crate::difference::max_momentum_heading_error;
+use crate::error::CompareError;
+use crate::gates::Quantity;
+use crate::mutant::{Mutant, Param};
+use crate::reference;
+
+/// The first relative error tried.
+pub const PROBE: f64 = 0.02;
+/// The range searched.
+pub const SMALLEST: f64 = 1e-4;
+pub const LARGEST: f64 = 0.5;
+/// Evaluations per parameter and sign after the probe.
+pub const ROUNDS: usize = 4;
+/// The reference moves by less than this (max |ΔJ|, |Δθ|) when a parameter
+/// is scaled by 1.5: the scenario has no sensitivity to it. DOP853 runs at
+/// 1e-12; this is ten times that.
+const NO_SENSITIVITY: f64 = 1e-11;
+
+/// What one sign's search found.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Search {
+    /// The smallest relative error seen to fail a gate.
+    pub fails_at: Option<f64>,
+    /// The largest relative error below it seen to pass every gate.
+    pub passes_at: Option<f64>,
+    /// The gate that failed at `fails_at` with the largest value/limit.
+    pub gate: Option<Quantity>,
+    /// Mutant evaluations made.
+    pub evaluations: usize,
+}
+
+/// One parameter's detection power on one engine and scenario.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ParamPower {
+    pub param: &'static str,
+    /// The worse of the two signs' `fails_at`; `None` where undetectable or
+    /// where no error up to [`LARGEST`] failed.
+    pub threshold: Option<f64>,
+    /// The scenario has no sensitivity to the parameter.
+    pub undetectable: bool,
+    /// Scaled up (1 + δ) and down (1 − δ).
+    pub up: Option<Search>,
+    pub down: Option<Search>,
+    /// A parameter whose effect on this scenario cannot be told from this
+    /// one's (i_t and i_h with a locked head).
+    pub not_separable_from: Option<&'static str>,
+}
+
+/// One engine's detection power on one scenario.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Power {
+    pub scenario: String,
+    pub engine: String,
+    pub params: Vec<ParamPower>,
+}
+
+/// The engine built by `build`, judged with `accuracy`, against `context`.
+pub fn power(
+    context: &Context,
+    build: &(dyn Fn() -> Box<dyn Engine> + Sync),
+    accuracy: &Accuracy,
+    settings: &Settings,
+) -> Result<Power, CompareError> {
+    let scenario = &context.scenario;
+    let engine = build().name().to_string();
+    let params = Param::ALL
+        .par_iter()
+        .map(|&param| {
+            if !sensitive(scenario, param)? {
+                return Ok(ParamPower {
+                    param: param.name(),
+                    threshold: None,
+                    undetectable: true,
+                    up: None,
+                    down: None,
+                    not_separable_from: None,
+                });
+            }
+            let (up, down) = rayon::join(
+                || search(context, build, accuracy, settings, param, 1.0),
+                || search(context, build, accuracy, settings, param, -1.0),
+            );
+            let (up, down) = (up?, down?);
+            let threshold = match (up.fails_at, down.fails_at) {
+                (Some(a), Some(b)) => Some(a.max(b)),
+                _ => None,
+            };
+            Ok(ParamPower {
+                param: param.name(),
+                threshold,
+                undetectable: false,
+                up: Some(up),
+                down: Some(down),
+                not_separable_from: not_separable(scenario, param)?,
+            })
+        })
+        .collect::<Result<Vec<_>, CompareError>>()?;
+    Ok(Power {
+        scenario: scenario.name.clone(),
+        engine,
+        params,
+    })
+}
+
+/// The largest value/limit of the gates that can fail, and the gate.
+fn margin(outcome: &EngineOutcome) -> (f64, Option<Quantity>) {
+    if outcome.failure.is_some() {
+        // A mutant that diverges is caught.
+        return (f64::INFINITY, None);
+    }
+    outcome
+        .gates
+        .iter()
+        .filter(|g| g.can_fail)
+        .map(|g| {
+            let m = if g.passed {
+                (g.value / g.limit).min(1.0)
+            } else {
+                (g.value / g.limit).max(1.0 + f64::EPSILON)
+            };
+            (if m.is_nan() { f64::INFINITY } else { m }, Some(g.quantity))
+        })
+        .fold((0.0, None), |best, m| if m.0 > best.0 { m } else { best })
+}
+
+fn search(
+    context: &Context,
+    build: &(dyn Fn() -> Box<dyn Engine> + Sync),
+    accuracy: &Accuracy,
+    settings: &Settings,
+    param: Param,
+    sign: f64,
+) -> Result<Search, CompareError> {
+    let judge = |delta: f64| -> Result<(f64, Option<Quantity>), CompareError> {
+        let mutant = EngineUnderTest {
+            engine: Box::new(Mutant::new(
+                build(),
+                vec![(param, 1.0 + sign * delta)],
+                None,
+            )),
+            accuracy: *accuracy,
+        };
+        Ok(margin(&context.judge(&mutant, settings)?))
+    };
+    let mut found = Search {
+        fails_at: None,
+        passes_at: None,
+        gate: None,
+        evaluations: 0,
+    };
+    let mut delta = PROBE;
+    for _ in 0..=ROUNDS {
+        let (m, gate) = judge(delta)?;
+        found.evaluations += 1;
+        if m > 1.0 {
+            if found.fails_at.is_none_or(|f| delta < f) {
+                found.fails_at = Some(delta);
+                found.gate = gate;
+            }
+        } else if found.passes_at.is_none_or(|p| delta > p) {
+            found.passes_at = Some(delta);
+        }
+        // Predict where m crosses 1, assuming m ∝ δ, and test 10 % above
+        // it; stop once the bracket is within 25 % or at the range's ends.
+        let predicted = if m > 0.0 && m.is_finite() {
+            delta / m
+        } else {
+            delta * 4.0
+        };
+        let next = (predicted * 1.1).clamp(SMALLEST, LARGEST);
+        let bracketed = match (found.passes_at, found.fails_at) {
+            (Some(p), Some(f)) => f <= 1.25 * p,
+            (None, Some(f)) => f <= SMALLEST,
+            (_, None) => delta >= LARGEST,
+        };
+        if bracketed {
+            break;
+        }
+        // Never test again above a known failure or below a known pass.
+        delta = match (found.passes_at, found.fails_at) {
+            (Some(p), Some(f)) if !(next > p && next < f) => (p * f).sqrt(),
+            (None, Some(f)) if next >= f => (f / 2.0).max(SMALLEST),
+            (Some(p), None) if next <= p => (p * 2.0).min(LARGEST),
+            _ => next,
+        };
+    }
+    Ok(found)
+}
+
+fn scaled_reference(
+    scenario: &Scenario,
+    changes: &[(Param, f64)],
+) -> Result<models::Trajectory, CompareError> {
+    let mutant = Mutant::new(Box::new(reference::engine()), changes.to_vec(), None);
+    models::run(&mutant, scenario).map_err(|source| CompareError::Reference {
+        scenario: scenario.name.clone(),
+        source,
+    })
+}
+
+/// Whether the reference moves when `param` is scaled by 1.5.
+fn sensitive(scenario: &Scenario, param: Param) -> Result<bool, CompareError> {
+    let base = reference::run(scenario)?;
+    let moved = scaled_reference(scenario, &[(param, 1.5)])?;
+    Ok(max_momentum_heading_error(&moved, &base) > NO_SENSITIVITY)
+}
+
+/// For i_t and i_h: whether raising this one and lowering the other by the
+/// same inertia leaves the reference where it is (their sum is all that
+/// acts), naming the other.
+fn not_separable(scenario: &Scenario, param: Param) -> Result<Option<&'static str>, CompareError> {
+    let (other, p) = match param {
+        Param::IT => (Param::IH, &scenario.params),
+        Param::IH => (Param::IT, &scenario.params),
+        _ => return Ok(None),
+    };
+    let (this_value, other_value) = match param {
+        Param::IT => (p.i_t, p.i_h),
+        _ => (p.i_h, p.i_t),
+    };
+    let shift = 0.1 * this_value.min(other_value);
+    let base = reference::run(scenario)?;
+    let traded = scaled_reference(
+        scenario,
+        &[
+            (param, 1.0 + shift / this_value),
+            (other, 1.0 - shift / other_value),
+        ],
+    )?;
+    Ok((max_momentum_heading_error(&traded, &base) <= NO_SENSITIVITY).then(|| other.name()))
+}

@@ -1,0 +1,117 @@
+//! `landfish power`: per engine and parameter, the smallest relative error
+//! that makes some gate fail.
+
+use clap::Args;
+use compare::comparison::Context;
+use compare::power::{self, Power};
+use compare::Settings;
+
+use super::scenario_args::ScenarioArgs;
+use crate::engines::{self, Role};
+use crate::error::CliError;
+use crate::table::render;
+
+#[derive(Debug, Args)]
+pub struct PowerArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Comma-separated engines (default: every engine but the reference).
+    #[arg(long)]
+    pub engines: Option<String>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: &PowerArgs) -> Result<(), CliError> {
+    let scenario = args.scenario.load()?;
+    let names: Vec<String> = match &args.engines {
+        Some(list) => list.split(',').map(|n| n.trim().to_string()).collect(),
+        None => engines::ENGINES
+            .iter()
+            .filter(|e| e.role != Role::Reference)
+            .map(|e| e.name.to_string())
+            .collect(),
+    };
+    // Validate every name (and refuse the reference) before any work.
+    let selected = engines::selected(Some(&names.join(",")))?;
+    let context = Context::new(&scenario)?;
+    let mut results = Vec::new();
+    for (name, under_test) in names.iter().zip(&selected) {
+        let build = || {
+            engines::by_name("--engines", name)
+                .expect("the name was accepted above")
+                .engine
+        };
+        results.push(power::power(
+            &context,
+            &build,
+            &under_test.accuracy,
+            &Settings::default(),
+        )?);
+    }
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&results).expect("power results serialize")
+        );
+    } else {
+        print!("{}", text(&scenario.name, &results));
+    }
+    Ok(())
+}
+
+/// The thresholds as a table, one row per engine and parameter.
+pub fn text(scenario: &str, results: &[Power]) -> String {
+    let header = [
+        "engine",
+        "param",
+        "threshold",
+        "+δ fails / passes",
+        "−δ fails / passes",
+        "gate",
+        "note",
+    ];
+    let pct = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:.3} %", 100.0 * v));
+    let rows: Vec<Vec<String>> = results
+        .iter()
+        .flat_map(|r| {
+            r.params.iter().map(move |p| {
+                let side = |s: &Option<power::Search>| {
+                    s.as_ref().map_or("-".to_string(), |s| {
+                        format!("{} / {}", pct(s.fails_at), pct(s.passes_at))
+                    })
+                };
+                let gate = [p.up, p.down]
+                    .iter()
+                    .flatten()
+                    .filter_map(|s| s.gate.map(|g| g.label()))
+                    .next()
+                    .unwrap_or("-");
+                let note = if p.undetectable {
+                    "undetectable: the scenario has no sensitivity to it".to_string()
+                } else if let Some(other) = p.not_separable_from {
+                    format!("not separable from {other}")
+                } else if p.threshold.is_none() {
+                    format!("no error up to {} % fails", 100.0 * power::LARGEST)
+                } else {
+                    String::new()
+                };
+                vec![
+                    r.engine.clone(),
+                    p.param.to_string(),
+                    pct(p.threshold),
+                    side(&p.up),
+                    side(&p.down),
+                    gate.to_string(),
+                    note,
+                ]
+            })
+        })
+        .collect();
+    let mut out = format!(
+        "{scenario}: the smallest relative parameter error that fails a gate (the worse sign)\n"
+    );
+    out.push_str(&render(&header, &rows));
+    out
+}
