@@ -79,12 +79,14 @@ pub struct Power {
     pub params: Vec<ParamPower>,
 }
 
-/// The engine built by `build`, judged with `accuracy`, against `context`.
+/// The engine built by `build`, judged with `accuracy`, against `context`;
+/// `done` is called as each parameter's search ends (for progress).
 pub fn power(
     context: &Context,
     build: &(dyn Fn() -> Box<dyn Engine> + Sync),
     accuracy: &Accuracy,
     settings: &Settings,
+    done: &(dyn Fn() + Sync),
 ) -> Result<Power, CompareError> {
     let scenario = &context.scenario;
     let engine = build().name().to_string();
@@ -92,6 +94,7 @@ pub fn power(
         .par_iter()
         .map(|&param| {
             if !sensitive(scenario, param)? {
+                done();
                 return Ok(ParamPower {
                     param: param.name(),
                     threshold: None,
@@ -106,6 +109,7 @@ pub fn power(
                 || search(context, build, accuracy, settings, param, -1.0),
             );
             let (up, down) = (up?, down?);
+            done();
             let threshold = match (up.fails_at, down.fails_at) {
                 (Some(a), Some(b)) => Some(a.max(b)),
                 _ => None,

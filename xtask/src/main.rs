@@ -5,7 +5,8 @@
 //! - `test`: setup, then the checks CI runs, each timed: `cargo fmt
 //!   --check`, clippy with warnings denied, `cargo doc` with warnings
 //!   denied, and every test of the workspace;
-//! - `report`: setup, then the main job, the cross-validation report;
+//! - `report`: setup, then the main job, the cross-validation report with
+//!   every engine's detection power;
 //! - `measure NAME [ARGS]`: setup, then one of the lab measurements behind
 //!   the documented numbers (`landfish measure`, run as a subprocess so
 //!   that xtask itself compiles no engine);
@@ -45,7 +46,15 @@ fn run() -> Result<()> {
             setup(&root)?;
             cargo(
                 &root,
-                &["run", "--release", "--bin", "landfish", "--", "report"],
+                &[
+                    "run",
+                    "--release",
+                    "--bin",
+                    "landfish",
+                    "--",
+                    "report",
+                    "--power",
+                ],
                 &rest,
             )
         }

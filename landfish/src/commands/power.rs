@@ -48,6 +48,7 @@ pub fn run(args: &PowerArgs) -> Result<(), CliError> {
             &build,
             &under_test.accuracy,
             &Settings::default(),
+            &|| {},
         )?);
     }
     if args.json {

@@ -20,6 +20,10 @@ pub struct ReportArgs {
     /// failures are findings in it).
     #[arg(long)]
     pub strict: bool,
+    /// Also find each engine's detection power on every built-in: the
+    /// smallest parameter error that fails a gate (minutes, not seconds).
+    #[arg(long)]
+    pub power: bool,
 }
 
 pub fn run(args: &ReportArgs) -> Result<(), CliError> {
@@ -28,7 +32,13 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
     let compared = engines::selected(args.engines.as_deref())?;
     let start = Instant::now();
     let bar = report::progress_bar();
-    let results = report::collect(&compared, &bar)?;
+    let power_names: Option<Vec<String>> = args.power.then(|| {
+        compared
+            .iter()
+            .map(|e| e.engine.name().to_string())
+            .collect()
+    });
+    let results = report::collect(&compared, power_names.as_deref(), &bar)?;
     bar.finish_and_clear();
     report::write(&dir, &results)?;
     let failed_gates = results

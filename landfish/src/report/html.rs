@@ -113,6 +113,9 @@ pub fn page(results: &Results, figures: &[(String, String)]) -> String {
     );
     gates_section(&mut h, results);
     claims_section(&mut h, &results.claims);
+    if !results.power.is_empty() {
+        power_section(&mut h, &results.power);
+    }
     for c in &results.comparisons {
         scenario_section(&mut h, c, figures);
     }
@@ -181,6 +184,41 @@ fn gate_cell(e: &EngineOutcome) -> String {
         .collect();
     let class = if e.gates_passed { "pass" } else { "fail" };
     format!("<td class=\"{class}\">{}</td>", lines.join("<br>"))
+}
+
+fn power_section(h: &mut String, power: &[compare::power::Power]) {
+    h.push_str("<h2>Detection power</h2>\n<p>Per scenario, engine and parameter, the smallest relative error of \
+                the parameter (the worse of both signs) with which the engine fails some gate: how wrong a landfish \
+                must be before this comparison says so. Searched from 0.01 % to 50 %; 0.010 % means caught at the \
+                smallest error tried (<code>compare/src/power.rs</code>).</p>\n<table><tr><th>scenario</th><th>engine</th>");
+    for p in compare::mutant::Param::ALL {
+        let _ = write!(h, "<th>{}</th>", p.name());
+    }
+    h.push_str("</tr>\n");
+    for r in power {
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td>{}</td>",
+            escape(&r.scenario),
+            escape(&r.engine)
+        );
+        for p in &r.params {
+            let cell = if p.undetectable {
+                "<td class=\"none\">undetectable</td>".to_string()
+            } else {
+                let sep = p
+                    .not_separable_from
+                    .map_or(String::new(), |o| format!(" (not separable from {o})"));
+                match p.threshold {
+                    Some(t) => format!("<td>{:.3} %{sep}</td>", 100.0 * t),
+                    None => format!("<td class=\"fail\">&gt; 50 %{sep}</td>"),
+                }
+            };
+            h.push_str(&cell);
+        }
+        h.push_str("</tr>\n");
+    }
+    h.push_str("</table>\n");
 }
 
 fn claims_section(h: &mut String, claims: &[(String, Vec<Verdict>)]) {

@@ -13,7 +13,10 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use compare::claims::{self, Verdict};
+use compare::comparison::Context;
 use compare::convergence::{self, Study};
+use compare::mutant::Param;
+use compare::power::Power;
 use compare::{comparison, Comparison, EngineUnderTest};
 use indicatif::{ProgressBar, ProgressStyle};
 use models::{Engine, Scenario, Trajectory};
@@ -35,11 +38,19 @@ pub struct Results {
     pub claims: Vec<(String, Vec<Verdict>)>,
     /// Per convergence scenario, one study per engine.
     pub studies: Vec<(String, Vec<Study>)>,
+    /// Per built-in and engine, the detection power; empty unless asked for.
+    pub power: Vec<Power>,
 }
 
 /// Runs everything the report needs: `compared` are the engines measured
 /// against the reference; the claims are judged on the reference too.
-pub fn collect(compared: &[EngineUnderTest], progress: &ProgressBar) -> Result<Results, CliError> {
+/// With `power`, also the detection power of the engines of those names
+/// on every built-in.
+pub fn collect(
+    compared: &[EngineUnderTest],
+    power: Option<&[String]>,
+    progress: &ProgressBar,
+) -> Result<Results, CliError> {
     let scenarios: Vec<Scenario> = models::builtin_names()
         .into_iter()
         .map(|n| models::builtin(n).expect("listed built-ins exist"))
@@ -49,22 +60,73 @@ pub fn collect(compared: &[EngineUnderTest], progress: &ProgressBar) -> Result<R
     judged.extend(compared.iter().map(|e| e.engine.as_ref()));
     let total = scenarios.len() * (compared.len() + 2)
         + judged.len() * claims::claim_runs().len()
-        + CONVERGENCE_SCENARIOS.len() * compared.len() * (convergence::DEFAULT_DTS.len() + 1);
+        + CONVERGENCE_SCENARIOS.len() * compared.len() * (convergence::DEFAULT_DTS.len() + 1)
+        + power.map_or(0, |names| scenarios.len() * names.len() * Param::ALL.len());
     progress.set_length(total as u64);
-    let ((comparisons, claims), studies) = rayon::join(
+    let (((comparisons, claims), studies), power) = rayon::join(
         || {
             rayon::join(
-                || run_comparisons(&scenarios, compared, progress),
-                || run_claims(&judged, progress),
+                || {
+                    rayon::join(
+                        || run_comparisons(&scenarios, compared, progress),
+                        || run_claims(&judged, progress),
+                    )
+                },
+                || run_studies(compared, progress),
             )
         },
-        || run_studies(compared, progress),
+        || match power {
+            Some(names) => run_power(&scenarios, names, progress),
+            None => Ok(Vec::new()),
+        },
     );
     Ok(Results {
         comparisons: comparisons?,
         claims,
         studies: studies?,
+        power: power?,
     })
+}
+
+/// The detection power of every named engine on every scenario.
+fn run_power(
+    scenarios: &[Scenario],
+    names: &[String],
+    progress: &ProgressBar,
+) -> Result<Vec<Power>, CliError> {
+    let per_scenario = scenarios
+        .par_iter()
+        .map(|s| {
+            let context = Context::new(s)?;
+            names
+                .par_iter()
+                .map(|name| {
+                    let chosen = crate::engines::by_name("--engines", name)?;
+                    let accuracy = match chosen.entry.role {
+                        crate::engines::Role::Compared(a) => a,
+                        crate::engines::Role::Reference => {
+                            return Err(CliError::Input(format!(
+                                "--engines: `{name}` is the reference"
+                            )))
+                        }
+                    };
+                    let build = || {
+                        crate::engines::by_name("--engines", name)
+                            .expect("the name was accepted above")
+                            .engine
+                    };
+                    Ok(compare::power::power(
+                        &context,
+                        &build,
+                        &accuracy,
+                        &compare::Settings::default(),
+                        &|| progress.inc(1),
+                    )?)
+                })
+                .collect::<Result<Vec<_>, CliError>>()
+        })
+        .collect::<Result<Vec<_>, CliError>>()?;
+    Ok(per_scenario.into_iter().flatten().collect())
 }
 
 fn run_comparisons(
@@ -176,12 +238,15 @@ pub fn metrics_json(results: &Results) -> String {
         .iter()
         .map(|(s, v)| (s.clone(), v.clone()))
         .collect();
-    let value = json!({
+    let mut value = json!({
         "reference": compare::reference::name(),
         "scenarios": scenarios,
         "claims": claims,
         "convergence": convergence,
     });
+    if !results.power.is_empty() {
+        value["power"] = serde_json::to_value(&results.power).expect("power serializes");
+    }
     serde_json::to_string_pretty(&value).expect("JSON values serialize")
 }
 
