@@ -38,6 +38,57 @@ fn compare_exits_3_when_a_gate_fails() {
     assert_eq!(stderr(&o).trim().lines().count(), 1);
 }
 
+/// A mutant of RK4 (the reduced equations with I_h 2 % too large) is
+/// caught on the closed loop where pointwise agreement cannot fail, and its
+/// name appears in the output as given.
+#[test]
+fn a_mutant_engine_is_caught_and_named_as_given() {
+    let o = landfish(&[
+        "compare",
+        "--scenario",
+        "heading-k10",
+        "--duration",
+        "10",
+        "--engines",
+        "analytic,analytic+i_h*1.02",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
+    assert_eq!(v["engines"]["analytic"]["gates_passed"], true);
+    assert_eq!(v["engines"]["analytic+i_h*1.02"]["gates_passed"], false);
+    for bad in ["analytic+q*2", "analytic+i_h", "analytic-adaptive+i_h*1.1"] {
+        let o = landfish(&["compare", "--scenario", "locked", "--engines", bad]);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {}", stderr(&o));
+        assert_eq!(stderr(&o).trim().lines().count(), 1, "{bad}");
+    }
+}
+
+/// The detection power of RK4 over 2 s of `sine`: every parameter is
+/// caught at the smallest error searched (RK4's gate is 1e-9), and a
+/// parameter the run does not depend on would say so.
+#[test]
+fn power_finds_a_threshold_for_every_parameter() {
+    let o = landfish(&[
+        "power",
+        "--scenario",
+        "sine",
+        "--duration",
+        "2",
+        "--engines",
+        "analytic",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
+    let params = v[0]["params"].as_array().expect("params");
+    assert_eq!(params.len(), 6);
+    for p in params {
+        assert_eq!(p["undetectable"], false, "{p}");
+        assert_eq!(p["threshold"].as_f64(), Some(1e-4), "{p}");
+    }
+}
+
 #[test]
 fn compare_and_converge_refuse_bad_input_with_exit_2() {
     for args in [
