@@ -9,7 +9,9 @@ use crate::amplification::amplification;
 use crate::bands::HEADING_BAND;
 use crate::error::CompareError;
 use crate::extrapolation::{self, Scalar};
-use crate::gates::{self, Evidence, GateResult, Kind, ReferenceFacts, Refinement};
+use crate::gates::{
+    self, Evidence, GateResult, Kind, OutcomeConvergence, ReferenceFacts, Refinement,
+};
 use crate::metrics::{self, EngineMetrics};
 use crate::reference;
 use crate::shadow::{self, Shadow};
@@ -230,9 +232,24 @@ fn refine(
     };
     let shadow_h = shadow::shadow(&half, &h, settings.window)?;
     let shadow_q = shadow::shadow(&quarter, &q, settings.window)?;
+    let named =
+        |run: &Trajectory| metrics::outcomes(scenario, run).map_or_else(Vec::new, |o| o.named());
+    let (r, o1, o2, o4) = (named(reference), named(base), named(&h), named(&q));
+    let outcomes = r
+        .iter()
+        .filter_map(|&(name, reference)| {
+            let value = |list: &[(&str, f64)]| list.iter().find(|o| o.0 == name).map(|o| o.1);
+            Some(OutcomeConvergence {
+                name,
+                reference,
+                convergence: Scalar::new([value(&o1)?, value(&o2)?, value(&o4)?], order),
+            })
+        })
+        .collect();
     Ok(Ok(Refinement {
         trajectory: extrapolation::model_error([base, &h, &q], reference, order),
         shadow: Scalar::new([base_shadow.max, shadow_h.max, shadow_q.max], order),
+        outcomes,
     }))
 }
 

@@ -21,7 +21,11 @@
 //!   times the error extrapolated away. These separate a wrong model from a
 //!   coarse step, so they can fail where pointwise agreement cannot. The
 //!   trajectory's is judged only in the asymptotic range; the windows', short
-//!   enough to be amplified little, always.
+//!   enough to be amplified little, always;
+//! - in closed loop, each outcome (final θ, final J_LT, final |φ̇|, J_RW's
+//!   late amplitude, settling time) may differ from the reference's by at
+//!   most [`OUTCOME_MARGIN`] × its own Richardson estimate of its step error
+//!   at dt, where it converges steadily (else it is not judged and says so).
 //!
 //! Every result says whether it could have failed on this run
 //! ([`GateResult::can_fail`]): a limit beyond the range the reference
@@ -90,6 +94,13 @@ pub enum Quantity {
     ModelError,
     /// The largest shadow-window error extrapolated to dt → 0.
     ShadowModelError,
+    /// Closed-loop outcomes against the reference's, each within
+    /// [`OUTCOME_MARGIN`] × its own Richardson estimate of its step error.
+    FinalHeading,
+    FinalJLt,
+    FinalHingeRate,
+    LateJRwAmplitude,
+    SettlingTime,
 }
 
 impl Quantity {
@@ -103,6 +114,11 @@ impl Quantity {
             Quantity::EnergyDrift => "max |ΔT|/T0",
             Quantity::ModelError => "model error (dt → 0)",
             Quantity::ShadowModelError => "shadow window error (dt → 0)",
+            Quantity::FinalHeading => "|final θ − reference's|",
+            Quantity::FinalJLt => "|final J_LT − reference's|",
+            Quantity::FinalHingeRate => "|final |φ̇| − reference's|",
+            Quantity::LateJRwAmplitude => "|late |J_RW| amplitude − reference's|",
+            Quantity::SettlingTime => "|settling time − reference's|",
         }
     }
 }
@@ -113,6 +129,40 @@ pub struct Gate {
     pub quantity: Quantity,
     pub bound: Measured,
 }
+
+/// The outcome gates, in table order, with the name each outcome has in
+/// [`crate::metrics::Outcomes::named`].
+const OUTCOMES: [Quantity; 5] = [
+    Quantity::FinalHeading,
+    Quantity::FinalJLt,
+    Quantity::FinalHingeRate,
+    Quantity::LateJRwAmplitude,
+    Quantity::SettlingTime,
+];
+
+fn outcome_name(q: Quantity) -> &'static str {
+    match q {
+        Quantity::FinalHeading => "final_heading",
+        Quantity::FinalJLt => "final_j_lt",
+        Quantity::FinalHingeRate => "final_hinge_rate",
+        Quantity::LateJRwAmplitude => "late_j_rw_amplitude",
+        _ => "settling_time",
+    }
+}
+
+/// How many times an outcome's own Richardson estimate of its step error
+/// the outcome may differ from the reference's. A correct engine in its
+/// asymptotic range sits at 1; measured 0.38–1.61 for rapier,
+/// rapier-impulse and MuJoCo over the closed-loop built-ins where the
+/// outcome converges steadily (final θ, final J_LT, final |φ̇|, J_RW's late
+/// amplitude), and 3.2 to 200 for 2 % and 5 % mutants of I_h. 3 stands
+/// 1.9× above the worst correct engine.
+pub const OUTCOME_MARGIN: f64 = 3.0;
+
+const OUTCOME: Measured = Measured::new(
+    OUTCOME_MARGIN,
+    "× the outcome's own Richardson estimate of its step error at dt",
+);
 
 /// A closed loop whose reference settles must settle too.
 const SETTLES: Measured = Measured::new(
@@ -134,6 +184,14 @@ pub fn gates_for(accuracy: &Accuracy) -> Vec<Gate> {
         gate(Quantity::HingeError, accuracy.hinge_error),
     ]
     .into_iter()
+    .chain(accuracy.convergence.into_iter().flat_map(|_| {
+        OUTCOMES.map(|q| {
+            Some(Gate {
+                quantity: q,
+                bound: OUTCOME,
+            })
+        })
+    }))
     .flatten()
     .collect()
 }
@@ -164,13 +222,24 @@ pub struct ReferenceFacts {
     pub range: f64,
 }
 
-/// What the runs at dt/2 and dt/4 showed, for the convergence gates.
+/// One closed-loop outcome at dt, dt/2, dt/4 beside the reference's.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct OutcomeConvergence {
+    pub name: &'static str,
+    pub reference: f64,
+    pub convergence: Scalar,
+}
+
+/// What the runs at dt/2 and dt/4 showed, for the convergence gates.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Refinement {
     /// The trajectory extrapolated to dt → 0.
     pub trajectory: ModelError,
     /// The largest shadow-window error at dt, dt/2, dt/4, extrapolated.
     pub shadow: Scalar,
+    /// The closed-loop outcomes, where the engine and the reference have
+    /// them (settling time only where all settle).
+    pub outcomes: Vec<OutcomeConvergence>,
 }
 
 /// What a run offers the gates beyond its metrics.
@@ -194,6 +263,9 @@ fn applies(g: &Gate, scenario: &Scenario, e: &Evidence) -> bool {
             Kind::of(scenario) == Kind::ClosedLoop && e.reference.settles
         }
         Quantity::ModelError | Quantity::ShadowModelError => e.refinement.is_some(),
+        q if OUTCOMES.contains(&q) => e
+            .refinement
+            .is_some_and(|r| r.outcomes.iter().any(|o| o.name == outcome_name(q))),
         _ => true,
     }
 }
@@ -283,6 +355,31 @@ fn judge(g: &Gate, scenario: &Scenario, e: &Evidence) -> GateResult {
             g.bound.limit,
         ),
         Quantity::HingeError => (e.metrics.hinge_error.max, g.bound.limit),
+        q @ (Quantity::FinalHeading
+        | Quantity::FinalJLt
+        | Quantity::FinalHingeRate
+        | Quantity::LateJRwAmplitude
+        | Quantity::SettlingTime) => {
+            let o = e
+                .refinement
+                .and_then(|r| r.outcomes.iter().find(|o| o.name == outcome_name(q)))
+                .expect("applies only where the outcome was measured");
+            let c = &o.convergence;
+            let estimate = (c.values[0] - c.extrapolated).abs();
+            basis = format!(
+                "{OUTCOME_MARGIN} × the Richardson estimate {estimate:.2e} of its step error (values at dt, dt/2, dt/4: {:.4e}, {:.4e}, {:.4e})",
+                c.values[0], c.values[1], c.values[2]
+            );
+            if !c.asymptotic {
+                can_fail = false;
+                judged = false;
+                basis = format!(
+                    "does not converge steadily: the differences at dt, dt/2, dt/4 fall by {:.2}, so not judged",
+                    c.ratio
+                );
+            }
+            ((c.values[0] - o.reference).abs(), g.bound.limit * estimate)
+        }
         Quantity::EnergyDrift => (e.metrics.energy_drift.unwrap_or(0.0), g.bound.limit),
     };
     let bounded_by_range = matches!(
@@ -346,6 +443,6 @@ mod tests {
             }),
             ..EXACT
         };
-        assert_eq!(gates_for(&full).len(), 7);
+        assert_eq!(gates_for(&full).len(), 12);
     }
 }

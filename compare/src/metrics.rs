@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use crate::bands::HEADING_BAND;
 use crate::difference::{Differences, PerQuantity};
-use crate::series::settling_time;
+use crate::series::{max_abs_in, settling_time};
 use crate::shadow::Shadow;
 
 /// Max and RMS of a quantity over a run.
@@ -40,6 +40,27 @@ pub struct Outcomes {
     pub final_j_lt: f64,
     /// First time after which |θ − θ_d| stays inside [`HEADING_BAND`] (s).
     pub settling_time: Option<f64>,
+    /// |φ̇| at the end (rad/s).
+    pub final_hinge_rate: f64,
+    /// Largest |J_RW| over the last quarter of the run (kg·m²/s): the
+    /// amplitude of J_RW's late oscillation.
+    pub late_j_rw_amplitude: f64,
+}
+
+impl Outcomes {
+    /// Each outcome by name, with the settling time where there is one.
+    pub fn named(&self) -> Vec<(&'static str, f64)> {
+        let mut out = vec![
+            ("final_heading", self.final_heading),
+            ("final_j_lt", self.final_j_lt),
+            ("final_hinge_rate", self.final_hinge_rate),
+            ("late_j_rw_amplitude", self.late_j_rw_amplitude),
+        ];
+        if let Some(t) = self.settling_time {
+            out.push(("settling_time", t));
+        }
+        out
+    }
 }
 
 /// How one engine did on one scenario.
@@ -145,12 +166,16 @@ pub fn measure(
     }
 }
 
-fn outcomes(scenario: &Scenario, run: &Trajectory) -> Option<Outcomes> {
+/// The outcomes of a closed-loop run; `None` in open loop.
+pub fn outcomes(scenario: &Scenario, run: &Trajectory) -> Option<Outcomes> {
     let theta_d = scenario.control.final_theta_d()?;
     let last = run.last();
+    let end = last.state.t;
     Some(Outcomes {
         final_heading: last.state.theta,
         final_j_lt: last.momenta.j_lt,
         settling_time: settling_time(run, theta_d, HEADING_BAND),
+        final_hinge_rate: last.state.alpha.abs(),
+        late_j_rw_amplitude: max_abs_in(run, 0.75 * end, end, |s| s.momenta.j_rw),
     })
 }

@@ -27,7 +27,7 @@ pub fn run(args: &ConvergeArgs) -> Result<(), CliError> {
     let scenario = args.scenario.load()?;
     let engines = engines::selected(args.engines.as_deref())?;
     let mut dts = match &args.dts {
-        Some(list) => parse_dts(list)?,
+        Some(list) => super::positive_list("--dts", list, " of seconds")?,
         None => convergence::DEFAULT_DTS.to_vec(),
     };
     dts.sort_by(|a, b| b.total_cmp(a));
@@ -44,22 +44,6 @@ pub fn run(args: &ConvergeArgs) -> Result<(), CliError> {
         print!("{}", text(&scenario.name, &studies));
     }
     Ok(())
-}
-
-fn parse_dts(list: &str) -> Result<Vec<f64>, CliError> {
-    let dts: Vec<f64> = list
-        .split(',')
-        .map(|v| {
-            v.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|d| d.is_finite() && *d > 0.0)
-                .ok_or_else(|| {
-                    CliError::Input(format!("--dts: `{v}` is not a positive number of seconds"))
-                })
-        })
-        .collect::<Result<_, _>>()?;
-    Ok(dts)
 }
 
 /// The studies as a table, then each engine's order and floor.

@@ -107,17 +107,7 @@ fn scenarios(names: &[String]) -> Result<Vec<models::Scenario>, CliError> {
 }
 
 fn sensitivity(args: &SensitivityArgs) -> Result<(), CliError> {
-    let deltas: Vec<f64> = args
-        .deltas
-        .split(',')
-        .map(|d| {
-            d.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|d| d.is_finite() && *d > 0.0)
-                .ok_or_else(|| CliError::Input(format!("--deltas: `{d}` is not a positive number")))
-        })
-        .collect::<Result<_, _>>()?;
+    let deltas = super::positive_list("--deltas", &args.deltas, "")?;
     println!("scenario direction delta G_J_LT G_J_RW G_theta");
     for scenario in scenarios(&args.scenarios)? {
         let reference = compare::reference::run(&scenario)?;
