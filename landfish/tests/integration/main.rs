@@ -6,3 +6,4 @@ mod commands;
 mod common;
 mod determinism;
 mod edges;
+mod symmetry;

@@ -69,18 +69,19 @@ fn both_engines_pass_every_gate_on_every_builtin() {
 }
 
 /// Measured at dt = 1e-3: every 2 % mutant fails on every built-in except
-/// rapier-impulse's mutants of b and i_t on two-step, where rapier-impulse
-/// itself is not in its asymptotic range at dt = 1e-3 (its largest window
-/// error falls 3.2× from dt to dt/2, then 2.0×), so the extrapolation's
-/// uncertainty (2.8e-2) covers their model error. Asserted as measured, so
-/// that a change either way is noticed.
+/// rapier-impulse's mutant of i_t on two-step, where rapier-impulse itself
+/// is not in its asymptotic range at dt = 1e-3 (its largest window error
+/// falls 3.2× from dt to dt/2, then 2.0×), so the extrapolation's
+/// uncertainty (2.8e-2) covers its model error. (Its mutant of b is caught
+/// by an outcome gate.) Asserted as measured, so that a change either way
+/// is noticed.
 #[test]
 fn two_percent_mutants_fail_on_every_builtin() {
     for s in builtins() {
         let mut undetected = passing(&s, &mutants());
         undetected.sort();
         let expected: &[&str] = match s.name.as_str() {
-            "two-step" => &["rapier-impulse+b*1.02", "rapier-impulse+i_t*1.02"],
+            "two-step" => &["rapier-impulse+i_t*1.02"],
             _ => &[],
         };
         assert_eq!(undetected, expected, "{}", s.name);
