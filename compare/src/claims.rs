@@ -14,6 +14,18 @@ use crate::series::{correlation, max_abs_in, settling_time, window};
 
 /// "θ̇ → 0": the final |θ̇| is below this fraction of its largest value.
 pub const THETA_DOT_DECAY: f64 = 1e-3;
+/// "V does not increase": its largest rise between samples where c1·J_LT > 0
+/// may reach this fraction of its peak. Measured on every engine: no rise
+/// at all (the largest change is a fall, −2.8e-16 of the peak on `locked`);
+/// 1e-6 leaves room for rounding only.
+pub const LYAPUNOV_RISE: f64 = 1e-6;
+/// "V̇ agrees with eq. (12)": the largest difference between V̇ measured by
+/// central differences over the samples and eq. (12) on the same samples,
+/// relative to max |V̇|. Measured: 2.2e-6 on the reference (the central
+/// difference over 0.01 s), 6.5e-5–2.5e-4 on rapier, 9.4e-5–4.3e-4 on
+/// MuJoCo at dt = 1e-3; 1e-2 is ten times dt/(1 s), a first-order engine's
+/// relative defect at that step.
+pub const LYAPUNOV_RATE: f64 = 1e-2;
 /// "θ oscillates opposite φ": the correlation of θ̇ with φ̇ is below this.
 pub const ANTI_PHASE: f64 = -0.5;
 /// "J_LT approaches a constant": over the second half of the settled
@@ -38,7 +50,13 @@ pub fn claim_runs() -> Vec<(&'static str, Scenario)> {
     let mut locked_long = models::builtin("locked").expect("built-in");
     locked_long.duration = 120.0;
     locked_long.name = "locked-120s".to_string();
-    let mut runs = vec![("locked-120s", locked_long)];
+    let mut c1_negative_long = models::builtin("locked-c1-negative").expect("built-in");
+    c1_negative_long.duration = 120.0;
+    c1_negative_long.name = "locked-c1-negative-120s".to_string();
+    let mut runs = vec![
+        ("locked-120s", locked_long),
+        ("locked-c1-negative-120s", c1_negative_long),
+    ];
     for name in ["locked-c1-negative", "sine", "two-step"] {
         runs.push((name, models::builtin(name).expect("built-in")));
     }
@@ -73,9 +91,12 @@ type Check = fn(&Runs) -> Option<(bool, String)>;
 /// Every claim judged on one engine's runs of [`claim_runs`]. A claim whose
 /// runs are missing (the engine failed them) is reported as not holding.
 pub fn judge(runs: &Runs) -> Vec<Verdict> {
-    let claims: [(&str, &str, &str, Check); 10] = [
+    let claims: [(&str, &str, &str, Check); 13] = [
         ("j_lt-sign-c1", "4", "With a locked head J_LT ends with the sign of c1", j_lt_takes_sign_of_c1),
         ("theta-dot-decays", "4", "With a locked head θ̇ → 0: the heading becomes constant", theta_dot_decays),
+        ("lyapunov-non-increasing", "4, eq. 11", "With a locked head V = (J_RW + c2/M·J_LT)² does not increase where c1·J_LT > 0", lyapunov_non_increasing),
+        ("lyapunov-to-zero", "4, eq. 10", "With a locked head V → 0: the momenta reach the equilibrium J_RW = −c2/M·J_LT", lyapunov_to_zero),
+        ("lyapunov-rate", "4, eq. 12", "With a locked head V̇ = −2c1/M·J_LT·θ̇·(J_RW + c2/M·J_LT) on the engine's own state", lyapunov_rate),
         ("locked-turns-round", "5, Figs 3–4", "`locked` starts moving backward and ends moving forward", locked_turns_round),
         ("c1-negative-backward", "4", "With c1 < 0 the landfish ends moving backward", c1_negative_ends_backward),
         ("sine-anti-phase", "5, Fig 5", "Under the sine gait θ oscillates opposite φ", sine_anti_phase),
@@ -140,6 +161,90 @@ fn theta_dot_decays(runs: &Runs) -> Option<(bool, String)> {
             t.last().state.t
         ),
     ))
+}
+
+/// V of eq. (11) and V̇ of eq. (12) at each sample of a locked-head run.
+fn lyapunov_series(s: &Scenario, t: &Trajectory) -> Vec<(f64, f64, f64, f64)> {
+    let p = &s.params;
+    let (c1, c2, m) = (p.c1(s.initial.phi), p.c2(s.initial.phi), p.total_mass());
+    t.samples
+        .iter()
+        .map(|x| {
+            let (j_lt, j_rw) = (x.momenta.j_lt, x.momenta.j_rw);
+            let v = p.lyapunov(x.momenta, s.initial.phi);
+            let v_dot = -2.0 * c1 / m * j_lt * x.state.theta_dot * (j_rw + c2 / m * j_lt);
+            (x.state.t, v, v_dot, c1 * j_lt)
+        })
+        .collect()
+}
+
+/// The locked-head runs the Lyapunov claims are judged on: both signs of
+/// c1, each 120 s (at 60 s locked-c1-negative's V is still 8e-5 of its
+/// peak on every engine).
+const LOCKED_RUNS: [&str; 2] = ["locked-120s", "locked-c1-negative-120s"];
+
+fn lyapunov_non_increasing(runs: &Runs) -> Option<(bool, String)> {
+    let mut holds = true;
+    let mut evidence = Vec::new();
+    for name in LOCKED_RUNS {
+        let (s, t) = run(runs, name)?;
+        let series = lyapunov_series(s, t);
+        let peak = series.iter().map(|x| x.1).fold(0.0, f64::max);
+        // The largest rise of V between consecutive samples where c1·J_LT > 0
+        // at both, relative to V's peak.
+        let rise = series
+            .windows(2)
+            .filter(|w| w[0].3 > 0.0 && w[1].3 > 0.0)
+            .map(|w| (w[1].1 - w[0].1) / peak)
+            .fold(f64::MIN, f64::max);
+        holds &= rise <= LYAPUNOV_RISE;
+        evidence.push(format!(
+            "{name}: largest rise of V where c1·J_LT > 0 = {rise:.2e} of its peak {peak:.3e}"
+        ));
+    }
+    Some((holds, evidence.join("; ")))
+}
+
+fn lyapunov_to_zero(runs: &Runs) -> Option<(bool, String)> {
+    let mut holds = true;
+    let mut evidence = Vec::new();
+    for name in LOCKED_RUNS {
+        let (s, t) = run(runs, name)?;
+        let series = lyapunov_series(s, t);
+        let peak = series.iter().map(|x| x.1).fold(0.0, f64::max);
+        let last = series.last().map_or(f64::NAN, |x| x.1);
+        holds &= last <= THETA_DOT_DECAY * THETA_DOT_DECAY * peak;
+        evidence.push(format!(
+            "{name}: V = {last:.2e} at {:.0} s, {:.2e} of its peak",
+            s.duration,
+            last / peak
+        ));
+    }
+    Some((holds, evidence.join("; ")))
+}
+
+fn lyapunov_rate(runs: &Runs) -> Option<(bool, String)> {
+    let mut holds = true;
+    let mut evidence = Vec::new();
+    for name in LOCKED_RUNS {
+        let (s, t) = run(runs, name)?;
+        let series = lyapunov_series(s, t);
+        let scale = series.iter().map(|x| x.2.abs()).fold(0.0, f64::max);
+        // V̇ measured by central differences of V between samples, against
+        // eq. (12) at the middle sample.
+        let worst = series
+            .windows(3)
+            .map(|w| {
+                let measured = (w[2].1 - w[0].1) / (w[2].0 - w[0].0);
+                (measured - w[1].2).abs() / scale
+            })
+            .fold(0.0, f64::max);
+        holds &= worst <= LYAPUNOV_RATE;
+        evidence.push(format!(
+            "{name}: max |V̇ measured − eq. (12)| = {worst:.2e} of max |V̇| {scale:.3e}"
+        ));
+    }
+    Some((holds, evidence.join("; ")))
 }
 
 fn locked_turns_round(runs: &Runs) -> Option<(bool, String)> {

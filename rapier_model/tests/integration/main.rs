@@ -20,6 +20,7 @@ mod common;
 mod closed_loop;
 mod convergence;
 mod diagnostics;
+mod lyapunov;
 mod multibody_designs;
 mod mutants;
 mod open_loop;
