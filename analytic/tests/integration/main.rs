@@ -3,3 +3,4 @@
 mod common;
 mod full_coordinates;
 mod integrators;
+mod switch_times;
