@@ -1,7 +1,15 @@
-//! Output files are written atomically: into a temporary file beside the
-//! target, then renamed over it, so an interrupted run never leaves a
-//! truncated file that looks complete.
+//! Output files, written so that a user's file is never left half-written
+//! and nothing that is not a file is ever replaced:
+//! - a regular file or a new path: written to a temporary file beside the
+//!   target, then renamed over it, so an interrupted run never leaves a
+//!   truncated file that looks complete;
+//! - a character device or a FIFO (`--out /dev/null`, `--out >(gzip …)`):
+//!   written through, with no temporary file: renaming over it would
+//!   replace the device node itself;
+//! - a symbolic link: followed to its target, which is written as above;
+//!   the link stays.
 
+use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -10,21 +18,47 @@ use tempfile::NamedTempFile;
 use crate::error::CliError;
 
 /// A file that will appear at `path` only when [`AtomicFile::commit`] is
-/// called. Creating it checks, before any work is done, that the target's
-/// directory is writable.
+/// called. Creating it checks, before any work is done, that the target can
+/// be written.
 pub struct AtomicFile {
     path: PathBuf,
-    temp: NamedTempFile,
+    sink: Sink,
+}
+
+enum Sink {
+    /// A temporary file to rename over the target.
+    Replace(NamedTempFile),
+    /// A device or FIFO, opened for writing.
+    Through(File),
 }
 
 impl AtomicFile {
     pub fn create(path: &Path) -> Result<AtomicFile, CliError> {
         let cannot =
             |why: String| CliError::Input(format!("{}: cannot write: {why}", path.display()));
-        if path.is_dir() {
+        // A symbolic link is followed to what it points at.
+        let target = match std::fs::symlink_metadata(path) {
+            Ok(m) if m.file_type().is_symlink() => {
+                resolve_link(path).map_err(|e| cannot(e.to_string()))?
+            }
+            _ => path.to_path_buf(),
+        };
+        if target.is_dir() {
             return Err(cannot("it is a directory".to_string()));
         }
-        let dir = match path.parent() {
+        if let Ok(m) = std::fs::metadata(&target) {
+            if !m.is_file() {
+                let file = OpenOptions::new()
+                    .write(true)
+                    .open(&target)
+                    .map_err(|e| cannot(e.to_string()))?;
+                return Ok(AtomicFile {
+                    path: target,
+                    sink: Sink::Through(file),
+                });
+            }
+        }
+        let dir = match target.parent() {
             Some(p) if !p.as_os_str().is_empty() => p,
             _ => Path::new("."),
         };
@@ -33,25 +67,51 @@ impl AtomicFile {
         }
         let temp = temp_file_in(dir).map_err(|e| cannot(e.to_string()))?;
         Ok(AtomicFile {
-            path: path.to_path_buf(),
-            temp,
+            path: target,
+            sink: Sink::Replace(temp),
         })
     }
 
     /// Writes `contents` and moves the file into place.
-    pub fn commit(mut self, contents: &[u8]) -> Result<(), CliError> {
+    pub fn commit(self, contents: &[u8]) -> Result<(), CliError> {
+        let path = self.path;
         let cannot =
-            |why: String| CliError::Run(format!("{}: cannot write: {why}", self.path.display()));
-        self.temp
-            .write_all(contents)
-            .and_then(|_| self.temp.as_file().sync_all())
-            .map_err(|e| cannot(e.to_string()))?;
-        let path = self.path.clone();
-        self.temp
-            .persist(&path)
-            .map_err(|e| CliError::Run(format!("{}: cannot write: {}", path.display(), e.error)))?;
-        Ok(())
+            |why: String| CliError::Run(format!("{}: cannot write: {why}", path.display()));
+        match self.sink {
+            Sink::Through(mut file) => file
+                .write_all(contents)
+                .and_then(|_| file.flush())
+                .map_err(|e| cannot(e.to_string())),
+            Sink::Replace(mut temp) => {
+                temp.write_all(contents)
+                    .and_then(|_| temp.as_file().sync_all())
+                    .map_err(|e| cannot(e.to_string()))?;
+                temp.persist(&path)
+                    .map_err(|e| cannot(e.error.to_string()))?;
+                Ok(())
+            }
+        }
     }
+}
+
+/// The path a symbolic link leads to (through any chain of links), whether
+/// or not the final target exists yet.
+fn resolve_link(link: &Path) -> std::io::Result<PathBuf> {
+    let mut path = link.to_path_buf();
+    // A bound on the chain, as the kernel has (40): a loop is an error.
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&path) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let next = std::fs::read_link(&path)?;
+                path = match path.parent() {
+                    Some(dir) if next.is_relative() => dir.join(next),
+                    _ => next,
+                };
+            }
+            _ => return Ok(path),
+        }
+    }
+    Err(std::io::Error::other("too many levels of symbolic links"))
 }
 
 /// Writes `contents` to `path` atomically.

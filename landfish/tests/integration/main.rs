@@ -6,4 +6,5 @@ mod commands;
 mod common;
 mod determinism;
 mod edges;
+mod outputs;
 mod symmetry;
