@@ -75,8 +75,13 @@ fn clap_exit(e: clap::Error) -> ExitCode {
     use clap::error::ErrorKind;
     match e.kind() {
         ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
-            print!("{e}");
-            ExitCode::SUCCESS
+            match crate::output::to_stdout(e.to_string().as_bytes()) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("landfish: {e}");
+                    ExitCode::from(e.exit_code())
+                }
+            }
         }
         _ => {
             let text = e.to_string();

@@ -114,6 +114,18 @@ fn resolve_link(link: &Path) -> std::io::Result<PathBuf> {
     Err(std::io::Error::other("too many levels of symbolic links"))
 }
 
+/// Writes `bytes` to standard output. A closed pipe (`| head`) is the
+/// reader's choice and ends the output quietly, as Unix tools do; any other
+/// failure (a full disk, a closed descriptor) is an error of the run.
+pub fn to_stdout(bytes: &[u8]) -> Result<(), CliError> {
+    let mut stdout = std::io::stdout().lock();
+    match stdout.write_all(bytes).and_then(|_| stdout.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(CliError::Run(format!("standard output: {e}"))),
+    }
+}
+
 /// Writes `contents` to `path` atomically.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), CliError> {
     AtomicFile::create(path)?.commit(contents)

@@ -7,7 +7,7 @@ use compare::{comparison, Comparison, Settings};
 use super::scenario_args::ScenarioArgs;
 use crate::error::CliError;
 use crate::table::{render, sci};
-use crate::{engines, json};
+use crate::{engines, json, output};
 
 #[derive(Debug, Args)]
 pub struct CompareArgs {
@@ -41,9 +41,9 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
         },
     )?;
     if args.json {
-        println!("{}", json::comparison(&result));
+        output::to_stdout(format!("{}\n", json::comparison(&result)).as_bytes())?;
     } else {
-        print!("{}", text(&result));
+        output::to_stdout(text(&result).as_bytes())?;
     }
     if result.all_gates_passed() {
         Ok(())

@@ -35,14 +35,12 @@ pub fn run(args: &ConvergeArgs) -> Result<(), CliError> {
         .iter()
         .map(|e| convergence::study(e.engine.as_ref(), &scenario, &dts))
         .collect::<Result<Vec<_>, _>>()?;
-    if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&studies).expect("studies serialize")
-        );
+    let out = if args.json {
+        serde_json::to_string_pretty(&studies).expect("studies serialize") + "\n"
     } else {
-        print!("{}", text(&scenario.name, &studies));
-    }
+        text(&scenario.name, &studies)
+    };
+    crate::output::to_stdout(out.as_bytes())?;
     Ok(())
 }
 

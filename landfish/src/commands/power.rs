@@ -51,14 +51,12 @@ pub fn run(args: &PowerArgs) -> Result<(), CliError> {
             &|| {},
         )?);
     }
-    if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&results).expect("power results serialize")
-        );
+    let out = if args.json {
+        serde_json::to_string_pretty(&results).expect("power results serialize") + "\n"
     } else {
-        print!("{}", text(&scenario.name, &results));
-    }
+        text(&scenario.name, &results)
+    };
+    crate::output::to_stdout(out.as_bytes())?;
     Ok(())
 }
 

@@ -1,13 +1,12 @@
 //! `landfish run`: one scenario on one engine, as CSV.
 
-use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
 
 use super::scenario_args::ScenarioArgs;
 use crate::error::CliError;
-use crate::output::AtomicFile;
+use crate::output::{self, AtomicFile};
 use crate::{csv, engines};
 
 #[derive(Debug, Args)]
@@ -31,16 +30,6 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let text = csv::to_csv(&trajectory);
     match out {
         Some(file) => file.commit(text.as_bytes()),
-        None => write_stdout(text.as_bytes()),
-    }
-}
-
-fn write_stdout(bytes: &[u8]) -> Result<(), CliError> {
-    let mut stdout = std::io::stdout().lock();
-    match stdout.write_all(bytes).and_then(|_| stdout.flush()) {
-        Ok(()) => Ok(()),
-        // A closed pipe (`| head`) is the reader's choice, not a failure.
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        Err(e) => Err(CliError::Run(format!("standard output: {e}"))),
+        None => output::to_stdout(text.as_bytes()),
     }
 }

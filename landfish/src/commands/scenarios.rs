@@ -3,17 +3,18 @@
 use crate::error::CliError;
 
 pub fn list() -> Result<(), CliError> {
+    let mut out = String::new();
     for name in models::builtin_names() {
         let s = models::builtin(name).expect("listed built-ins exist");
-        println!(
-            "{name:<12} {:<9} {:>5} s  dt = {}  {}",
+        out.push_str(&format!(
+            "{name:<12} {:<9} {:>5} s  dt = {}  {}\n",
             s.control.kind(),
             s.duration,
             s.dt,
             describe(&s)
-        );
+        ));
     }
-    Ok(())
+    crate::output::to_stdout(out.as_bytes())
 }
 
 fn describe(s: &models::Scenario) -> String {

@@ -94,3 +94,61 @@ fn a_symlink_is_followed_and_stays() {
         "no temporary file left"
     );
 }
+
+/// Standard output on a full disk: one line and exit 1, never a panic.
+#[test]
+fn a_full_disk_on_standard_output_is_one_line_and_exit_1() {
+    for args in [
+        &["scenarios"][..],
+        &["--version"],
+        &["compare", "--scenario", "locked", "--engines", "analytic"],
+        &[
+            "compare",
+            "--scenario",
+            "locked",
+            "--engines",
+            "analytic",
+            "--json",
+        ],
+        &[
+            "converge",
+            "--scenario",
+            "locked",
+            "--engines",
+            "analytic",
+            "--dts",
+            "2e-3,1e-3",
+        ],
+        &["run", "--scenario", "locked"],
+    ] {
+        let full = fs::File::create("/dev/full").expect("/dev/full exists on Linux");
+        let o = Command::new(env!("CARGO_BIN_EXE_landfish"))
+            .args(args)
+            .stdout(full)
+            .output()
+            .expect("the landfish binary runs");
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains("standard output"), "{args:?}: {err}");
+    }
+}
+
+/// A reader that stops early (`| head`) ends the output quietly: 700 kB of
+/// CSV, far more than a pipe's 64 KiB buffer.
+#[test]
+fn a_pipe_closed_early_ends_quietly() {
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_landfish"))
+        .args(["run", "--scenario", "locked"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the landfish binary runs");
+    let mut first = [0u8; 16];
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap();
+    // The pipe's read end is dropped here.
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(o.stderr.is_empty(), "{}", stderr(&o));
+}
