@@ -188,6 +188,16 @@ fn validate_stages(stages: &[Stage]) -> Result<(), ModelError> {
             "two_step needs at least one [[control.stages]] table",
         ));
     }
+    if stages.len() > crate::scenario::MAX_STAGES {
+        return Err(ModelError::invalid(
+            "control.stages",
+            format!(
+                "{} stages, more than the limit of {}",
+                stages.len(),
+                crate::scenario::MAX_STAGES
+            ),
+        ));
+    }
     let mut previous_until = 0.0;
     for (i, stage) in stages.iter().enumerate() {
         let field = |name: &str| format!("control.stages[{i}].{name}");

@@ -27,6 +27,11 @@ pub const MAX_STEPS: u64 = 100_000_000;
 /// `landfish run` peak at 818 MB), so 1e7 rows need about 4 GB; the former
 /// limit of 5e7 needed about 20 GB, enough to exhaust a 23 GB machine.
 pub const MAX_SAMPLES: u64 = 10_000_000;
+/// The largest scenario file read (bytes). The built-ins are under 700.
+pub const MAX_FILE_BYTES: u64 = 1 << 20;
+/// The most stages a two-step controller may have: the paper's has two;
+/// 100,000 took 11 s to validate.
+pub const MAX_STAGES: usize = 1000;
 
 /// A complete, runnable scenario. Times in s.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -134,20 +139,45 @@ impl Scenario {
     }
 
     /// Reads a scenario file.
+    /// Reads at most [`MAX_FILE_BYTES`]: a scenario is a few hundred bytes,
+    /// and `/dev/zero` or a wrong path to a large file must fail at once,
+    /// not fill the memory. Pipes (`/dev/stdin`, `<(…)`) are read alike.
     pub fn from_file(path: &Path) -> Result<Scenario, ModelError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ModelError::Read {
+        use std::io::Read;
+        let read_error = |reason: String| ModelError::Read {
             path: path.to_path_buf(),
-            reason: e.to_string(),
-        })?;
+            reason,
+        };
+        let file = std::fs::File::open(path).map_err(|e| read_error(e.to_string()))?;
+        let mut bytes = Vec::new();
+        file.take(MAX_FILE_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(|e| read_error(e.to_string()))?;
+        if bytes.len() as u64 > MAX_FILE_BYTES {
+            return Err(read_error(format!(
+                "more than {MAX_FILE_BYTES} bytes: not a scenario file"
+            )));
+        }
+        let text =
+            String::from_utf8(bytes).map_err(|e| read_error(format!("not UTF-8 text: {e}")))?;
         Scenario::from_toml(&text, &path.display().to_string())
     }
 
     /// A built-in name, or else a path to a TOML file.
     pub fn resolve(name_or_path: &str) -> Result<Scenario, ModelError> {
+        let path = Path::new(name_or_path);
         if let Some(scenario) = builtin(name_or_path) {
+            if path.exists() {
+                return Err(ModelError::invalid(
+                    "scenario",
+                    format!(
+                        "`{name_or_path}` is both a built-in and a file here; \
+                         write ./{name_or_path} for the file"
+                    ),
+                ));
+            }
             return Ok(scenario);
         }
-        let path = Path::new(name_or_path);
         if path.exists() {
             return Scenario::from_file(path);
         }
@@ -248,7 +278,17 @@ impl Scenario {
             // switches at the same instant (see `crate::schedule`).
             for (i, stage) in stages.iter().enumerate() {
                 if let Some(until) = stage.until {
-                    whole_steps(&format!("control.stages[{i}].until"), until, self.dt)?;
+                    let field = format!("control.stages[{i}].until");
+                    whole_steps(&field, until, self.dt)?;
+                    if until >= self.duration {
+                        return Err(ModelError::invalid(
+                            field,
+                            format!(
+                                "{until} must be before the end of the run ({} s): the next stage would never run",
+                                self.duration
+                            ),
+                        ));
+                    }
                 }
             }
         }

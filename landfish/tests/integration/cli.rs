@@ -250,3 +250,28 @@ fn a_diverging_run_names_the_time_and_the_variable() {
     );
     assert!(o.stdout.is_empty());
 }
+
+/// A bare name is a built-in; where a file of that name stands in the
+/// working directory too, the name is ambiguous and refused in one line.
+#[test]
+fn a_name_that_is_both_a_builtin_and_a_file_is_refused() {
+    let dir = temp_dir();
+    std::fs::write(dir.path().join("locked"), LOCKED).unwrap();
+    let run = |scenario: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_landfish"))
+            .current_dir(dir.path())
+            .args(["run", "--scenario", scenario, "--duration", "0.1"])
+            .output()
+            .expect("the landfish binary runs")
+    };
+    let o = run("locked");
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("both a built-in and a file"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(stderr(&o).trim().lines().count(), 1);
+    let o = run("./locked");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}

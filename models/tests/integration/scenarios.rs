@@ -160,3 +160,39 @@ fn a_switch_between_steps_is_rejected() {
         "{e}"
     );
 }
+
+#[test]
+fn a_switch_at_or_after_the_end_is_refused() {
+    let base = include_str!("../../scenarios/two-step.toml");
+    for until in ["60.0", "75.0"] {
+        let e = error_of(&base.replace("until = 20.0", &format!("until = {until}")));
+        assert!(
+            e.starts_with("control.stages[0].until: ") && e.contains("before the end of the run"),
+            "{e}"
+        );
+    }
+}
+
+#[test]
+fn too_many_stages_are_refused() {
+    let mut text = include_str!("../../scenarios/two-step.toml").to_string();
+    let stages: String = (1..=1001)
+        .map(|i| {
+            format!(
+                "\n[[control.stages]]\nk = 1.0\ntheta_d = 0.0\nuntil = {}.0\n",
+                i
+            )
+        })
+        .collect();
+    text.push_str(&stages);
+    let e = parse(&text).expect_err("refused").to_string();
+    assert!(e.contains("stages") && !e.contains('\n'), "{e}");
+}
+
+#[test]
+fn an_endless_file_is_refused_at_once() {
+    let e = Scenario::from_file(std::path::Path::new("/dev/zero"))
+        .expect_err("refused")
+        .to_string();
+    assert!(e.contains("more than 1048576 bytes"), "{e}");
+}

@@ -99,32 +99,35 @@ fn initial(alpha_zero: bool) -> impl Strategy<Value = Initial> {
         })
 }
 
-/// One to five stages whose `until`s increase from above 0 and lie on the
-/// step grid of [`base`]'s dt; the last has none.
+/// One to five stages whose `until`s increase from above 0, lie on the
+/// step grid of [`base`]'s dt and end before its duration; the last has
+/// none.
 fn stages() -> impl Strategy<Value = Vec<Stage>> {
-    stages_on(base().dt)
+    stages_on(base().dt, base().steps())
 }
 
-/// Ordered stages whose switches lie on the grid of step `dt`.
-fn stages_on(dt: f64) -> impl Strategy<Value = Vec<Stage>> {
-    prop::collection::vec((finite(), finite(), 1..100_000u64), 1..6).prop_map(move |raw| {
-        let mut until_steps = 0;
-        let n = raw.len();
+/// Ordered stages whose switches lie on the grid of step `dt`, before step
+/// `n` (the run's end).
+fn stages_on(dt: f64, n: u64) -> impl Strategy<Value = Vec<Stage>> {
+    prop::collection::vec((finite(), finite(), 1..n.max(2)), 1..6).prop_map(move |raw| {
+        let mut cuts: Vec<u64> = raw.iter().map(|r| r.2).filter(|&c| c < n).collect();
+        cuts.sort_unstable();
+        cuts.dedup();
+        cuts.truncate(raw.len() - 1);
+        let count = cuts.len() + 1;
         raw.into_iter()
+            .take(count)
             .enumerate()
-            .map(|(i, (k, theta_d, gap))| {
-                until_steps += gap;
-                Stage {
-                    k,
-                    theta_d,
-                    until: (i + 1 < n).then_some(until_steps as f64 * dt),
-                }
+            .map(|(i, (k, theta_d, _))| Stage {
+                k,
+                theta_d,
+                until: cuts.get(i).map(|&c| c as f64 * dt),
             })
             .collect()
     })
 }
 
-fn control(dt: f64) -> impl Strategy<Value = Control> {
+fn control(dt: f64, n: u64) -> impl Strategy<Value = Control> {
     prop_oneof![
         Just(Control::Locked),
         (finite(), finite(), finite()).prop_map(|(amplitude, omega, phase)| Control::Sine {
@@ -133,7 +136,7 @@ fn control(dt: f64) -> impl Strategy<Value = Control> {
             phase
         }),
         (finite(), finite()).prop_map(|(k, theta_d)| Control::Heading { k, theta_d }),
-        stages_on(dt).prop_map(|stages| Control::TwoStep { stages }),
+        stages_on(dt, n).prop_map(|stages| Control::TwoStep { stages }),
     ]
 }
 
@@ -162,7 +165,7 @@ fn valid_scenario() -> impl Strategy<Value = Scenario> {
     (
         "[a-zA-Z0-9_ \"\\\\é-]{0,12}[a-z]",
         valid_params(),
-        timing().prop_flat_map(|(dt, n, every)| (Just((dt, n, every)), control(dt))),
+        timing().prop_flat_map(|(dt, n, every)| (Just((dt, n, every)), control(dt, n))),
     )
         .prop_flat_map(|(name, params, ((dt, n, every), control))| {
             let locked = matches!(control, Control::Locked);

@@ -120,10 +120,20 @@ fn closed_loop_builtins_pass_every_gate_of_the_stated_accuracy_times_the_amplifi
 }
 
 /// two-step up to its switch at t = 20 s, where the head spins up fastest.
+/// The first 20 s of two-step: its first stage's heading law alone (a
+/// stage that would switch at the run's end is refused as input).
 fn two_step_first_stage() -> Scenario {
     let mut s = builtin("two-step");
     s.name = "two-step (first stage)".to_string();
     s.duration = 20.0;
+    let models::Control::TwoStep { stages } = &s.control else {
+        panic!("two-step is a two-step controller")
+    };
+    s.control = models::Control::Heading {
+        k: stages[0].k,
+        theta_d: stages[0].theta_d,
+    };
+    s.validate().expect("a valid scenario");
     s
 }
 
