@@ -66,6 +66,17 @@ impl AtomicFile {
             return Err(cannot(format!("no directory {}", dir.display())));
         }
         let temp = temp_file_in(dir).map_err(|e| cannot(e.to_string()))?;
+        if !target.exists() {
+            // A name the file system refuses (too long, a bad character)
+            // would fail only at the final rename, after the whole run:
+            // try it now, and leave nothing behind.
+            OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(&target)
+                .map_err(|e| cannot(e.to_string()))?;
+            std::fs::remove_file(&target).map_err(|e| cannot(e.to_string()))?;
+        }
         Ok(AtomicFile {
             path: target,
             sink: Sink::Replace(temp),

@@ -152,3 +152,15 @@ fn a_pipe_closed_early_ends_quietly() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(o.stderr.is_empty(), "{}", stderr(&o));
 }
+
+/// A file name the file system refuses fails before the run, exit 2, and
+/// leaves nothing behind.
+#[test]
+fn a_name_too_long_fails_before_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let long = dir.path().join("x".repeat(300));
+    let o = landfish(&[&RUN[..], &[long.to_str().unwrap()]].concat());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_eq!(stderr(&o).trim().lines().count(), 1);
+    assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 0, "nothing left");
+}
