@@ -28,7 +28,7 @@ pub struct ReportArgs {
 
 pub fn run(args: &ReportArgs) -> Result<(), CliError> {
     let dir = report::out_dir(args.out.as_deref());
-    report::prepare(&dir)?;
+    let target = report::target::Target::prepare(&dir)?;
     let compared = engines::selected(args.engines.as_deref())?;
     let start = Instant::now();
     let bar = report::progress_bar();
@@ -40,7 +40,8 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
     });
     let results = report::collect(&compared, power_names.as_deref(), &bar)?;
     bar.finish_and_clear();
-    report::write(&dir, &results)?;
+    report::write(target.staging(), &results)?;
+    target.commit()?;
     let failed_gates = results
         .comparisons
         .iter()

@@ -8,6 +8,7 @@
 
 mod html;
 mod plots;
+pub mod target;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -183,8 +184,7 @@ fn run_studies(
         .collect()
 }
 
-/// Writes the report into `dir`: every file atomically, so that an
-/// interrupted run leaves whole files or none.
+/// Writes the report into `dir`, a staging directory of [`target::Target`].
 pub fn write(dir: &Path, results: &Results) -> Result<(), CliError> {
     for c in &results.comparisons {
         let runs_dir = dir.join("runs").join(&c.scenario.name);
@@ -255,20 +255,6 @@ pub fn metrics_json(results: &Results) -> String {
 pub fn out_dir(out: Option<&Path>) -> PathBuf {
     out.map(Path::to_path_buf)
         .unwrap_or_else(|| PathBuf::from("target").join("landfish-report"))
-}
-
-/// Checks before any run that `dir` can be created and written.
-pub fn prepare(dir: &Path) -> Result<(), CliError> {
-    if dir.exists() && !dir.is_dir() {
-        return Err(CliError::Input(format!(
-            "{}: --out must be a directory, and this is a file",
-            dir.display()
-        )));
-    }
-    create_dir(dir)?;
-    tempfile::NamedTempFile::new_in(dir)
-        .map(drop)
-        .map_err(|e| CliError::Input(format!("{}: cannot write: {e}", dir.display())))
 }
 
 /// A progress bar on stderr (hidden when stderr is not a terminal).

@@ -164,3 +164,66 @@ fn a_name_too_long_fails_before_the_run() {
     assert_eq!(stderr(&o).trim().lines().count(), 1);
     assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 0, "nothing left");
 }
+
+/// A report replaces an earlier report whole (its stale files go), refuses
+/// a directory of the user's own files, and refuses while another report
+/// holds the target's lock.
+#[test]
+fn a_report_replaces_a_report_whole_and_nothing_else() {
+    let dir = tempfile::tempdir().unwrap();
+    let report = dir.path().join("report");
+    // A report written before the marker existed, with a stale CSV.
+    fs::create_dir_all(report.join("runs/old")).unwrap();
+    fs::write(report.join("index.html"), "old").unwrap();
+    fs::write(report.join("metrics.json"), "{}").unwrap();
+    fs::write(report.join("runs/old/stale.csv"), "stale").unwrap();
+    let out = report.to_str().unwrap();
+    let o = landfish(&["report", "--engines", "analytic", "--out", out]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!report.join("runs/old").exists(), "the stale run is gone");
+    assert!(report.join(".landfish-report").exists());
+    assert!(fs::read_to_string(report.join("index.html"))
+        .unwrap()
+        .contains("<html"));
+    // Nothing but the report and its lock file stands beside it.
+    let beside: Vec<_> = fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert_eq!(beside.len(), 2, "{beside:?}");
+
+    let mine = dir.path().join("mine");
+    fs::create_dir(&mine).unwrap();
+    fs::write(mine.join("notes.txt"), "mine").unwrap();
+    let o = landfish(&[
+        "report",
+        "--engines",
+        "analytic",
+        "--out",
+        mine.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_eq!(stderr(&o).trim().lines().count(), 1);
+    assert_eq!(fs::read_to_string(mine.join("notes.txt")).unwrap(), "mine");
+
+    // util-linux flock holds the lock a concurrent report would take.
+    let mut holder = Command::new("flock")
+        .arg(dir.path().join(".report.landfish-lock"))
+        .args(["sleep", "30"])
+        .spawn()
+        .expect("flock runs");
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let o = landfish(&["report", "--engines", "analytic", "--out", out]);
+    holder.kill().unwrap();
+    holder.wait().unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("another landfish report"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(
+        report.join(".landfish-report").exists(),
+        "the report stays whole"
+    );
+}
