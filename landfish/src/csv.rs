@@ -25,7 +25,8 @@ pub fn to_csv(trajectory: &Trajectory) -> String {
     out
 }
 
-fn write_row(out: &mut String, s: &Sample) {
+/// Appends one sample as a CSV row (with its newline) to `out`.
+pub fn write_row(out: &mut String, s: &Sample) {
     let st = &s.state;
     let values = [
         st.t,

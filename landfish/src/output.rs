@@ -84,24 +84,41 @@ impl AtomicFile {
     }
 
     /// Writes `contents` and moves the file into place.
-    pub fn commit(self, contents: &[u8]) -> Result<(), CliError> {
-        let path = self.path;
+    pub fn commit(mut self, contents: &[u8]) -> Result<(), CliError> {
+        self.write(contents)?;
+        self.finish()
+    }
+
+    /// Appends `bytes`; nothing appears at the path before
+    /// [`AtomicFile::finish`].
+    pub fn write(&mut self, bytes: &[u8]) -> Result<(), CliError> {
+        let result = match &mut self.sink {
+            Sink::Through(file) => file.write_all(bytes),
+            Sink::Replace(temp) => temp.write_all(bytes),
+        };
+        result.map_err(|e| self.cannot(e.to_string()))
+    }
+
+    /// Moves the written file into place.
+    pub fn finish(self) -> Result<(), CliError> {
+        let path = self.path.clone();
         let cannot =
             |why: String| CliError::Run(format!("{}: cannot write: {why}", path.display()));
         match self.sink {
-            Sink::Through(mut file) => file
-                .write_all(contents)
-                .and_then(|_| file.flush())
-                .map_err(|e| cannot(e.to_string())),
-            Sink::Replace(mut temp) => {
-                temp.write_all(contents)
-                    .and_then(|_| temp.as_file().sync_all())
+            Sink::Through(mut file) => file.flush().map_err(|e| cannot(e.to_string())),
+            Sink::Replace(temp) => {
+                temp.as_file()
+                    .sync_all()
                     .map_err(|e| cannot(e.to_string()))?;
                 temp.persist(&path)
                     .map_err(|e| cannot(e.error.to_string()))?;
                 Ok(())
             }
         }
+    }
+
+    fn cannot(&self, why: String) -> CliError {
+        CliError::Run(format!("{}: cannot write: {why}", self.path.display()))
     }
 }
 

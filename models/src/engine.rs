@@ -112,22 +112,35 @@ impl Trajectory {
 /// Runs `scenario` on `engine`, sampling every `scenario.sample` seconds and
 /// at the final time.
 pub fn run(engine: &dyn Engine, scenario: &Scenario) -> Result<Trajectory, EngineError> {
-    let mut sim = engine.start(scenario)?;
-    let params = engine.model_params(scenario);
-    let sample_steps = scenario.sample_steps();
-    let mut samples = Vec::with_capacity(sample_steps.len());
-    let mut done = 0;
-    for &step in &sample_steps {
-        sim.advance(step - done)?;
-        done = step;
-        let sample = observe(engine.name(), &params, sim.as_ref())?;
-        samples.push(sample);
-    }
+    let mut samples = Vec::with_capacity(scenario.sample_count());
+    run_each(engine, scenario, |s| {
+        samples.push(*s);
+        Ok::<(), EngineError>(())
+    })?;
     Ok(Trajectory {
         engine: engine.name().to_string(),
         scenario: scenario.name.clone(),
         samples,
     })
+}
+
+/// Runs `scenario` on `engine` and hands each sample to `each` as it is
+/// taken, holding none: memory does not grow with the run's length. The
+/// first error, the engine's or `each`'s, stops the run.
+pub fn run_each<E: From<EngineError>>(
+    engine: &dyn Engine,
+    scenario: &Scenario,
+    mut each: impl FnMut(&Sample) -> Result<(), E>,
+) -> Result<(), E> {
+    let mut sim = engine.start(scenario)?;
+    let params = engine.model_params(scenario);
+    let mut done = 0;
+    for step in scenario.sample_step_iter() {
+        sim.advance(step - done)?;
+        done = step;
+        each(&observe(engine.name(), &params, sim.as_ref())?)?;
+    }
+    Ok(())
 }
 
 fn observe(engine: &str, params: &Params, sim: &dyn Simulation) -> Result<Sample, EngineError> {

@@ -32,7 +32,8 @@ pub mod state;
 pub use accuracy::{Accuracy, Convergence, Measured};
 pub use control::{Control, Law, Stage};
 pub use engine::{
-    check_limits, run, Engine, EngineError, Sample, Simulation, Trajectory, HINGE_LIMIT, SLIP_LIMIT,
+    check_limits, run, run_each, Engine, EngineError, Sample, Simulation, Trajectory, HINGE_LIMIT,
+    SLIP_LIMIT,
 };
 pub use error::ModelError;
 pub use hinge::{CommandStep, HingeCommand};

@@ -323,12 +323,21 @@ impl Scenario {
     /// from 0, and always the last step, so rows run from t = 0 to the
     /// duration inclusive.
     pub fn sample_steps(&self) -> Vec<u64> {
+        self.sample_step_iter().collect()
+    }
+
+    /// [`Scenario::sample_steps`] one at a time.
+    pub fn sample_step_iter(&self) -> impl Iterator<Item = u64> {
         let (n, every) = (self.steps(), self.steps_per_sample());
-        let mut steps: Vec<u64> = (0..=n).step_by(every as usize).collect();
-        if steps.last() != Some(&n) {
-            steps.push(n);
-        }
-        steps
+        let regular = (0..=n).step_by(every as usize);
+        let last = (n % every != 0).then_some(n);
+        regular.chain(last)
+    }
+
+    /// How many samples a run takes.
+    pub fn sample_count(&self) -> usize {
+        let (n, every) = (self.steps(), self.steps_per_sample());
+        (n / every + 1 + u64::from(n % every != 0)) as usize
     }
 }
 

@@ -25,11 +25,31 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let engine = engines::by_name("--engine", &args.engine)?.engine;
     let scenario = args.scenario.load()?;
     // Open the output before running, so an unwritable path fails at once.
-    let out = args.out.as_deref().map(AtomicFile::create).transpose()?;
-    let trajectory = models::run(engine.as_ref(), &scenario)?;
-    let text = csv::to_csv(&trajectory);
+    let mut out = args.out.as_deref().map(AtomicFile::create).transpose()?;
+    // Rows go out in chunks as the run makes them: memory stays the same
+    // whatever the run's length.
+    const CHUNK: usize = 1 << 16;
+    let mut buffer = String::with_capacity(2 * CHUNK);
+    buffer.push_str(csv::HEADER);
+    buffer.push('\n');
+    let mut flush = |buffer: &mut String| -> Result<(), CliError> {
+        match &mut out {
+            Some(file) => file.write(buffer.as_bytes())?,
+            None => output::to_stdout(buffer.as_bytes())?,
+        }
+        buffer.clear();
+        Ok(())
+    };
+    models::run_each(engine.as_ref(), &scenario, |sample| {
+        if buffer.len() >= CHUNK {
+            flush(&mut buffer)?;
+        }
+        csv::write_row(&mut buffer, sample);
+        Ok::<(), CliError>(())
+    })?;
+    flush(&mut buffer)?;
     match out {
-        Some(file) => file.commit(text.as_bytes()),
-        None => output::to_stdout(text.as_bytes()),
+        Some(file) => file.finish(),
+        None => Ok(()),
     }
 }
