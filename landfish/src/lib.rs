@@ -11,6 +11,7 @@
 //! - [`csv`], [`json`], [`table`]: output formats; [`output`]: atomic
 //!   file writes.
 
+pub mod cleanup;
 pub mod cli;
 pub mod commands;
 pub mod csv;

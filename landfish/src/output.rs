@@ -66,6 +66,7 @@ impl AtomicFile {
             return Err(cannot(format!("no directory {}", dir.display())));
         }
         let temp = temp_file_in(dir).map_err(|e| cannot(e.to_string()))?;
+        crate::cleanup::register(temp.path());
         if !target.exists() {
             // A name the file system refuses (too long, a bad character)
             // would fail only at the final rename, after the whole run:
@@ -107,11 +108,13 @@ impl AtomicFile {
         match self.sink {
             Sink::Through(mut file) => file.flush().map_err(|e| cannot(e.to_string())),
             Sink::Replace(temp) => {
+                let temp_path = temp.path().to_path_buf();
                 temp.as_file()
                     .sync_all()
                     .map_err(|e| cannot(e.to_string()))?;
                 temp.persist(&path)
                     .map_err(|e| cannot(e.error.to_string()))?;
+                crate::cleanup::forget(&temp_path);
                 Ok(())
             }
         }

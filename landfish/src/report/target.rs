@@ -78,6 +78,7 @@ impl Target {
             .tempdir_in(&parent)
             .map_err(|e| bad(format!("cannot write beside it: {e}")))?
             .keep();
+        crate::cleanup::register(&staging);
         fs::write(staging.join(MARKER), "a landfish report\n")
             .map_err(|e| bad(format!("cannot write beside it: {e}")))?;
         Ok(Target {
@@ -108,6 +109,7 @@ impl Target {
         } else {
             fs::rename(&self.staging, &self.target).map_err(cannot)?;
         }
+        crate::cleanup::forget(&self.staging);
         Ok(())
     }
 }

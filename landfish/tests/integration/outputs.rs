@@ -227,3 +227,58 @@ fn a_report_replaces_a_report_whole_and_nothing_else() {
         "the report stays whole"
     );
 }
+
+/// Interrupted (SIGINT, SIGTERM) mid-run, `run --out` and `report` leave no
+/// temporary file or staging directory behind.
+#[test]
+fn an_interrupted_run_or_report_leaves_nothing_behind() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("long.csv");
+    let report = dir.path().join("report");
+    for (signal, args) in [
+        (
+            "-INT",
+            vec![
+                "run",
+                "--engine",
+                "mujoco",
+                "--scenario",
+                "sine",
+                "--duration",
+                "2000",
+                "--out",
+                csv.to_str().unwrap(),
+            ],
+        ),
+        (
+            "-TERM",
+            vec![
+                "report",
+                "--engines",
+                "rapier",
+                "--out",
+                report.to_str().unwrap(),
+            ],
+        ),
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_landfish"))
+            .args(&args)
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .expect("the landfish binary runs");
+        std::thread::sleep(std::time::Duration::from_millis(1500));
+        let killed = Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(130), "{args:?}: {status:?}");
+        let left: Vec<String> = fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .filter(|n| !n.ends_with(".landfish-lock"))
+            .collect();
+        assert!(left.is_empty(), "{args:?} left {left:?}");
+    }
+}
