@@ -7,6 +7,7 @@
 //! common frame of [`State`]. Controllers are evaluated by each engine on its
 //! own state (closed loop), never on another engine's.
 
+use crate::error::readable;
 use crate::momentum::Momenta;
 use crate::params::Params;
 use crate::scenario::Scenario;
@@ -68,16 +69,6 @@ pub enum EngineError {
     /// The engine could not build or step its model.
     #[error("{engine}: {reason}")]
     Failed { engine: String, reason: String },
-}
-
-/// A value as short as it reads: plain for ordinary magnitudes, scientific
-/// where plain would print dozens of digits (1e300 has 301).
-fn readable(value: f64) -> String {
-    if value == 0.0 || !value.is_finite() || (1e-4..1e6).contains(&value.abs()) {
-        format!("{value}")
-    } else {
-        format!("{value:e}")
-    }
 }
 
 /// One output row: the state, its momenta and the engine's diagnostics.

@@ -28,3 +28,14 @@ impl ModelError {
         }
     }
 }
+
+/// A value as short as it reads: plain for ordinary magnitudes, scientific
+/// where plain would print dozens of digits (1e300 has 301, a subnormal
+/// 5e-324 has 324), so that every message stays one short line.
+pub fn readable(value: f64) -> String {
+    if value == 0.0 || !value.is_finite() || (1e-4..1e6).contains(&value.abs()) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
+    }
+}

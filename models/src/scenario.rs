@@ -7,7 +7,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::control::Control;
-use crate::error::ModelError;
+use crate::error::{readable, ModelError};
 use crate::momentum::Momenta;
 use crate::params::Params;
 use crate::schedule::Schedule;
@@ -197,6 +197,14 @@ impl Scenario {
         if self.name.trim().is_empty() {
             return Err(ModelError::invalid("name", "must not be empty"));
         }
+        if self.name.chars().any(char::is_control) {
+            // Tables and messages print the name: a carriage return or an
+            // escape sequence in it would garble them.
+            return Err(ModelError::invalid(
+                "name",
+                format!("{:?} must not contain control characters", self.name),
+            ));
+        }
         self.params.validate()?;
         for (field, value) in self.initial.named() {
             if !value.is_finite() {
@@ -253,7 +261,11 @@ impl Scenario {
         if self.dt > self.duration {
             return Err(ModelError::invalid(
                 "dt",
-                format!("{} must not exceed duration {}", self.dt, self.duration),
+                format!(
+                    "{} must not exceed duration {}",
+                    readable(self.dt),
+                    readable(self.duration)
+                ),
             ));
         }
         let steps = whole_steps("duration", self.duration, self.dt)?;
@@ -261,8 +273,10 @@ impl Scenario {
             return Err(ModelError::invalid(
                 "duration",
                 format!(
-                    "{} s at dt = {} is {steps} steps, more than the limit of {MAX_STEPS}",
-                    self.duration, self.dt
+                    "{} s at dt = {} is {} steps, more than the limit of {MAX_STEPS}",
+                    readable(self.duration),
+                    readable(self.dt),
+                    readable(self.duration / self.dt)
                 ),
             ));
         }
@@ -270,7 +284,11 @@ impl Scenario {
         if per_sample > steps {
             return Err(ModelError::invalid(
                 "sample",
-                format!("{} must not exceed duration {}", self.sample, self.duration),
+                format!(
+                    "{} must not exceed duration {}",
+                    readable(self.sample),
+                    readable(self.duration)
+                ),
             ));
         }
         if let Control::TwoStep { stages } = &self.control {
@@ -284,8 +302,9 @@ impl Scenario {
                         return Err(ModelError::invalid(
                             field,
                             format!(
-                                "{until} must be before the end of the run ({} s): the next stage would never run",
-                                self.duration
+                                "{} must be before the end of the run ({} s): the next stage would never run",
+                                readable(until),
+                                readable(self.duration)
                             ),
                         ));
                     }
@@ -297,7 +316,8 @@ impl Scenario {
                 "sample",
                 format!(
                     "{} over {} s gives more than {MAX_SAMPLES} rows",
-                    self.sample, self.duration
+                    readable(self.sample),
+                    readable(self.duration)
                 ),
             ));
         }
@@ -347,7 +367,7 @@ fn positive(field: &str, value: f64) -> Result<(), ModelError> {
     } else {
         Err(ModelError::invalid(
             field,
-            format!("{value} must be finite and > 0"),
+            format!("{} must be finite and > 0", readable(value)),
         ))
     }
 }
@@ -359,7 +379,12 @@ fn whole_steps(field: &str, value: f64, dt: f64) -> Result<u64, ModelError> {
     if steps < 1.0 || (ratio - steps).abs() > GRID_SLACK * ratio.max(1.0) {
         return Err(ModelError::invalid(
             field,
-            format!("{value} must be a whole number of steps of dt = {dt} (it is {ratio} steps)"),
+            format!(
+                "{} must be a whole number of steps of dt = {} (it is {} steps)",
+                readable(value),
+                readable(dt),
+                readable(ratio)
+            ),
         ));
     }
     Ok(steps as u64)

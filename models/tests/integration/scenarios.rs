@@ -196,3 +196,17 @@ fn an_endless_file_is_refused_at_once() {
         .to_string();
     assert!(e.contains("more than 1048576 bytes"), "{e}");
 }
+
+#[test]
+fn extreme_numbers_keep_messages_short() {
+    let e = error_of(&locked_text().replace("dt = 0.001", "dt = 5e-324"));
+    assert!(e.len() < 120, "{} characters: {e}", e.len());
+    assert!(e.contains("5e-324"), "{e}");
+}
+
+#[test]
+fn a_name_with_control_characters_is_refused() {
+    let e = error_of(&locked_text().replace("name = \"locked\"", "name = \"a\\u001b[2Jb\""));
+    assert!(e.starts_with("name: "), "{e}");
+    assert!(!e.chars().any(char::is_control), "{e:?}");
+}
