@@ -282,3 +282,56 @@ fn an_interrupted_run_or_report_leaves_nothing_behind() {
         assert!(left.is_empty(), "{args:?} left {left:?}");
     }
 }
+
+/// SIGKILL at many points of a report over an earlier one leaves the target
+/// a whole report every time: the earlier one or the new one.
+#[test]
+fn a_killed_report_leaves_one_whole_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let report = dir.path().join("report");
+    let out = report.to_str().unwrap();
+    let o = landfish(&["report", "--engines", "analytic", "--out", out]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // A whole report: the marker, a page that ends, metrics that parse, and
+    // a CSV for every run the metrics list.
+    let whole = || -> Result<(), String> {
+        let page = fs::read_to_string(report.join("index.html")).map_err(|e| e.to_string())?;
+        if !page.trim_end().ends_with("</html>") {
+            return Err("index.html is cut".to_string());
+        }
+        let text = fs::read_to_string(report.join("metrics.json")).map_err(|e| e.to_string())?;
+        let m: serde_json::Value = serde_json::from_str(&text).map_err(|e| e.to_string())?;
+        for s in m["scenarios"].as_array().ok_or("no scenarios")? {
+            let name = s["name"].as_str().ok_or("no name")?;
+            for engine in s["engines"].as_object().ok_or("no engines")?.keys() {
+                let csv = report.join("runs").join(name).join(format!("{engine}.csv"));
+                if !csv.exists() {
+                    return Err(format!("{} missing", csv.display()));
+                }
+            }
+        }
+        if !report.join(".landfish-report").exists() {
+            return Err("no marker".to_string());
+        }
+        Ok(())
+    };
+    whole().expect("the first report is whole");
+    // The analytic-only report takes about 0.5 s, most of it runs, then
+    // the write phase; kill it at 25 points across that.
+    for k in 0..25u64 {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_landfish"))
+            .args(["report", "--engines", "analytic", "--out", out])
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .expect("the landfish binary runs");
+        std::thread::sleep(std::time::Duration::from_millis(200 + 25 * k));
+        let _ = child.kill();
+        let _ = child.wait();
+        whole().unwrap_or_else(|e| panic!("killed after {} ms: {e}", 200 + 25 * k));
+    }
+    // The next report sweeps what the killed ones left beside the target.
+    let o = landfish(&["report", "--engines", "analytic", "--out", out]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let beside = fs::read_dir(dir.path()).unwrap().count();
+    assert_eq!(beside, 2, "the report and its lock file");
+}
