@@ -339,6 +339,41 @@ pub fn random_closed_loop(
         .collect()
 }
 
+/// Random two-step scenarios (20 s at step `dt`): a first heading stage
+/// with k in [5, 10] for 10 s, then k in [1, 3] towards a target 0.2 rad
+/// away, starting within 0.8 rad of the first target, from a fixed seed.
+pub fn random_two_step(seed: u64, count: usize, dt: f64) -> Vec<Scenario> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..count)
+        .map(|i| {
+            let params = random_params(&mut rng);
+            let theta_d = uniform(&mut rng, -0.5, 0.5);
+            let stages = vec![
+                models::Stage {
+                    k: uniform(&mut rng, 5.0, 10.0),
+                    theta_d,
+                    until: Some(10.0),
+                },
+                models::Stage {
+                    k: uniform(&mut rng, 1.0, 3.0),
+                    theta_d: theta_d - 0.2,
+                    until: None,
+                },
+            ];
+            let alpha = uniform(&mut rng, -1.0, 1.0);
+            let mut initial = random_initial(&mut rng, alpha);
+            initial.theta = theta_d + (initial.theta - theta_d).clamp(-0.8, 0.8);
+            scenario(
+                format!("random-two-step-{seed}-{i}"),
+                params,
+                initial,
+                Control::TwoStep { stages },
+                dt,
+            )
+        })
+        .collect()
+}
+
 fn scenario(name: String, params: Params, initial: Initial, control: Control, dt: f64) -> Scenario {
     let scenario = Scenario {
         name,

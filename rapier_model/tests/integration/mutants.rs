@@ -11,7 +11,7 @@ use compare::{comparison, EngineUnderTest, Settings};
 use models::Scenario;
 use rapier_model::{RapierEngine, RapierImpulseEngine, IMPULSE_ACCURACY, MULTIBODY_ACCURACY};
 
-use crate::common::{builtins, engines, random_closed_loop, random_open_loop};
+use crate::common::{builtins, engines, random_closed_loop, random_open_loop, random_two_step};
 
 /// The relative parameter error every mutant carries.
 const FACTOR: f64 = 1.02;
@@ -88,8 +88,9 @@ fn two_percent_mutants_fail_on_every_builtin() {
     }
 }
 
-/// On random scenarios every gate that judges the model passes at the
-/// defaults and fails for every 2 % mutant. The pointwise agreement gate is
+/// On random scenarios of every control kind (locked, sine, heading,
+/// two-step) every gate that judges the model passes at the defaults and
+/// fails for every 2 % mutant. The pointwise agreement gate is
 /// left out of the first half: its limit is an absolute number measured on
 /// the built-ins (× A in closed loop) and does not carry over. Measured with
 /// a correct model: random-open-21-1, a sine gait faster than the paper's,
@@ -99,8 +100,12 @@ fn two_percent_mutants_fail_on_every_builtin() {
 fn on_random_scenarios_the_defaults_pass_and_the_mutants_fail() {
     let mut scenarios = random_open_loop(21, 2, 1e-3);
     scenarios.extend(random_closed_loop(22, 2, 1e-3, 0.8));
-    for mut s in scenarios {
+    for s in &mut scenarios {
         s.duration = 10.0;
+    }
+    // Two-step runs keep their 20 s: the switch is at 10 s.
+    scenarios.extend(random_two_step(23, 2, 1e-3));
+    for s in scenarios {
         let c = comparison::run(&s, &engines(), &Settings::default())
             .unwrap_or_else(|e| panic!("{}: {e}", s.name));
         for e in &c.engines {
