@@ -183,52 +183,65 @@ fn lyapunov_series(s: &Scenario, t: &Trajectory) -> Vec<(f64, f64, f64, f64)> {
 /// peak on every engine).
 const LOCKED_RUNS: [&str; 2] = ["locked-120s", "locked-c1-negative-120s"];
 
-fn lyapunov_non_increasing(runs: &Runs) -> Option<(bool, String)> {
+/// A Lyapunov check on every locked-head run: `check` gets the run's name,
+/// scenario and its series of (t, V, V̇ of eq. 12, c1·J_LT) and says whether
+/// the claim holds there and what it measured.
+fn on_locked_runs(
+    runs: &Runs,
+    check: impl Fn(&str, &Scenario, &[(f64, f64, f64, f64)]) -> (bool, String),
+) -> Option<(bool, String)> {
     let mut holds = true;
     let mut evidence = Vec::new();
     for name in LOCKED_RUNS {
         let (s, t) = run(runs, name)?;
-        let series = lyapunov_series(s, t);
-        let peak = series.iter().map(|x| x.1).fold(0.0, f64::max);
-        // The largest rise of V between consecutive samples where c1·J_LT > 0
-        // at both, relative to V's peak.
+        let (ok, text) = check(name, s, &lyapunov_series(s, t));
+        holds &= ok;
+        evidence.push(text);
+    }
+    Some((holds, evidence.join("; ")))
+}
+
+/// The largest V over a series.
+fn peak_v(series: &[(f64, f64, f64, f64)]) -> f64 {
+    series.iter().map(|x| x.1).fold(0.0, f64::max)
+}
+
+fn lyapunov_non_increasing(runs: &Runs) -> Option<(bool, String)> {
+    on_locked_runs(runs, |name, _, series| {
+        let peak = peak_v(series);
+        // The largest rise of V between consecutive samples where
+        // c1·J_LT > 0 at both, relative to V's peak.
         let rise = series
             .windows(2)
             .filter(|w| w[0].3 > 0.0 && w[1].3 > 0.0)
             .map(|w| (w[1].1 - w[0].1) / peak)
             .fold(f64::MIN, f64::max);
-        holds &= rise <= LYAPUNOV_RISE;
-        evidence.push(format!(
-            "{name}: largest rise of V where c1·J_LT > 0 = {rise:.2e} of its peak {peak:.3e}"
-        ));
-    }
-    Some((holds, evidence.join("; ")))
+        (
+            rise <= LYAPUNOV_RISE,
+            format!(
+                "{name}: largest rise of V where c1·J_LT > 0 = {rise:.2e} of its peak {peak:.3e}"
+            ),
+        )
+    })
 }
 
 fn lyapunov_to_zero(runs: &Runs) -> Option<(bool, String)> {
-    let mut holds = true;
-    let mut evidence = Vec::new();
-    for name in LOCKED_RUNS {
-        let (s, t) = run(runs, name)?;
-        let series = lyapunov_series(s, t);
-        let peak = series.iter().map(|x| x.1).fold(0.0, f64::max);
+    on_locked_runs(runs, |name, s, series| {
+        let peak = peak_v(series);
         let last = series.last().map_or(f64::NAN, |x| x.1);
-        holds &= last <= THETA_DOT_DECAY * THETA_DOT_DECAY * peak;
-        evidence.push(format!(
-            "{name}: V = {last:.2e} at {:.0} s, {:.2e} of its peak",
-            s.duration,
-            last / peak
-        ));
-    }
-    Some((holds, evidence.join("; ")))
+        (
+            last <= THETA_DOT_DECAY * THETA_DOT_DECAY * peak,
+            format!(
+                "{name}: V = {last:.2e} at {:.0} s, {:.2e} of its peak",
+                s.duration,
+                last / peak
+            ),
+        )
+    })
 }
 
 fn lyapunov_rate(runs: &Runs) -> Option<(bool, String)> {
-    let mut holds = true;
-    let mut evidence = Vec::new();
-    for name in LOCKED_RUNS {
-        let (s, t) = run(runs, name)?;
-        let series = lyapunov_series(s, t);
+    on_locked_runs(runs, |name, _, series| {
         let scale = series.iter().map(|x| x.2.abs()).fold(0.0, f64::max);
         // V̇ measured by central differences of V between samples, against
         // eq. (12) at the middle sample.
@@ -239,12 +252,11 @@ fn lyapunov_rate(runs: &Runs) -> Option<(bool, String)> {
                 (measured - w[1].2).abs() / scale
             })
             .fold(0.0, f64::max);
-        holds &= worst <= LYAPUNOV_RATE;
-        evidence.push(format!(
-            "{name}: max |V̇ measured − eq. (12)| = {worst:.2e} of max |V̇| {scale:.3e}"
-        ));
-    }
-    Some((holds, evidence.join("; ")))
+        (
+            worst <= LYAPUNOV_RATE,
+            format!("{name}: max |V̇ measured − eq. (12)| = {worst:.2e} of max |V̇| {scale:.3e}"),
+        )
+    })
 }
 
 fn locked_turns_round(runs: &Runs) -> Option<(bool, String)> {
