@@ -146,4 +146,14 @@ impl Simulation for AdaptiveSimulation {
     fn state(&self) -> State {
         unpack(&self.system.params, self.t, &self.y)
     }
+
+    fn hinge_torque(&self) -> Option<f64> {
+        let state = self.state();
+        Some(models::sample_torque(
+            &self.system.params,
+            &self.schedule,
+            self.dt,
+            &state,
+        ))
+    }
 }

@@ -23,6 +23,14 @@ pub const RK4_ACCURACY: Accuracy = Accuracy {
     ),
     slip_relative: None,
     energy_drift: None,
+    // The engine reports the very torque the check computes, at its own
+    // state: zero for the right parameters, whatever the scenario.
+    torque: Measured::new(1e-6, "the reduced model's own torque: 0 measured"),
+    // What is left is the check's quadrature at the samples (Simpson's
+    // rule, per segment between switches): measured ≤ 3.4e-5 on the
+    // built-ins (two-step) and 8.3e-5 on random scenarios (the landfish
+    // integration test `torque`) at 0.01 s samples.
+    work_energy: Measured::new(5e-4, "Simpson's rule at the samples: measured ≤ 8.3e-5"),
     hinge_error: None,
     // At rounding level already: no step error to extrapolate away.
     convergence: None,
@@ -86,6 +94,16 @@ impl Simulation for Rk4Simulation {
 
     fn state(&self) -> State {
         unpack(&self.system.params, self.t, &self.y)
+    }
+
+    fn hinge_torque(&self) -> Option<f64> {
+        let state = self.state();
+        Some(models::sample_torque(
+            &self.system.params,
+            &self.schedule,
+            self.dt,
+            &state,
+        ))
     }
 }
 

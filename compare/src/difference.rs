@@ -152,6 +152,7 @@ mod tests {
             momenta: Momenta { j_lt, j_rw: 0.0 },
             lateral_slip: 0.0,
             kinetic_energy: 0.0,
+            tau: None,
             hinge_error: 0.0,
         }
     }

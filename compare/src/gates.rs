@@ -90,6 +90,11 @@ pub enum Quantity {
     HingeError,
     /// Largest |T − T₀|/T₀ with a locked head.
     EnergyDrift,
+    /// Largest |τ_engine − τ_needed| in units of a first-order engine's
+    /// torque defect (see [`crate::torque::TorqueCheck::per_step_change`]).
+    TorqueError,
+    /// Largest work–energy residual over dt·max(gross work, max T) (1/s).
+    WorkEnergyResidual,
     /// max |ΔJ_LT|, |ΔJ_RW|, |Δθ| of the trajectory extrapolated to dt → 0.
     ModelError,
     /// The largest shadow-window error extrapolated to dt → 0.
@@ -112,6 +117,8 @@ impl Quantity {
             Quantity::FinalHeadingError => "final |θ − θ_d|",
             Quantity::HingeError => "max |hinge error|",
             Quantity::EnergyDrift => "max |ΔT|/T0",
+            Quantity::TorqueError => "max |Δτ| / (dt·(max|τ̇| + max(|θ̇|+|α|+|v|/a)·max|τ|))",
+            Quantity::WorkEnergyResidual => "max |ΔT − ∫τα dt| / (dt·max(∫|τα| dt, T))",
             Quantity::ModelError => "model error (dt → 0)",
             Quantity::ShadowModelError => "shadow window error (dt → 0)",
             Quantity::FinalHeading => "|final θ − reference's|",
@@ -180,6 +187,8 @@ pub fn gates_for(accuracy: &Accuracy) -> Vec<Gate> {
         gate(Quantity::ShadowModelError, model),
         gate(Quantity::LateralSlipRelative, accuracy.slip_relative),
         gate(Quantity::EnergyDrift, accuracy.energy_drift),
+        gate(Quantity::TorqueError, Some(accuracy.torque)),
+        gate(Quantity::WorkEnergyResidual, Some(accuracy.work_energy)),
         gate(Quantity::FinalHeadingError, Some(SETTLES)),
         gate(Quantity::HingeError, accuracy.hinge_error),
     ]
@@ -259,6 +268,8 @@ pub struct Evidence<'a> {
 fn applies(g: &Gate, scenario: &Scenario, e: &Evidence) -> bool {
     match g.quantity {
         Quantity::EnergyDrift => e.metrics.energy_drift.is_some(),
+        Quantity::TorqueError => e.metrics.torque.is_some(),
+        Quantity::WorkEnergyResidual => e.metrics.work_energy.is_some(),
         Quantity::FinalHeadingError => {
             Kind::of(scenario) == Kind::ClosedLoop && e.reference.settles
         }
@@ -381,6 +392,22 @@ fn judge(g: &Gate, scenario: &Scenario, e: &Evidence) -> GateResult {
             ((c.values[0] - o.reference).abs(), g.bound.limit * estimate)
         }
         Quantity::EnergyDrift => (e.metrics.energy_drift.unwrap_or(0.0), g.bound.limit),
+        Quantity::TorqueError => {
+            let t = e.metrics.torque.expect("applies only with a torque");
+            basis.push_str(&format!(
+                "; max |Δτ| {:.2e} N·m of max |τ| {:.2e} outside the servos' settling ({:.2e} within it)",
+                t.max_difference, t.max_torque, t.settling_max_difference
+            ));
+            (t.per_step_change(scenario.dt), g.bound.limit)
+        }
+        Quantity::WorkEnergyResidual => {
+            let w = e.metrics.work_energy.expect("applies only with a torque");
+            basis.push_str(&format!(
+                "; max residual {:.2e} J of max T {:.2e} J",
+                w.max_residual, w.max_energy
+            ));
+            (w.per_step(scenario.dt), g.bound.limit)
+        }
     };
     let bounded_by_range = matches!(
         g.quantity,
@@ -423,6 +450,8 @@ mod tests {
         slip_relative: None,
         energy_drift: None,
         hinge_error: None,
+        torque: Measured::new(1.0, "test"),
+        work_energy: Measured::new(1.0, "test"),
         convergence: None,
     };
 
@@ -431,7 +460,12 @@ mod tests {
         let quantities: Vec<Quantity> = gates_for(&EXACT).iter().map(|g| g.quantity).collect();
         assert_eq!(
             quantities,
-            [Quantity::MomentumHeadingError, Quantity::FinalHeadingError]
+            [
+                Quantity::MomentumHeadingError,
+                Quantity::TorqueError,
+                Quantity::WorkEnergyResidual,
+                Quantity::FinalHeadingError
+            ]
         );
         let full = Accuracy {
             slip_relative: Some(Measured::new(0.5, "s")),
@@ -443,6 +477,6 @@ mod tests {
             }),
             ..EXACT
         };
-        assert_eq!(gates_for(&full).len(), 12);
+        assert_eq!(gates_for(&full).len(), 14);
     }
 }

@@ -20,6 +20,9 @@
 //! - [`shadow`]: shadow windows, the reference restarted from the engine's
 //!   own state every W seconds, so that closed-loop errors are amplified
 //!   only over W;
+//! - [`torque`]: the hinge torque against the torque the reduced model
+//!   needs, and the work–energy balance: instantaneous checks no feedback
+//!   amplifies;
 //! - [`mutant`]: engines run with deliberately wrong parameters, to
 //!   measure what the comparison can detect;
 //! - [`extrapolation`]: model error apart from step error (Richardson from
@@ -44,6 +47,7 @@ pub mod power;
 pub mod reference;
 pub mod series;
 pub mod shadow;
+pub mod torque;
 
 pub use comparison::{Comparison, EngineUnderTest, Settings};
 pub use error::CompareError;

@@ -10,6 +10,7 @@ use crate::bands::HEADING_BAND;
 use crate::difference::{Differences, PerQuantity};
 use crate::series::{max_abs_in, settling_time};
 use crate::shadow::Shadow;
+use crate::torque::{torque_check, work_energy, TorqueCheck, WorkEnergy};
 
 /// Max and RMS of a quantity over a run.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
@@ -79,6 +80,12 @@ pub struct EngineMetrics {
     /// φ_engine − φ_commanded (rad).
     pub hinge_error: MaxRms,
     pub outcomes: Option<Outcomes>,
+    /// The engine's τ against the torque the reduced model needs at the
+    /// engine's state; `None` where the run reports no torque.
+    pub torque: Option<TorqueCheck>,
+    /// T(t) − T(t₀) against the hinge's work; `None` where the run reports
+    /// no torque.
+    pub work_energy: Option<WorkEnergy>,
     /// The shadow windows' summary (see [`crate::shadow`]).
     pub shadow: Option<ShadowSummary>,
     /// Wall time of the run (s).
@@ -160,6 +167,8 @@ pub fn measure(
         energy_drift,
         hinge_error: max_rms(run.samples.iter().map(|s| s.hinge_error)),
         outcomes: outcomes(scenario, run),
+        torque: torque_check(scenario, run),
+        work_energy: work_energy(scenario, run),
         shadow: None,
         wall_time: seconds,
         steps_per_second: scenario.steps() as f64 / seconds.max(1e-9),

@@ -35,6 +35,14 @@ pub struct Accuracy {
     /// Largest |φ_engine − φ_commanded| (rad). `None` for engines that
     /// impose φ exactly.
     pub hinge_error: Option<Measured>,
+    /// Largest |τ_engine − τ_needed| in units of a first-order torque
+    /// defect (`compare::torque::TorqueCheck::per_step_change`): the engine's
+    /// hinge torque against the torque the reduced model needs at the
+    /// engine's own state (see `compare::torque`).
+    pub torque: Measured,
+    /// Largest |T(t) − T(t₀) − ∫τ·α dt| over dt·max(gross work, max T)
+    /// (1/s): the work–energy balance per step.
+    pub work_energy: Measured,
     /// How the engine converges as dt → 0, for the gates that separate its
     /// model error from its step error. `None` for an engine whose error is
     /// at rounding level already (nothing to extrapolate).

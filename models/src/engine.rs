@@ -46,6 +46,12 @@ pub trait Simulation {
     fn advance(&mut self, steps: u64) -> Result<(), EngineError>;
     /// The current state in the common frame (see [`crate::state`]).
     fn state(&self) -> State;
+    /// The hinge torque τ (N·m) the engine applied to the head (positive
+    /// counter-clockwise; see [`crate::torque`]) over its last step, or at
+    /// the current instant for engines that solve the equations of motion
+    /// continuously. `None` where there is none to report yet: an engine
+    /// that applies torque per step has applied none at t = 0.
+    fn hinge_torque(&self) -> Option<f64>;
     /// Hinge tracking error φ_engine − φ_commanded (rad): how far the engine's
     /// hinge is from the angle the controller asked for. Zero for engines that
     /// impose φ exactly.
@@ -80,6 +86,8 @@ pub struct Sample {
     pub lateral_slip: f64,
     /// Kinetic energy (J).
     pub kinetic_energy: f64,
+    /// Hinge torque the engine applied (N·m), from [`Simulation::hinge_torque`].
+    pub tau: Option<f64>,
     /// φ_engine − φ_commanded (rad).
     pub hinge_error: f64,
 }
@@ -141,6 +149,7 @@ fn observe(engine: &str, params: &Params, sim: &dyn Simulation) -> Result<Sample
         momenta: params.momenta(&state),
         lateral_slip: state.lateral_slip(params),
         kinetic_energy: state.kinetic_energy(params),
+        tau: sim.hinge_torque(),
         hinge_error: sim.hinge_error(),
     };
     check_limits(engine, &sample)?;
@@ -158,6 +167,9 @@ pub fn check_limits(engine: &str, sample: &Sample) -> Result<(), EngineError> {
     };
     if let Some((name, value)) = sample.state.first_non_finite() {
         return Err(diverged(name.to_string(), value));
+    }
+    if let Some(tau) = sample.tau.filter(|tau| !tau.is_finite()) {
+        return Err(diverged("tau".to_string(), tau));
     }
     let limited = [
         ("hinge_error", sample.hinge_error, HINGE_LIMIT, "rad"),
@@ -186,6 +198,7 @@ mod tests {
             momenta: Momenta::default(),
             lateral_slip: slip,
             kinetic_energy: 0.0,
+            tau: None,
             hinge_error: hinge,
         }
     }

@@ -7,6 +7,8 @@
 //!   N and D of eqs. (8)–(9);
 //! - [`State`] and [`Momenta`]: configuration, velocities and the
 //!   nonholonomic momenta J_LT, J_RW with the maps both ways (eq. 5);
+//! - [`Params::hinge_torque`]: the hinge torque the model needs for a
+//!   commanded α̇ (the φ-equation of the Lagrangian with the constraint);
 //! - [`Control`]: the hinge controllers (locked, sine, heading, two-step);
 //!   [`Schedule`]: which law governs which engine step (the one definition
 //!   of a two-step switch); [`HingeCommand`]: the one integrator of the
@@ -28,6 +30,7 @@ pub mod params;
 pub mod scenario;
 pub mod schedule;
 pub mod state;
+pub mod torque;
 
 pub use accuracy::{Accuracy, Convergence, Measured};
 pub use control::{Control, Law, Stage};
@@ -42,3 +45,4 @@ pub use params::Params;
 pub use scenario::{builtin, builtin_names, Initial, Scenario};
 pub use schedule::Schedule;
 pub use state::State;
+pub use torque::sample_torque;

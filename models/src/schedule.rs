@@ -50,6 +50,12 @@ impl Schedule {
         self.stages[self.stage_at(step)].0
     }
 
+    /// The law of the step that ends at step boundary `step`: the one under
+    /// which an engine reached its sample there (the first law at step 0).
+    pub fn law_before(&self, step: u64) -> Law {
+        self.law_at(step.saturating_sub(1))
+    }
+
     /// The steps at which the law switches, in order: integrators that
     /// span several steps restart there, since α̇ jumps.
     pub fn switch_steps(&self) -> impl Iterator<Item = u64> + '_ {

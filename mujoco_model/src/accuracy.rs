@@ -19,6 +19,16 @@ use models::{Accuracy, Convergence, Measured};
 /// - Hinge: position and velocity servos with gains from the hinge's
 ///   effective inertia over dt: second order in dt, measured ≤ 5.1e-5 rad
 ///   (two-step).
+/// - Torque: the servos' force on the hinge (computed at each Euler step's
+///   start and held over it) against the torque the reduced equations need
+///   at MuJoCo's state, in units of a first-order torque defect (see
+///   `compare::torque`), outside the servos' settling: measured ≤ 0.64 on
+///   the built-ins (0.15 N·m within the settling on locked-c1-negative),
+///   up to 0.80 on random scenarios (the landfish integration test
+///   `torque`); a 2 % error in m_h gives 2.8 on `locked`.
+/// - Work–energy residual per step over dt·max(gross work, max T):
+///   measured ≤ 0.91 (1/s) on the built-ins, up to 1.41 on random
+///   scenarios, like every step-wise engine (τ half a step behind α).
 /// - Convergence: first order (error ratios 1.93–2.04 per halving). The
 ///   trajectory extrapolated to dt → 0 from dt, dt/2, dt/4 still differs
 ///   from the reference in open loop: measured 1.2e-5 (locked), 1.8e-5
@@ -42,6 +52,8 @@ pub const ACCURACY: Accuracy = Accuracy {
         1e-4,
         "servo lag, second order: measured ≤ 5.1e-5",
     )),
+    torque: Measured::new(1.5, "first-order torque defect: measured ≤ 0.80"),
+    work_energy: Measured::new(3.0, "one step's lag of τ behind α: measured ≤ 1.41"),
     convergence: Some(Convergence {
         order: 1,
         model_error: Measured::new(

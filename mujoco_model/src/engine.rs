@@ -138,6 +138,13 @@ impl Simulation for MujocoSimulation {
     fn hinge_error(&self) -> f64 {
         self.data.qpos()[self.qpos[3]] - self.command.phi()
     }
+
+    /// The servos' force on the hinge over the last step: MuJoCo's Euler
+    /// step computes it once, at the step's start, and holds it over the
+    /// step.
+    fn hinge_torque(&self) -> Option<f64> {
+        (self.steps_done > 0).then(|| self.data.qfrc_actuator()[self.dof[3]])
+    }
 }
 
 impl MujocoSimulation {

@@ -41,6 +41,23 @@ const CONVERGENCE: Convergence = Convergence {
     ),
 };
 
+/// The hinge torque, read from the head's momentum over each step, against
+/// the torque the reduced equations need at rapier's state, in units of a
+/// first-order torque defect (`compare::torque`), outside the servos'
+/// settling: measured ≤ 0.69 (rapier) and ≤ 0.30 (rapier-impulse) on the
+/// built-ins, up to 1.71 and 1.42 on random scenarios with a locked head
+/// (the landfish integration test `torque`, 24 scenarios of every kind).
+/// A 2 % error in any parameter gives 3.2 or more on `locked`.
+const TORQUE_MULTIBODY: Measured = Measured::new(2.5, "first-order torque defect: measured ≤ 1.71");
+const TORQUE_IMPULSE: Measured = Measured::new(2.0, "first-order torque defect: measured ≤ 1.42");
+
+/// The work–energy residual per step, over dt·max(gross work, max T)
+/// (1/s): measured ≤ 1.91 on the built-ins (rapier-impulse, two-step), up
+/// to 1.69 on random scenarios. Every step-wise engine shows about the
+/// same: its τ is the mean over the step before a sample, half a step
+/// behind the α it is multiplied with.
+const WORK: Measured = Measured::new(3.0, "one step's lag of τ behind α: measured ≤ 1.91");
+
 /// `rapier` (multibody): the hinge is a generalized coordinate driven by a
 /// rigid velocity row, so only rounding is left in its tracking error:
 /// measured ≤ 2.8e-14 (two-step, 60 s).
@@ -49,6 +66,8 @@ pub const MULTIBODY_ACCURACY: Accuracy = Accuracy {
     slip_relative: Some(SLIP),
     energy_drift: Some(ENERGY),
     hinge_error: Some(Measured::new(1e-12, "rounding only: measured ≤ 2.8e-14")),
+    torque: TORQUE_MULTIBODY,
+    work_energy: WORK,
     convergence: Some(CONVERGENCE),
 };
 
@@ -63,5 +82,7 @@ pub const IMPULSE_ACCURACY: Accuracy = Accuracy {
         1.2e-5,
         "one step's PGS residual: measured ≤ 5.75e-6",
     )),
+    torque: TORQUE_IMPULSE,
+    work_energy: WORK,
     convergence: Some(CONVERGENCE),
 };

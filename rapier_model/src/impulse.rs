@@ -6,11 +6,12 @@
 //! linear rows each step (with its default, very stiff position feedback);
 //! the links drift apart only by the solver's residual.
 
-use models::{Engine, EngineError, HingeCommand, Scenario, Simulation, State};
+use models::{Engine, EngineError, HingeCommand, Params, Scenario, Simulation, State};
 use rapier2d_f64::prelude::*;
 
 use crate::hinge::{self, HINGE_MOTOR_DAMPING};
 use crate::model::{self, SolverSettings, Unwrapped};
+use crate::torque::{self, HeadMotion};
 use crate::wheel::Wheel;
 
 /// `--engine rapier-impulse`: links joined by an impulse revolute joint.
@@ -53,6 +54,9 @@ pub struct ImpulseSimulation {
     theta: Unwrapped,
     /// Head angle relative to the tail φ, unwrapped (rad).
     phi: Unwrapped,
+    params: Params,
+    /// The hinge torque of the last step (N·m); none before the first.
+    tau: Option<f64>,
 }
 
 impl ImpulseSimulation {
@@ -82,6 +86,8 @@ impl ImpulseSimulation {
             steps_done: 0,
             theta: Unwrapped::new(initial.theta),
             phi: Unwrapped::new(initial.phi),
+            params,
+            tau: None,
         }
     }
 
@@ -111,7 +117,10 @@ impl ImpulseSimulation {
             .data
             .set_motor(JointAxis::AngX, 0.0, target, 0.0, HINGE_MOTOR_DAMPING);
         self.wheel.reanchor(&mut self.world, self.tail);
+        let before = HeadMotion::of(&self.world.bodies[self.head]);
         self.world.step();
+        let after = HeadMotion::of(&self.world.bodies[self.head]);
+        self.tau = Some(torque::hinge_torque(&self.params, before, after, self.dt));
         self.steps_done += 1;
         let tail = &self.world.bodies[self.tail];
         let head = &self.world.bodies[self.head];
@@ -150,5 +159,9 @@ impl Simulation for ImpulseSimulation {
 
     fn hinge_error(&self) -> f64 {
         self.phi.get() - self.command.phi()
+    }
+
+    fn hinge_torque(&self) -> Option<f64> {
+        self.tau
     }
 }

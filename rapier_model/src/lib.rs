@@ -38,6 +38,7 @@ pub mod hinge;
 pub mod impulse;
 pub mod model;
 pub mod multibody;
+pub mod torque;
 pub mod wheel;
 
 pub use accuracy::{IMPULSE_ACCURACY, MULTIBODY_ACCURACY};

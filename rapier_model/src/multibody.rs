@@ -26,11 +26,12 @@
 //! [`RapierEngine::build`] builds the world once for both the engine and
 //! the benches' raw rapier loop, so the two step the same model.
 
-use models::{Engine, EngineError, HingeCommand, Scenario, Simulation, State};
+use models::{Engine, EngineError, HingeCommand, Params, Scenario, Simulation, State};
 use rapier2d_f64::prelude::*;
 
 use crate::hinge::{self, HINGE_MOTOR_DAMPING};
 use crate::model::{self, SolverSettings};
+use crate::torque::{self, HeadMotion};
 use crate::wheel::Wheel;
 
 /// Index of θ̇ among the multibody's generalized velocities (ẋ, ẏ, θ̇, α),
@@ -95,6 +96,8 @@ impl Engine for RapierEngine {
             dt: scenario.dt,
             command: HingeCommand::new(scenario),
             steps_done: 0,
+            params: scenario.params,
+            tau: None,
         };
         Ok(Box::new(sim))
     }
@@ -113,6 +116,8 @@ pub struct MultibodyWorld {
     pub world: PhysicsWorld,
     /// The tail's body; T is its origin.
     pub tail: RigidBodyHandle,
+    /// The head's body; H is its origin.
+    pub head: RigidBodyHandle,
     /// The hinge's multibody joint; also the handle of the multibody
     /// (`world.multibody_joints.get(hinge)` gives it with the hinge's link).
     pub hinge: MultibodyJointHandle,
@@ -223,6 +228,7 @@ impl RapierEngine {
         Ok(MultibodyWorld {
             world,
             tail,
+            head,
             hinge,
             tail_link,
             wheel,
@@ -283,6 +289,9 @@ struct MultibodySimulation {
     dt: f64,
     command: HingeCommand,
     steps_done: u64,
+    params: Params,
+    /// The hinge torque of the last step (N·m); none before the first.
+    tau: Option<f64>,
 }
 
 impl MultibodySimulation {
@@ -304,7 +313,10 @@ impl MultibodySimulation {
             .data
             .set_motor(JointAxis::AngX, 0.0, target, 0.0, HINGE_MOTOR_DAMPING);
         model.wheel.reanchor(&mut model.world, model.tail);
+        let before = HeadMotion::of(&model.world.bodies[model.head]);
         model.world.step();
+        let after = HeadMotion::of(&model.world.bodies[model.head]);
+        self.tau = Some(torque::hinge_torque(&self.params, before, after, self.dt));
         self.steps_done += 1;
     }
 }
@@ -323,5 +335,9 @@ impl Simulation for MultibodySimulation {
 
     fn hinge_error(&self) -> f64 {
         self.model.angles().1 - self.command.phi()
+    }
+
+    fn hinge_torque(&self) -> Option<f64> {
+        self.tau
     }
 }

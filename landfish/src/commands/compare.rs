@@ -59,7 +59,7 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
 pub fn text(c: &Comparison) -> String {
     let header = [
         "engine", "|ΔJ_LT|", "|ΔJ_RW|", "|Δθ|", "|Δx|", "|Δy|", "|Δφ|", "shadow", "slip", "hinge",
-        "ΔT/T0", "wall s", "steps/s", "gates",
+        "ΔT/T0", "Δτ/τ", "work", "wall s", "steps/s", "gates",
     ];
     let rows: Vec<Vec<String>> = c
         .engines
@@ -79,6 +79,8 @@ pub fn text(c: &Comparison) -> String {
                     sci(Some(m.lateral_slip.max)),
                     sci(Some(m.hinge_error.max)),
                     sci(m.energy_drift),
+                    sci(m.torque.map(|t| t.relative())),
+                    sci(m.work_energy.map(|w| w.relative())),
                     format!("{:.3}", m.wall_time),
                     format!("{:.3e}", m.steps_per_second),
                     verdict(e.gates_passed, e.gates.is_empty()),
@@ -86,7 +88,7 @@ pub fn text(c: &Comparison) -> String {
             }
             None => {
                 let mut row = vec![e.engine.clone()];
-                row.extend(std::iter::repeat_n("-".to_string(), 12));
+                row.extend(std::iter::repeat_n("-".to_string(), 14));
                 row.push("FAILED".to_string());
                 row
             }
@@ -114,6 +116,7 @@ pub fn text(c: &Comparison) -> String {
             w.window
         ));
     }
+    out.push_str("Δτ/τ: max |τ − τ the reduced model needs at the engine's state| / max |τ|, outside the servos' settling; work: max |T − T0 − ∫τ·α dt| / max T\n");
     out.push_str(&render(&header, &rows));
     for e in &c.engines {
         if let Some(reason) = &e.failure {

@@ -27,11 +27,20 @@ pub fn figures(results: &Results) -> Result<Vec<(String, String)>, String> {
         ));
         out.push((
             format!("{name}-j_lt"),
-            plots::against_time("J_LT", "J_LT (kg·m/s)", &runs, |s| s.momenta.j_lt)?,
+            plots::against_time("J_LT", "J_LT (kg·m/s)", &runs, |s| Some(s.momenta.j_lt))?,
         ));
         out.push((
             format!("{name}-j_rw"),
-            plots::against_time("J_RW", "J_RW (kg·m²/s)", &runs, |s| s.momenta.j_rw)?,
+            plots::against_time("J_RW", "J_RW (kg·m²/s)", &runs, |s| Some(s.momenta.j_rw))?,
+        ));
+        out.push((
+            format!("{name}-tau"),
+            plots::against_time(
+                "hinge torque τ applied by each engine",
+                "τ (N·m)",
+                &runs,
+                |s| s.tau,
+            )?,
         ));
         out.push((
             format!("{name}-error"),
@@ -281,7 +290,7 @@ fn scenario_section(h: &mut String, c: &Comparison, figures: &[(String, String)]
     }
     h.push_str("</p>\n");
     metrics_table(h, c);
-    for kind in ["trajectory", "j_lt", "j_rw", "error", "shadow"] {
+    for kind in ["trajectory", "j_lt", "j_rw", "tau", "error", "shadow"] {
         let _ = writeln!(
             h,
             "<figure>{}</figure>",
@@ -293,6 +302,7 @@ fn scenario_section(h: &mut String, c: &Comparison, figures: &[(String, String)]
 fn metrics_table(h: &mut String, c: &Comparison) {
     h.push_str("<table><tr><th>engine</th><th>max |ΔJ_LT|</th><th>max |ΔJ_RW|</th><th>max |Δθ|</th><th>max |Δx|</th>\
                 <th>max |Δy|</th><th>RMS |ΔJ_LT|</th><th>final |ΔJ_LT|</th><th>shadow window max</th><th>model error (dt → 0)</th><th>max slip</th><th>max hinge error</th><th>ΔT/T0</th>\
+                <th>max |Δτ| / max |τ|</th><th>work–energy residual / max T</th>\
                 <th>final θ</th><th>settling (s)</th><th>wall (s)</th><th>steps/s</th></tr>\n");
     for e in &c.engines {
         let _ = write!(h, "<tr><td>{}</td>", escape(&e.engine));
@@ -318,6 +328,8 @@ fn metrics_table(h: &mut String, c: &Comparison) {
                     sci(Some(m.lateral_slip.max)),
                     sci(Some(m.hinge_error.max)),
                     sci(m.energy_drift),
+                    sci(m.torque.map(|t| t.relative())),
+                    sci(m.work_energy.map(|w| w.relative())),
                     m.outcomes
                         .map_or("-".to_string(), |o| format!("{:.4}", o.final_heading)),
                     m.outcomes
@@ -333,7 +345,7 @@ fn metrics_table(h: &mut String, c: &Comparison) {
             None => {
                 let _ = write!(
                     h,
-                    "<td colspan=\"16\" class=\"fail\">run failed: {}</td>",
+                    "<td colspan=\"18\" class=\"fail\">run failed: {}</td>",
                     escape(e.failure.as_deref().unwrap_or(""))
                 );
             }

@@ -178,19 +178,20 @@ fn draw_snapshots(
     Ok(())
 }
 
-/// One quantity against t with every engine overlaid.
+/// One quantity against t with every engine overlaid; samples where an
+/// engine has no value (`None`) are left out of its line.
 pub fn against_time(
     title: &str,
     y_label: &str,
     runs: &[&Trajectory],
-    value: impl Fn(&Sample) -> f64 + Copy,
+    value: impl Fn(&Sample) -> Option<f64> + Copy,
 ) -> Result<String, String> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
         root.fill(&WHITE).map_err(draw_err)?;
         let t_end = runs.iter().map(|t| t.last().state.t).fold(0.0, f64::max);
-        let (y0, y1) = range(runs.iter().flat_map(|t| t.samples.iter().map(value)));
+        let (y0, y1) = range(runs.iter().flat_map(|t| t.samples.iter().filter_map(value)));
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 18))
             .margin(10)
@@ -208,7 +209,7 @@ pub fn against_time(
             engine_line(
                 &mut chart,
                 &t.engine,
-                thin(&t.samples).map(|s| (s.state.t, value(s))),
+                thin(&t.samples).filter_map(|s| Some((s.state.t, value(s)?))),
             )?;
         }
         legend(&mut chart, SeriesLabelPosition::UpperRight)?;

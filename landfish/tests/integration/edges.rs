@@ -113,15 +113,17 @@ impl Outcome {
             self.stderr
         );
         let mut lines = self.stdout.lines();
-        assert!(
-            lines.next().is_some_and(|h| h.starts_with("t,x,y,")),
-            "{}",
-            self.label
-        );
+        let header = lines.next().unwrap_or_default();
+        assert!(header.starts_with("t,x,y,"), "{}", self.label);
+        let tau = header.split(',').position(|c| c == "tau");
         let mut count = 0;
         for line in lines {
             count += 1;
-            for value in line.split(',') {
+            for (column, value) in line.split(',').enumerate() {
+                // Engines that apply torque per step have none at t = 0.
+                if value.is_empty() && count == 1 && Some(column) == tau {
+                    continue;
+                }
                 let v: f64 = value
                     .parse()
                     .unwrap_or_else(|_| panic!("{}: `{value}`", self.label));

@@ -8,3 +8,4 @@ mod determinism;
 mod edges;
 mod outputs;
 mod symmetry;
+mod torque;

@@ -6,8 +6,10 @@
 
 use landfish::engines::ENGINES;
 use models::{Control, Scenario, Stage, Trajectory};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+
+use crate::common::random_scenario;
 
 /// Pose change of the rotated run: θ0 + ROTATION, (x0, y0) + SHIFT.
 const ROTATION: f64 = 0.7;
@@ -19,57 +21,6 @@ const SHIFT: (f64, f64) = (3.0, -2.0);
 /// MuJoCo, 1.6e-14 on the analytic engines. The mirrored runs are exact on
 /// every engine (measured 0) and are asserted so.
 const ROUNDING: f64 = 1e-11;
-
-fn random_scenario(rng: &mut ChaCha8Rng, kind: usize) -> Scenario {
-    let mut s = models::builtin("sine").expect("built-in");
-    s.name = format!("symmetry-{kind}");
-    s.duration = 4.0;
-    s.params.m_t = rng.gen_range(0.5..2.0);
-    s.params.m_h = rng.gen_range(0.5..3.0);
-    s.params.i_t = rng.gen_range(0.5..2.0);
-    s.params.i_h = rng.gen_range(0.5..2.0);
-    s.params.a = rng.gen_range(0.5..1.5);
-    s.params.b = rng.gen_range(0.5..1.5);
-    s.initial.x = rng.gen_range(-1.0..1.0);
-    s.initial.y = rng.gen_range(-1.0..1.0);
-    s.initial.theta = rng.gen_range(-1.0..1.0);
-    s.initial.phi = rng.gen_range(-1.0..1.0);
-    s.initial.j_lt = rng.gen_range(0.2..1.0);
-    s.initial.j_rw = rng.gen_range(-0.5..0.5);
-    s.initial.alpha = rng.gen_range(-0.5..0.5);
-    let theta_d = s.initial.theta + rng.gen_range(-0.5..0.5);
-    s.control = match kind {
-        0 => {
-            s.initial.alpha = 0.0;
-            Control::Locked
-        }
-        1 => Control::Sine {
-            amplitude: rng.gen_range(0.5..1.5),
-            omega: rng.gen_range(0.5..2.0),
-            phase: rng.gen_range(-1.0..1.0),
-        },
-        2 => Control::Heading {
-            k: rng.gen_range(2.0..10.0),
-            theta_d,
-        },
-        _ => Control::TwoStep {
-            stages: vec![
-                Stage {
-                    k: rng.gen_range(5.0..10.0),
-                    theta_d,
-                    until: Some(2.0),
-                },
-                Stage {
-                    k: rng.gen_range(1.0..3.0),
-                    theta_d: theta_d - 0.2,
-                    until: None,
-                },
-            ],
-        },
-    };
-    s.validate().expect("a valid scenario");
-    s
-}
 
 /// The controller with every target heading moved by `shift` and, if
 /// `mirror`, reflected (α̇ → −α̇ on the mirrored state).

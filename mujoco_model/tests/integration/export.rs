@@ -157,6 +157,7 @@ fn stock_mujoco_reproduces_locked_from_the_file_alone() {
             momenta: s.params.momenta(&state),
             lateral_slip: state.lateral_slip(&s.params),
             kinetic_energy: state.kinetic_energy(&s.params),
+            tau: (t > 0.0).then(|| data.qfrc_actuator()[3]),
             hinge_error: state.phi - s.initial.phi,
         };
         differences.push(&sample, reference);

@@ -1,0 +1,98 @@
+//! The hinge torque checks on every engine: on random scenarios of every
+//! control kind, each engine's τ agrees with the torque the reduced model
+//! needs at its own state and its work–energy balance holds, within the
+//! limits its accuracy states; and on the reference the balance holds to
+//! the quadrature's accuracy, so τ and T are each other's check. A 2 %
+//! wrong parameter fails the torque check at once with the head locked.
+
+use compare::mutant::{Mutant, Param};
+use compare::torque::{torque_check, work_energy};
+use landfish::engines::{Role, ENGINES};
+use models::Scenario;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::common::random_scenario;
+
+fn random_scenarios() -> Vec<Scenario> {
+    let mut rng = ChaCha8Rng::seed_from_u64(1616);
+    (0..6)
+        .flat_map(|_| (0..4).collect::<Vec<_>>())
+        .map(|kind| random_scenario(&mut rng, kind))
+        .collect()
+}
+
+#[test]
+fn every_engine_meets_its_torque_and_work_limits_on_random_scenarios() {
+    let mut beyond = Vec::new();
+    for (i, mut s) in random_scenarios().into_iter().enumerate() {
+        s.name = format!("{}-{i}", s.name);
+        for entry in ENGINES {
+            let Role::Compared(accuracy) = entry.role else {
+                continue;
+            };
+            let engine = (entry.build)();
+            let run = models::run(engine.as_ref(), &s)
+                .unwrap_or_else(|e| panic!("{} on {}: {e}", entry.name, s.name));
+            let torque = torque_check(&s, &run).expect("every engine reports τ");
+            let work = work_energy(&s, &run).expect("every engine reports τ");
+            let (t, w) = (torque.per_step_change(s.dt), work.per_step(s.dt));
+            println!(
+                "{} {}: torque {t:.3e} at {:.2} s (limit {}), work–energy {w:.3e} (limit {})",
+                s.name, entry.name, torque.t_max, accuracy.torque.limit, accuracy.work_energy.limit
+            );
+            if t > accuracy.torque.limit {
+                beyond.push(format!("{} {}: torque {t}", s.name, entry.name));
+            }
+            if w > accuracy.work_energy.limit {
+                beyond.push(format!("{} {}: work–energy {w}", s.name, entry.name));
+            }
+        }
+    }
+    assert!(beyond.is_empty(), "beyond the stated limits: {beyond:#?}");
+}
+
+/// The reference's τ and its kinetic energy, each computed from the state
+/// by its own formula, close the balance T(t) − T(0) = ∫τ·α dt to the
+/// quadrature's error: measured ≤ 3e-8 of max T with smooth laws (1 ms
+/// samples), where a τ with any term wrong by 1 % leaves 1e-3 or more.
+#[test]
+fn the_reference_closes_the_work_energy_balance() {
+    let reference = (landfish::engines::reference().build)();
+    for (i, mut s) in random_scenarios().into_iter().enumerate() {
+        if matches!(s.control, models::Control::TwoStep { .. }) {
+            continue;
+        }
+        s.sample = s.dt;
+        let run = models::run(reference.as_ref(), &s).expect("the reference runs");
+        let w = work_energy(&s, &run).expect("the reference reports τ");
+        println!("{} {i}: residual {:.2e} of max T", s.name, w.relative());
+        assert!(w.relative() <= 1e-6, "{} {i}: {w:?}", s.name);
+    }
+}
+
+#[test]
+fn a_two_percent_wrong_parameter_fails_the_torque_check_with_the_head_locked() {
+    let s = models::builtin("locked").expect("built-in");
+    let mut undetected = Vec::new();
+    for entry in ENGINES {
+        let Role::Compared(accuracy) = entry.role else {
+            continue;
+        };
+        for param in Param::ALL {
+            for factor in [0.98, 1.02] {
+                let mutant = Mutant::new((entry.build)(), vec![(param, factor)], None);
+                let run = models::run(&mutant, &s).expect("the mutant runs");
+                let t = torque_check(&s, &run)
+                    .expect("every engine reports τ")
+                    .per_step_change(s.dt);
+                let name = format!("{}+{}*{factor}", entry.name, param.name());
+                println!("{name}: torque {t:.2} (limit {})", accuracy.torque.limit);
+                if t <= accuracy.torque.limit {
+                    undetected.push(name);
+                }
+            }
+        }
+    }
+    assert!(undetected.is_empty(), "not caught: {undetected:?}");
+}
