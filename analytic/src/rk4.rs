@@ -21,16 +21,23 @@ pub const RK4_ACCURACY: Accuracy = Accuracy {
         1e-9,
         "RK4 at dt = 1e-3: ≤ 5e-14 measured on the open-loop built-ins",
     ),
+    position: Some(Measured::new(1e-6, "RK4 at dt = 1e-3: ≤ 3e-11 measured")),
     slip_relative: None,
     energy_drift: None,
     // The engine reports the very torque the check computes, at its own
     // state: zero for the right parameters, whatever the scenario.
-    torque: Measured::new(1e-6, "the reduced model's own torque: 0 measured"),
+    torque: Some(Measured::new(
+        1e-6,
+        "the reduced model's own torque: 0 measured",
+    )),
     // What is left is the check's quadrature at the samples (Simpson's
     // rule, per segment between switches): measured ≤ 3.4e-5 on the
     // built-ins (two-step) and 8.3e-5 on random scenarios (the landfish
     // integration test `torque`) at 0.01 s samples.
-    work_energy: Measured::new(5e-4, "Simpson's rule at the samples: measured ≤ 8.3e-5"),
+    work_energy: Some(Measured::new(
+        5e-4,
+        "Simpson's rule at the samples: measured ≤ 8.3e-5",
+    )),
     hinge_error: None,
     // At rounding level already: no step error to extrapolate away.
     convergence: None,

@@ -1,6 +1,8 @@
 //! One scenario on several engines and on the reference, each engine
 //! measured against the reference and judged by its gates.
 
+use std::time::Duration;
+
 use models::{Accuracy, Engine, Sample, Scenario, Trajectory};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -14,6 +16,7 @@ use crate::gates::{
 };
 use crate::metrics::{self, EngineMetrics};
 use crate::reference;
+use crate::scales::{motion_rate, path_length};
 use crate::shadow::{self, Shadow};
 
 /// An engine to be measured, with the accuracy it states of itself.
@@ -126,6 +129,50 @@ impl Context {
     }
 }
 
+impl Context {
+    /// The context a finished comparison was made in, without running the
+    /// reference again.
+    pub fn from_comparison(c: &Comparison) -> Context {
+        Context {
+            scenario: c.scenario.clone(),
+            reference: c.reference.clone(),
+            amplification: c.amplification,
+            facts: facts(&c.scenario, &c.reference),
+        }
+    }
+
+    /// A trajectory made elsewhere (a user's own simulator), named `name`,
+    /// measured and judged like an engine's run by the gates of
+    /// `accuracy`. It cannot be rerun at dt/2 and dt/4, so the model-error
+    /// and outcome gates do not apply; it was not timed, so its wall time
+    /// and steps per second are zero.
+    pub fn judge_trajectory(
+        &self,
+        name: &str,
+        trajectory: Trajectory,
+        accuracy: &Accuracy,
+        settings: &Settings,
+    ) -> Result<EngineOutcome, CompareError> {
+        let mut m = metrics::measure(&self.scenario, &trajectory, &self.reference, Duration::ZERO);
+        m.steps_per_second = 0.0;
+        let shadow = shadow::shadow(&self.scenario, &trajectory, settings.window)?;
+        m.shadow = Some((&shadow).into());
+        Ok(judged(
+            name,
+            accuracy,
+            &self.scenario,
+            Judged {
+                trajectory,
+                metrics: m,
+                shadow,
+                refinement: None,
+            },
+            self.amplification,
+            &self.facts,
+        ))
+    }
+}
+
 /// Runs the reference, then every engine in parallel. A failed engine run
 /// is recorded and the others go on; a failed reference is an error.
 pub fn run(
@@ -156,48 +203,78 @@ fn outcome(
 ) -> Result<EngineOutcome, CompareError> {
     let engine = under_test.engine.as_ref();
     let run = metrics::timed_run(engine, scenario);
-    Ok(match run.result {
-        Ok(trajectory) => {
-            let mut m = metrics::measure(scenario, &trajectory, reference, run.wall_time);
-            let shadow = shadow::shadow(scenario, &trajectory, settings.window)?;
-            m.shadow = Some((&shadow).into());
-            let refinement = match (settings.refine, under_test.accuracy.convergence) {
-                (true, Some(c)) => {
-                    match refine(
-                        engine,
-                        scenario,
-                        &trajectory,
-                        reference,
-                        &shadow,
-                        c.order,
-                        settings,
-                    )? {
-                        Ok(r) => Some(r),
-                        Err(e) => return Ok(failed(engine, format!("at a finer step: {e}"))),
-                    }
-                }
-                _ => None,
-            };
-            let evidence = Evidence {
-                metrics: &m,
-                amplification,
-                reference: facts,
-                refinement: refinement.as_ref(),
-            };
-            let gates = gates::evaluate(&under_test.accuracy, scenario, &evidence);
-            EngineOutcome {
-                engine: engine.name().to_string(),
-                gates_passed: gates.iter().all(|g| g.passed),
-                metrics: Some(m),
-                refinement,
-                gates,
-                failure: None,
-                trajectory: Some(trajectory),
-                shadow: Some(shadow),
+    let trajectory = match run.result {
+        Ok(trajectory) => trajectory,
+        Err(e) => return Ok(failed(engine, e.to_string())),
+    };
+    let mut m = metrics::measure(scenario, &trajectory, reference, run.wall_time);
+    let shadow = shadow::shadow(scenario, &trajectory, settings.window)?;
+    m.shadow = Some((&shadow).into());
+    let refinement = match (settings.refine, under_test.accuracy.convergence) {
+        (true, Some(c)) => {
+            match refine(
+                engine,
+                scenario,
+                &trajectory,
+                reference,
+                &shadow,
+                c.order,
+                settings,
+            )? {
+                Ok(r) => Some(r),
+                Err(e) => return Ok(failed(engine, format!("at a finer step: {e}"))),
             }
         }
-        Err(e) => failed(engine, e.to_string()),
-    })
+        _ => None,
+    };
+    Ok(judged(
+        engine.name(),
+        &under_test.accuracy,
+        scenario,
+        Judged {
+            trajectory,
+            metrics: m,
+            shadow,
+            refinement,
+        },
+        amplification,
+        facts,
+    ))
+}
+
+/// A run measured, before its gates.
+struct Judged {
+    trajectory: Trajectory,
+    metrics: EngineMetrics,
+    shadow: Shadow,
+    refinement: Option<Refinement>,
+}
+
+fn judged(
+    name: &str,
+    accuracy: &Accuracy,
+    scenario: &Scenario,
+    run: Judged,
+    amplification: Option<f64>,
+    facts: &ReferenceFacts,
+) -> EngineOutcome {
+    let evidence = Evidence {
+        metrics: &run.metrics,
+        amplification,
+        reference: facts,
+        refinement: run.refinement.as_ref(),
+    };
+    let gates = gates::evaluate(accuracy, scenario, &evidence);
+    EngineOutcome {
+        engine: name.to_string(),
+        gates_passed: gates.iter().all(|g| g.passed),
+        metrics: Some(run.metrics),
+        refinement: run.refinement,
+        gates,
+        failure: None,
+        trajectory: Some(run.trajectory),
+        shadow: Some(run.shadow),
+    }
 }
 
 fn failed(engine: &dyn Engine, failure: String) -> EngineOutcome {
@@ -254,7 +331,7 @@ fn refine(
 }
 
 /// Whether the reference ends within the settling band of the final θ_d,
-/// and the range its momenta and heading sweep.
+/// the range its momenta and heading sweep, how far and how fast it moves.
 pub fn facts(scenario: &Scenario, reference: &Trajectory) -> ReferenceFacts {
     let settles = scenario
         .control
@@ -271,5 +348,14 @@ pub fn facts(scenario: &Scenario, reference: &Trajectory) -> ReferenceFacts {
     let range = range(|s| s.momenta.j_lt)
         .max(range(|s| s.momenta.j_rw))
         .max(range(|s| s.state.theta));
-    ReferenceFacts { settles, range }
+    ReferenceFacts {
+        settles,
+        range,
+        path_length: path_length(reference),
+        motion_rate: reference
+            .samples
+            .iter()
+            .map(|s| motion_rate(&scenario.params, &s.state))
+            .fold(0.0, f64::max),
+    }
 }

@@ -80,6 +80,10 @@ impl Kind {
 pub enum Quantity {
     /// Largest of max |ΔJ_LT|, |ΔJ_RW|, |Δθ| against the reference.
     MomentumHeadingError,
+    /// Largest of max |Δx|, |Δy| over L·dt·Ω, L the reference's path
+    /// length and Ω its largest [`crate::scales::motion_rate`]: position
+    /// relative to the distance travelled, per step (open loop).
+    PositionError,
     /// Largest |lateral slip| over dt·max|v|(|θ̇| + |α|): the slip of a
     /// velocity-level constraint in units of its first-order defect.
     LateralSlipRelative,
@@ -113,6 +117,7 @@ impl Quantity {
     pub fn label(&self) -> &'static str {
         match self {
             Quantity::MomentumHeadingError => "max |ΔJ_LT|, |ΔJ_RW|, |Δθ|",
+            Quantity::PositionError => "max |Δx|, |Δy| / (L·dt·max(|θ̇|+|α|+|v|/a))",
             Quantity::LateralSlipRelative => "max |slip| / (dt·max|v|(|θ̇|+|α|))",
             Quantity::FinalHeadingError => "final |θ − θ_d|",
             Quantity::HingeError => "max |hinge error|",
@@ -183,12 +188,13 @@ pub fn gates_for(accuracy: &Accuracy) -> Vec<Gate> {
     let model = accuracy.convergence.map(|c| c.model_error);
     [
         gate(Quantity::MomentumHeadingError, Some(accuracy.agreement)),
+        gate(Quantity::PositionError, accuracy.position),
         gate(Quantity::ModelError, model),
         gate(Quantity::ShadowModelError, model),
         gate(Quantity::LateralSlipRelative, accuracy.slip_relative),
         gate(Quantity::EnergyDrift, accuracy.energy_drift),
-        gate(Quantity::TorqueError, Some(accuracy.torque)),
-        gate(Quantity::WorkEnergyResidual, Some(accuracy.work_energy)),
+        gate(Quantity::TorqueError, accuracy.torque),
+        gate(Quantity::WorkEnergyResidual, accuracy.work_energy),
         gate(Quantity::FinalHeadingError, Some(SETTLES)),
         gate(Quantity::HingeError, accuracy.hinge_error),
     ]
@@ -229,6 +235,10 @@ pub struct ReferenceFacts {
     pub settles: bool,
     /// The largest of the ranges (max − min) of J_LT, J_RW and θ.
     pub range: f64,
+    /// The distance T travels (m).
+    pub path_length: f64,
+    /// The largest [`crate::scales::motion_rate`] over the run (1/s).
+    pub motion_rate: f64,
 }
 
 /// One closed-loop outcome at dt, dt/2, dt/4 beside the reference's.
@@ -268,6 +278,7 @@ pub struct Evidence<'a> {
 fn applies(g: &Gate, scenario: &Scenario, e: &Evidence) -> bool {
     match g.quantity {
         Quantity::EnergyDrift => e.metrics.energy_drift.is_some(),
+        Quantity::PositionError => Kind::of(scenario) == Kind::OpenLoop,
         Quantity::TorqueError => e.metrics.torque.is_some(),
         Quantity::WorkEnergyResidual => e.metrics.work_energy.is_some(),
         Quantity::FinalHeadingError => {
@@ -309,6 +320,16 @@ fn judge(g: &Gate, scenario: &Scenario, e: &Evidence) -> GateResult {
             e.metrics.max_abs_error.momentum_heading(),
             amplified(g.bound.limit, &mut basis),
         ),
+        Quantity::PositionError => {
+            let q = &e.metrics.max_abs_error;
+            let scale = e.reference.path_length * scenario.dt * e.reference.motion_rate;
+            basis.push_str(&format!(
+                "; max |Δx|, |Δy| {:.2e} m over a path of {:.3} m",
+                q.x.max(q.y),
+                e.reference.path_length
+            ));
+            (q.x.max(q.y) / scale.max(f64::MIN_POSITIVE), g.bound.limit)
+        }
         Quantity::ModelError => {
             let m = &e
                 .refinement
@@ -447,11 +468,12 @@ mod tests {
 
     const EXACT: Accuracy = Accuracy {
         agreement: Measured::new(1e-9, "test"),
+        position: None,
         slip_relative: None,
         energy_drift: None,
         hinge_error: None,
-        torque: Measured::new(1.0, "test"),
-        work_energy: Measured::new(1.0, "test"),
+        torque: None,
+        work_energy: None,
         convergence: None,
     };
 
@@ -460,14 +482,12 @@ mod tests {
         let quantities: Vec<Quantity> = gates_for(&EXACT).iter().map(|g| g.quantity).collect();
         assert_eq!(
             quantities,
-            [
-                Quantity::MomentumHeadingError,
-                Quantity::TorqueError,
-                Quantity::WorkEnergyResidual,
-                Quantity::FinalHeadingError
-            ]
+            [Quantity::MomentumHeadingError, Quantity::FinalHeadingError]
         );
         let full = Accuracy {
+            position: Some(Measured::new(0.5, "p")),
+            torque: Some(Measured::new(2.0, "t")),
+            work_energy: Some(Measured::new(3.0, "w")),
             slip_relative: Some(Measured::new(0.5, "s")),
             energy_drift: Some(Measured::new(1e-3, "e")),
             hinge_error: Some(Measured::new(1e-4, "h")),
@@ -477,6 +497,6 @@ mod tests {
             }),
             ..EXACT
         };
-        assert_eq!(gates_for(&full).len(), 14);
+        assert_eq!(gates_for(&full).len(), 15);
     }
 }

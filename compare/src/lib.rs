@@ -16,6 +16,8 @@
 //! - [`gates`]: the gate kinds and the one policy that turns an engine's
 //!   measured accuracy into limits; [`bands`]: the bands that give the
 //!   paper's words a number;
+//! - [`scales`]: the rates and lengths limits are stated in, so that they
+//!   carry over between scenarios;
 //! - [`comparison`]: one scenario on several engines, measured and judged;
 //! - [`shadow`]: shadow windows, the reference restarted from the engine's
 //!   own state every W seconds, so that closed-loop errors are amplified
@@ -45,6 +47,7 @@ pub mod metrics;
 pub mod mutant;
 pub mod power;
 pub mod reference;
+pub mod scales;
 pub mod series;
 pub mod shadow;
 pub mod torque;

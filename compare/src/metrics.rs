@@ -105,6 +105,8 @@ pub struct ShadowSummary {
     pub t_max: f64,
     /// Largest |lateral slip| (m/s) at a window start, which the restart drops.
     pub dropped_slip: f64,
+    /// Largest of |Δx|, |Δy| (m) inside any window.
+    pub position: f64,
 }
 
 impl From<&Shadow> for ShadowSummary {
@@ -115,6 +117,11 @@ impl From<&Shadow> for ShadowSummary {
             median: s.median,
             t_max: s.t_max,
             dropped_slip: s.dropped_slip,
+            position: s
+                .windows
+                .iter()
+                .map(|w| w.max.x.max(w.max.y))
+                .fold(0.0, f64::max),
         }
     }
 }

@@ -9,6 +9,8 @@
 //! another torque and hold another energy.
 
 use models::{sample_torque, Scenario, Trajectory};
+
+use crate::scales::motion_rate;
 use serde::Serialize;
 
 /// How long (s) after the start, and after each switch of a two-step
@@ -39,11 +41,9 @@ pub struct TorqueCheck {
     /// Largest |Δτ_needed/Δt| between samples (N·m/s): how fast the torque
     /// changes, the scale of a one-step timing error.
     pub max_torque_rate: f64,
-    /// Largest |θ̇| + |α| + |v|/a over the run (1/s): how fast the links
-    /// turn and the wheel's contact point moves along the tail, relative to
-    /// its lever arm a. One step's worth of either is a first-order
-    /// engine's defect in the velocities and the geometry a torque is
-    /// computed from.
+    /// Largest [`motion_rate`] over the run (1/s): one step's worth of it
+    /// is a first-order engine's relative defect in the velocities and the
+    /// geometry a torque is computed from.
     pub max_rate: f64,
 }
 
@@ -132,10 +132,7 @@ pub fn torque_check(scenario: &Scenario, run: &Trajectory) -> Option<TorqueCheck
     for s in &run.samples {
         let needed = sample_torque(&scenario.params, &schedule, scenario.dt, &s.state);
         check.max_torque = check.max_torque.max(needed.abs());
-        let rate = s.state.theta_dot.abs()
-            + s.state.alpha.abs()
-            + s.state.forward_speed().abs() / scenario.params.a;
-        check.max_rate = check.max_rate.max(rate);
+        check.max_rate = check.max_rate.max(motion_rate(&scenario.params, &s.state));
         if let Some((t0, tau0)) = previous {
             let rate = ((needed - tau0) / (s.state.t - t0)).abs();
             check.max_torque_rate = check.max_torque_rate.max(rate);

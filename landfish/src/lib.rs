@@ -9,7 +9,8 @@
 //!   accuracy, plot colour);
 //! - [`report`]: the HTML report with its plots, `metrics.json` and CSVs;
 //! - [`csv`], [`json`], [`table`]: output formats; [`output`]: atomic
-//!   file writes.
+//!   file writes; [`trajectory`]: a trajectory made elsewhere, read from
+//!   CSV to be judged like an engine's run.
 
 pub mod cleanup;
 pub mod cli;
@@ -21,5 +22,6 @@ pub mod json;
 pub mod output;
 pub mod report;
 pub mod table;
+pub mod trajectory;
 
 pub use error::CliError;

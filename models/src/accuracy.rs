@@ -26,6 +26,11 @@ pub struct Accuracy {
     /// the reference in open loop. Required: every compared engine has an
     /// agreement gate.
     pub agreement: Measured,
+    /// Largest of max |Δx|, |Δy| in open loop, over L·dt·Ω: L the
+    /// reference's path length (m), Ω its largest |θ̇| + |α| + |v|/a (1/s).
+    /// `None` (here and in `torque`, `work_energy`) where nothing is
+    /// stated: a user's trajectory judged by one tolerance.
+    pub position: Option<Measured>,
     /// Largest |lateral slip| over dt·max|v|(|θ̇| + |α|): the slip in units
     /// of a velocity-level constraint's first-order defect. `None` for
     /// engines that impose the constraint exactly.
@@ -39,10 +44,10 @@ pub struct Accuracy {
     /// defect (`compare::torque::TorqueCheck::per_step_change`): the engine's
     /// hinge torque against the torque the reduced model needs at the
     /// engine's own state (see `compare::torque`).
-    pub torque: Measured,
+    pub torque: Option<Measured>,
     /// Largest |T(t) − T(t₀) − ∫τ·α dt| over dt·max(gross work, max T)
     /// (1/s): the work–energy balance per step.
-    pub work_energy: Measured,
+    pub work_energy: Option<Measured>,
     /// How the engine converges as dt → 0, for the gates that separate its
     /// model error from its step error. `None` for an engine whose error is
     /// at rounding level already (nothing to extrapolate).

@@ -9,6 +9,10 @@ use models::{Accuracy, Convergence, Measured};
 /// - Agreement: measured max |ΔJ_LT|, |ΔJ_RW|, |Δθ| 2.2e-4 (locked), 4.8e-4
 ///   (sine), 3.8e-4 (locked-c1-negative); the bound is the project's
 ///   open-loop target at dt = 1e-3.
+/// - Position in open loop, max |Δx|, |Δy| over L·dt·max(|θ̇| + |α| +
+///   |v|/a): measured 0.10–0.44 on the built-ins, up to 0.76 on 16 random
+///   open-loop scenarios (the landfish integration test `position`); 2 %
+///   parameter mutants give 2.2–200.
 /// - Slip: MuJoCo enforces the wheel's friction at the acceleration level
 ///   without a J̇q̇ term, so the turning constraint direction leaves a
 ///   steady slip; with solref's time constant at 2·dt it is about
@@ -40,6 +44,10 @@ pub const ACCURACY: Accuracy = Accuracy {
         1e-3,
         "open-loop target at dt = 1e-3; MuJoCo measured ≤ 4.8e-4",
     ),
+    position: Some(Measured::new(
+        1.2,
+        "relative to the path, per step: measured ≤ 0.44 (built-ins), 0.76 (random sine)",
+    )),
     slip_relative: Some(Measured::new(
         1.05,
         "acceleration-level friction, time constant 2·dt: measured 0.950",
@@ -52,8 +60,14 @@ pub const ACCURACY: Accuracy = Accuracy {
         1e-4,
         "servo lag, second order: measured ≤ 5.1e-5",
     )),
-    torque: Measured::new(1.5, "first-order torque defect: measured ≤ 0.80"),
-    work_energy: Measured::new(3.0, "one step's lag of τ behind α: measured ≤ 1.41"),
+    torque: Some(Measured::new(
+        1.5,
+        "first-order torque defect: measured ≤ 0.80",
+    )),
+    work_energy: Some(Measured::new(
+        3.0,
+        "one step's lag of τ behind α: measured ≤ 1.41",
+    )),
     convergence: Some(Convergence {
         order: 1,
         model_error: Measured::new(

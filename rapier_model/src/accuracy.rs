@@ -13,6 +13,16 @@ const AGREEMENT: Measured = Measured::new(
     "open-loop target at dt = 1e-3; rapier measured ≤ 2.8e-4",
 );
 
+/// Position in open loop, max |Δx|, |Δy| over L·dt·max(|θ̇| + |α| +
+/// |v|/a) (L the reference's path length): measured ≤ 0.27 (rapier,
+/// locked-c1-negative) and ≤ 0.06 (rapier-impulse) on the built-ins, up to
+/// 0.25 and 0.24 on 16 random open-loop scenarios (the landfish integration
+/// test `position`); 2 % parameter mutants give 0.66–165.
+const POSITION: Measured = Measured::new(
+    0.5,
+    "relative to the path, per step: measured ≤ 0.27 (built-ins), 0.25 (random)",
+);
+
 /// The wheel is a velocity constraint met after each of 4 substeps; the
 /// axis then turns by θ̇·dt/4 per substep, which leaves a slip of
 /// c·dt·|v|(|θ̇| + |α|) with c = 1/2 derived for a locked head and 0.500
@@ -63,11 +73,12 @@ const WORK: Measured = Measured::new(3.0, "one step's lag of τ behind α: measu
 /// measured ≤ 2.8e-14 (two-step, 60 s).
 pub const MULTIBODY_ACCURACY: Accuracy = Accuracy {
     agreement: AGREEMENT,
+    position: Some(POSITION),
     slip_relative: Some(SLIP),
     energy_drift: Some(ENERGY),
     hinge_error: Some(Measured::new(1e-12, "rounding only: measured ≤ 2.8e-14")),
-    torque: TORQUE_MULTIBODY,
-    work_energy: WORK,
+    torque: Some(TORQUE_MULTIBODY),
+    work_energy: Some(WORK),
     convergence: Some(CONVERGENCE),
 };
 
@@ -76,13 +87,14 @@ pub const MULTIBODY_ACCURACY: Accuracy = Accuracy {
 /// (heading-k10), 4e-9 (locked).
 pub const IMPULSE_ACCURACY: Accuracy = Accuracy {
     agreement: AGREEMENT,
+    position: Some(POSITION),
     slip_relative: Some(SLIP),
     energy_drift: Some(ENERGY),
     hinge_error: Some(Measured::new(
         1.2e-5,
         "one step's PGS residual: measured ≤ 5.75e-6",
     )),
-    torque: TORQUE_IMPULSE,
-    work_energy: WORK,
+    torque: Some(TORQUE_IMPULSE),
+    work_energy: Some(WORK),
     convergence: Some(CONVERGENCE),
 };

@@ -10,10 +10,14 @@
 //! - `measure NAME [ARGS]`: setup, then one of the lab measurements behind
 //!   the documented numbers (`landfish measure`, run as a subprocess so
 //!   that xtask itself compiles no engine);
-//! - `fuzz [SECONDS]`: the scenario fuzz target for SECONDS (default 60).
+//! - `fuzz [SECONDS]`: the scenario fuzz target for SECONDS (default 60);
+//! - `test-trajectory`: `landfish compare --trajectory` on a run of the
+//!   exported MJCF in the official MuJoCo Python package (CI runs it).
 
 mod fuzz;
 mod mujoco_runtime;
+mod python_env;
+mod trajectory_check;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -21,7 +25,8 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 
-const USAGE: &str = "usage: cargo xtask <setup | test | report | measure NAME | fuzz [SECONDS]> \
+const USAGE: &str =
+    "usage: cargo xtask <setup | test | report | measure NAME | fuzz [SECONDS] | test-trajectory> \
                      [args passed on to the command]";
 
 fn main() -> ExitCode {
@@ -70,6 +75,16 @@ fn run() -> Result<()> {
             )
         }
         Some("fuzz") => fuzz::run(&root, &rest),
+        Some("test-trajectory") => {
+            setup(&root)?;
+            let start = Instant::now();
+            let result = trajectory_check::run(&root);
+            eprintln!(
+                "xtask: test-trajectory took {:.0} s",
+                start.elapsed().as_secs_f64()
+            );
+            result
+        }
         Some(other) => bail!("unknown command `{other}`; {USAGE}"),
         None => bail!("{USAGE}"),
     }

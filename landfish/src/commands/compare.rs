@@ -1,13 +1,16 @@
 //! `landfish compare`: one scenario on every engine, measured against the
 //! reference; exit 0 when every gate passes, 3 when one fails.
 
+use std::path::PathBuf;
+
 use clap::Args;
 use compare::{comparison, Comparison, Settings};
+use models::{Accuracy, Trajectory};
 
 use super::scenario_args::ScenarioArgs;
 use crate::error::CliError;
 use crate::table::{render, sci};
-use crate::{engines, json, output};
+use crate::{engines, json, output, trajectory};
 
 #[derive(Debug, Args)]
 pub struct CompareArgs {
@@ -27,19 +30,85 @@ pub struct CompareArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub trajectory: TrajectoryArgs,
+}
+
+/// A trajectory made elsewhere, judged like an engine's run.
+#[derive(Debug, Clone, Args)]
+pub struct TrajectoryArgs {
+    /// A CSV of a run of the scenario made elsewhere (columns t, x, y,
+    /// theta, phi, alpha, x_dot, y_dot, theta_dot; tau and hinge_error
+    /// where there are), judged instead of the engines (beside them with
+    /// --engines).
+    #[arg(long, value_name = "FILE")]
+    pub trajectory: Option<PathBuf>,
+    /// The trajectory's name in the output (default: the file's stem).
+    #[arg(long, requires = "trajectory")]
+    pub name: Option<String>,
+    /// Judge the trajectory by this engine's stated accuracy.
+    #[arg(
+        long,
+        value_name = "ENGINE",
+        requires = "trajectory",
+        conflicts_with = "tolerance"
+    )]
+    pub like: Option<String>,
+    /// Judge the trajectory by one limit on max |ΔJ_LT|, |ΔJ_RW|, |Δθ|
+    /// (closed loop: × the scenario's amplification) and the settling gate.
+    #[arg(
+        long,
+        value_name = "X",
+        requires = "trajectory",
+        allow_hyphen_values = true
+    )]
+    pub tolerance: Option<f64>,
+}
+
+impl TrajectoryArgs {
+    /// The trajectory named and read, with the accuracy it is judged by;
+    /// `None` without --trajectory.
+    pub fn load(
+        &self,
+        scenario: &models::Scenario,
+    ) -> Result<Option<(Trajectory, Accuracy)>, CliError> {
+        let Some(path) = &self.trajectory else {
+            return Ok(None);
+        };
+        let judge = trajectory::Judge::new(self.like.as_deref(), self.tolerance)?;
+        let name = match &self.name {
+            Some(name) => name.clone(),
+            None => path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "trajectory".to_string()),
+        };
+        trajectory::check_name("--name", &name)?;
+        let run = trajectory::read(path, &name, scenario)?;
+        Ok(Some((run, judge.accuracy(path))))
+    }
 }
 
 pub fn run(args: &CompareArgs) -> Result<(), CliError> {
     let scenario = args.scenario.load()?;
-    let engines = engines::selected(args.engines.as_deref())?;
-    let result = comparison::run(
-        &scenario,
-        &engines,
-        &Settings {
-            window: args.window,
-            refine: !args.no_refine,
-        },
-    )?;
+    let external = args.trajectory.load(&scenario)?;
+    // A trajectory is judged alone unless engines are asked for too.
+    let engines = match (&external, &args.engines) {
+        (Some(_), None) => Vec::new(),
+        _ => engines::selected(args.engines.as_deref())?,
+    };
+    let settings = Settings {
+        window: args.window,
+        refine: !args.no_refine,
+    };
+    let mut result = comparison::run(&scenario, &engines, &settings)?;
+    if let Some((trajectory, accuracy)) = external {
+        let context = comparison::Context::from_comparison(&result);
+        let name = trajectory.engine.clone();
+        result
+            .engines
+            .push(context.judge_trajectory(&name, trajectory, &accuracy, &settings)?);
+    }
     if args.json {
         output::to_stdout(format!("{}\n", json::comparison(&result)).as_bytes())?;
     } else {

@@ -6,7 +6,7 @@ use std::time::Instant;
 use clap::Args;
 
 use crate::error::CliError;
-use crate::{engines, report};
+use crate::{engines, report, trajectory};
 
 #[derive(Debug, Args)]
 pub struct ReportArgs {
@@ -24,12 +24,76 @@ pub struct ReportArgs {
     /// smallest parameter error that fails a gate (minutes, not seconds).
     #[arg(long)]
     pub power: bool,
+    /// A trajectory made elsewhere, as SCENARIO:NAME=FILE (a built-in's
+    /// name, the name it is shown under, its CSV as `compare --trajectory`
+    /// reads it); repeatable. It appears in the scenario's tables and plots
+    /// beside the engines.
+    #[arg(long, value_name = "SCENARIO:NAME=FILE")]
+    pub trajectory: Vec<String>,
+    /// Judge the trajectories by this engine's stated accuracy.
+    #[arg(long, value_name = "ENGINE", conflicts_with = "tolerance")]
+    pub like: Option<String>,
+    /// Judge the trajectories by one limit on max |ΔJ_LT|, |ΔJ_RW|, |Δθ|.
+    #[arg(long, value_name = "X", allow_hyphen_values = true)]
+    pub tolerance: Option<f64>,
+}
+
+/// One `--trajectory SCENARIO:NAME=FILE`, read and ready to be judged.
+struct External {
+    scenario: String,
+    run: models::Trajectory,
+    accuracy: models::Accuracy,
+}
+
+/// Reads every `--trajectory` before anything runs, so a bad one costs
+/// nothing.
+fn externals(args: &ReportArgs) -> Result<Vec<External>, CliError> {
+    if args.trajectory.is_empty() {
+        if args.like.is_some() || args.tolerance.is_some() {
+            return Err(CliError::Input(
+                "--like and --tolerance judge --trajectory, which was not given".to_string(),
+            ));
+        }
+        return Ok(Vec::new());
+    }
+    let judge = trajectory::Judge::new(args.like.as_deref(), args.tolerance)?;
+    let mut names: Vec<(String, String)> = Vec::new();
+    args.trajectory
+        .iter()
+        .map(|spec| {
+            let bad = |why: &str| {
+                CliError::Input(format!(
+                    "--trajectory: `{spec}`: {why} (expected SCENARIO:NAME=FILE)"
+                ))
+            };
+            let (scenario, rest) = spec.split_once(':').ok_or_else(|| bad("no `:`"))?;
+            let (name, file) = rest.split_once('=').ok_or_else(|| bad("no `=`"))?;
+            let s = models::builtin(scenario).ok_or_else(|| {
+                bad(&format!(
+                    "`{scenario}` is not a built-in scenario (known: {})",
+                    models::builtin_names().join(", ")
+                ))
+            })?;
+            trajectory::check_name("--trajectory", name)?;
+            if names.contains(&(scenario.to_string(), name.to_string())) {
+                return Err(bad("a second trajectory of that name for that scenario"));
+            }
+            names.push((scenario.to_string(), name.to_string()));
+            let path = std::path::Path::new(file);
+            Ok(External {
+                scenario: scenario.to_string(),
+                run: trajectory::read(path, name, &s)?,
+                accuracy: judge.accuracy(path),
+            })
+        })
+        .collect()
 }
 
 pub fn run(args: &ReportArgs) -> Result<(), CliError> {
+    let compared = engines::selected(args.engines.as_deref())?;
+    let externals = externals(args)?;
     let dir = report::out_dir(args.out.as_deref());
     let target = report::target::Target::prepare(&dir)?;
-    let compared = engines::selected(args.engines.as_deref())?;
     let start = Instant::now();
     let bar = report::progress_bar();
     let power_names: Option<Vec<String>> = args.power.then(|| {
@@ -38,8 +102,20 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
             .map(|e| e.engine.name().to_string())
             .collect()
     });
-    let results = report::collect(&compared, power_names.as_deref(), &bar)?;
+    let mut results = report::collect(&compared, power_names.as_deref(), &bar)?;
     bar.finish_and_clear();
+    for e in externals {
+        let c = results
+            .comparisons
+            .iter_mut()
+            .find(|c| c.scenario.name == e.scenario)
+            .expect("every built-in is in the report");
+        let context = compare::comparison::Context::from_comparison(c);
+        let name = e.run.engine.clone();
+        let judged =
+            context.judge_trajectory(&name, e.run, &e.accuracy, &compare::Settings::default())?;
+        c.engines.push(judged);
+    }
     report::write(target.staging(), &results)?;
     target.commit()?;
     let failed_gates = results

@@ -7,5 +7,7 @@ mod common;
 mod determinism;
 mod edges;
 mod outputs;
+mod position;
 mod symmetry;
 mod torque;
+mod trajectory;

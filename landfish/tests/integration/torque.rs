@@ -14,6 +14,12 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::common::random_scenario;
 
+/// The torque and work–energy limits every engine of the registry states.
+fn limits(accuracy: &models::Accuracy) -> (f64, f64) {
+    let stated = |m: Option<models::Measured>| m.expect("every engine states it").limit;
+    (stated(accuracy.torque), stated(accuracy.work_energy))
+}
+
 fn random_scenarios() -> Vec<Scenario> {
     let mut rng = ChaCha8Rng::seed_from_u64(1616);
     (0..6)
@@ -31,6 +37,7 @@ fn every_engine_meets_its_torque_and_work_limits_on_random_scenarios() {
             let Role::Compared(accuracy) = entry.role else {
                 continue;
             };
+            let (torque_limit, work_limit) = limits(&accuracy);
             let engine = (entry.build)();
             let run = models::run(engine.as_ref(), &s)
                 .unwrap_or_else(|e| panic!("{} on {}: {e}", entry.name, s.name));
@@ -39,12 +46,12 @@ fn every_engine_meets_its_torque_and_work_limits_on_random_scenarios() {
             let (t, w) = (torque.per_step_change(s.dt), work.per_step(s.dt));
             println!(
                 "{} {}: torque {t:.3e} at {:.2} s (limit {}), work–energy {w:.3e} (limit {})",
-                s.name, entry.name, torque.t_max, accuracy.torque.limit, accuracy.work_energy.limit
+                s.name, entry.name, torque.t_max, torque_limit, work_limit
             );
-            if t > accuracy.torque.limit {
+            if t > torque_limit {
                 beyond.push(format!("{} {}: torque {t}", s.name, entry.name));
             }
-            if w > accuracy.work_energy.limit {
+            if w > work_limit {
                 beyond.push(format!("{} {}: work–energy {w}", s.name, entry.name));
             }
         }
@@ -79,6 +86,7 @@ fn a_two_percent_wrong_parameter_fails_the_torque_check_with_the_head_locked() {
         let Role::Compared(accuracy) = entry.role else {
             continue;
         };
+        let (torque_limit, _) = limits(&accuracy);
         for param in Param::ALL {
             for factor in [0.98, 1.02] {
                 let mutant = Mutant::new((entry.build)(), vec![(param, factor)], None);
@@ -87,8 +95,8 @@ fn a_two_percent_wrong_parameter_fails_the_torque_check_with_the_head_locked() {
                     .expect("every engine reports τ")
                     .per_step_change(s.dt);
                 let name = format!("{}+{}*{factor}", entry.name, param.name());
-                println!("{name}: torque {t:.2} (limit {})", accuracy.torque.limit);
-                if t <= accuracy.torque.limit {
+                println!("{name}: torque {t:.2} (limit {torque_limit})");
+                if t <= torque_limit {
                     undetected.push(name);
                 }
             }
