@@ -142,6 +142,8 @@ pub struct RawMujoco {
     /// qpos and qvel addresses of x, y, θ, φ.
     qpos: [usize; 4],
     dof: [usize; 4],
+    /// MuJoCo steps per harness step.
+    substeps: u32,
 }
 
 impl RawMujoco {
@@ -167,6 +169,15 @@ impl RawMujoco {
             command: HingeCommand::new(scenario),
             qpos,
             dof,
+            substeps: {
+                let settings = mujoco_model::Settings::default();
+                assert_eq!(
+                    settings.command,
+                    mujoco_model::SubstepCommand::Interpolate,
+                    "the raw loop interpolates the command as the engine does by default"
+                );
+                settings.substeps
+            },
         }
     }
 
@@ -177,10 +188,16 @@ impl RawMujoco {
             let theta = self.data.qpos()[theta_adr];
             let theta_dot = self.data.qvel()[theta_dof];
             let command = self.command.advance(theta, theta_dot);
-            let ctrl = self.data.ctrl_mut();
-            ctrl[0] = command.phi_start;
-            ctrl[1] = command.alpha_start;
-            self.data.step();
+            // The engine's substeps, the command interpolated over them
+            // (`mujoco_model::Settings`).
+            let n = f64::from(self.substeps);
+            for k in 0..self.substeps {
+                let (phi, alpha) = command.at(f64::from(k) / n, self.dt);
+                let ctrl = self.data.ctrl_mut();
+                ctrl[0] = phi;
+                ctrl[1] = alpha;
+                self.data.step();
+            }
             self.steps_done += 1;
         }
     }

@@ -35,6 +35,21 @@ pub struct CommandStep {
     pub alpha_end: f64,
 }
 
+impl CommandStep {
+    /// The command a fraction `s` (0 to 1) into the step of `dt` (s): α_c
+    /// linear between the step's ends and φ_c its integral, which meets
+    /// `phi_end` at s = 1 (the trapezoid rule above is exact for it). For
+    /// engines that take several physics steps per step.
+    pub fn at(&self, s: f64, dt: f64) -> (f64, f64) {
+        let tau = s * dt;
+        let slope = (self.alpha_end - self.alpha_start) / dt;
+        (
+            self.phi_start + self.alpha_start * tau + 0.5 * slope * tau * tau,
+            self.alpha_start + slope * tau,
+        )
+    }
+}
+
 /// The integrated hinge command of one run.
 #[derive(Debug, Clone)]
 pub struct HingeCommand {
@@ -97,6 +112,21 @@ mod tests {
 
     /// A sine gait in open loop: the command's φ_c must follow the exact
     /// φ(t) of α̇ = −A·sin(ωt) at second order in dt.
+    #[test]
+    fn within_a_step_the_command_runs_from_its_start_to_its_end() {
+        let step = CommandStep {
+            phi_start: 0.3,
+            alpha_start: -1.0,
+            phi_end: 0.3 + 0.01 * (-1.0 + 2.0) / 2.0,
+            alpha_end: 2.0,
+        };
+        assert_eq!(step.at(0.0, 0.01), (0.3, -1.0));
+        let (phi, alpha) = step.at(1.0, 0.01);
+        assert!((phi - step.phi_end).abs() < 1e-16 && (alpha - 2.0).abs() < 1e-15);
+        let (_, alpha) = step.at(0.25, 0.01);
+        assert!((alpha + 0.25).abs() < 1e-15);
+    }
+
     #[test]
     fn the_command_is_second_order() {
         let mut s = crate::builtin("sine").expect("built-in");

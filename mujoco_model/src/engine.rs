@@ -13,7 +13,7 @@ use mujoco_rs::prelude::{MjData, MjModel};
 use models::{Engine, EngineError, HingeCommand, Params, Scenario, Simulation, State};
 
 use crate::compile::{build, joint_dof, joint_qpos};
-use crate::layout::Settings;
+use crate::layout::{Settings, SubstepCommand};
 use crate::mjcf::names;
 
 const ENGINE: &str = "mujoco";
@@ -31,7 +31,11 @@ impl Engine for MujocoEngine {
 
     fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
         let built = build(scenario, &self.settings).map_err(failed)?;
-        Ok(Box::new(MujocoSimulation::new(scenario, built.model)?))
+        Ok(Box::new(MujocoSimulation::new(
+            scenario,
+            built.model,
+            &self.settings,
+        )?))
     }
 }
 
@@ -53,11 +57,24 @@ pub struct MujocoSimulation {
     /// qpos and qvel addresses of x, y, θ, φ.
     qpos: [usize; 4],
     dof: [usize; 4],
+    /// MuJoCo steps per harness step, and how the command is written over
+    /// them.
+    substeps: u32,
+    command_over_substeps: SubstepCommand,
+    /// The servos' mean force on the hinge over the last harness step
+    /// (N·m); none before the first.
+    tau: Option<f64>,
 }
 
 impl MujocoSimulation {
-    /// Starts from the model's keyframe `initial`.
-    pub fn new(scenario: &Scenario, model: MjModel) -> Result<MujocoSimulation, EngineError> {
+    /// Starts from the model's keyframe `initial`; `settings` are those
+    /// the model was built with (its substeps and how the command is
+    /// written over them).
+    pub fn new(
+        scenario: &Scenario,
+        model: MjModel,
+        settings: &Settings,
+    ) -> Result<MujocoSimulation, EngineError> {
         let mut qpos = [0; 4];
         let mut dof = [0; 4];
         for (i, name) in names::JOINTS.iter().enumerate() {
@@ -77,6 +94,9 @@ impl MujocoSimulation {
             command: HingeCommand::new(scenario),
             qpos,
             dof,
+            substeps: settings.substeps.max(1),
+            command_over_substeps: settings.command,
+            tau: None,
         })
     }
 
@@ -92,10 +112,20 @@ impl MujocoSimulation {
         // second-order rules (see `models::hinge`) keep φ_c on the exact
         // φ(t) where the plain rule would drift ~1e-2 rad over 20 s.
         let command = self.command.advance(theta, theta_dot);
-        let ctrl = self.data.ctrl_mut();
-        ctrl[0] = command.phi_start;
-        ctrl[1] = command.alpha_start;
-        self.data.step();
+        let n = f64::from(self.substeps);
+        let mut torque = 0.0;
+        for k in 0..self.substeps {
+            let (phi, alpha) = match self.command_over_substeps {
+                SubstepCommand::Hold => (command.phi_start, command.alpha_start),
+                SubstepCommand::Interpolate => command.at(f64::from(k) / n, self.dt),
+            };
+            let ctrl = self.data.ctrl_mut();
+            ctrl[0] = phi;
+            ctrl[1] = alpha;
+            self.data.step();
+            torque += self.data.qfrc_actuator()[self.dof[3]];
+        }
+        self.tau = Some(torque / n);
         self.steps_done += 1;
     }
 }
@@ -139,11 +169,11 @@ impl Simulation for MujocoSimulation {
         self.data.qpos()[self.qpos[3]] - self.command.phi()
     }
 
-    /// The servos' force on the hinge over the last step: MuJoCo's Euler
-    /// step computes it once, at the step's start, and holds it over the
-    /// step.
+    /// The servos' force on the hinge over the last harness step: MuJoCo's
+    /// Euler step computes it once, at each MuJoCo step's start, and holds
+    /// it over that step; the mean over the substeps.
     fn hinge_torque(&self) -> Option<f64> {
-        (self.steps_done > 0).then(|| self.data.qfrc_actuator()[self.dof[3]])
+        self.tau
     }
 }
 

@@ -57,6 +57,34 @@ pub struct Settings {
     /// ratio ≥ 0.7.
     pub kv_steps: f64,
     pub kp_steps: f64,
+    /// MuJoCo steps per harness step: the physics step (the file's
+    /// `timestep`) is dt/substeps, and solref and the servo gains follow
+    /// it; the controller still runs once per harness step of dt. 4, so
+    /// that MuJoCo and rapier (4 substeps) are compared at the same physics
+    /// step. MuJoCo's error is first order in the physics step: on the
+    /// heading run k = 3 from rest (10 s, dt = 1e-3) max |ΔJ_RW| 0.54,
+    /// 0.27, 0.13, 0.067 at 1, 2, 4, 8 substeps (rapier 0.045), on `sine`
+    /// 4.8e-4, 2.4e-4, 1.2e-4, 6.0e-5 (rapier 1.9e-4); shadow windows at 4:
+    /// 3.5e-3 (rapier 4.0e-3) and 4.9e-3 on heading-k10 (rapier 5.8e-3).
+    /// `landfish measure mujoco-variants --substeps N`.
+    pub substeps: u32,
+    /// How the hinge command of one harness step is written to the servos
+    /// over its substeps.
+    pub command: SubstepCommand,
+}
+
+/// The servos' ctrl over the substeps of one harness step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SubstepCommand {
+    /// The command at the harness step's start, held over every substep.
+    /// With gains scaled to the substep the hinge then lags a whole
+    /// harness step: at 4 substeps max |ΔJ_RW| 4.7 on the k = 3 run and
+    /// 0.21 in J_LT on `sine`, against 0.13 and 1.2e-4 interpolated.
+    Hold,
+    /// The command at each substep's start: α_c linear over the harness
+    /// step, φ_c its integral (what [`models::HingeCommand`]'s rules
+    /// integrate exactly).
+    Interpolate,
 }
 
 impl Default for Settings {
@@ -77,6 +105,8 @@ impl Default for Settings {
             integrator: "Euler",
             kv_steps: 1.0,
             kp_steps: 0.5,
+            substeps: 4,
+            command: SubstepCommand::Interpolate,
         }
     }
 }
@@ -107,12 +137,21 @@ pub struct Layout {
     pub kv: f64,
     /// The contact's solref time constant (s).
     pub timeconst: f64,
+    /// MuJoCo's step (s): the harness step over the substeps.
+    pub timestep: f64,
 }
 
 impl Layout {
-    /// The numbers for `params` at step `dt` (s) under `s`; refused when the
-    /// wheel's compensation leaves the tail no positive mass or inertia.
+    /// The numbers for `params` at the harness step `dt` (s) under `s`;
+    /// refused when the wheel's compensation leaves the tail no positive
+    /// mass or inertia.
     pub fn new(params: &Params, dt: f64, s: &Settings) -> Result<Layout, MjcfError> {
+        if s.substeps == 0 {
+            return Err(MjcfError::Infeasible(
+                "substeps must be at least 1".to_string(),
+            ));
+        }
+        let dt = dt / f64::from(s.substeps);
         let (m_t, i_t, a) = (params.m_t, params.i_t, params.a);
         let wheel_mass = s.wheel_mass_fraction * m_t.min(i_t / (a * a));
         let wheel_radius = s.wheel_radius_fraction * a;
@@ -143,6 +182,7 @@ impl Layout {
             kp: s.kp_steps * i_hinge / (dt * dt),
             kv: s.kv_steps * i_hinge / dt,
             timeconst: s.timeconst_steps * dt,
+            timestep: dt,
         })
     }
 }
@@ -177,14 +217,21 @@ mod tests {
     }
 
     #[test]
-    fn gains_and_time_constant_scale_with_dt() {
+    fn gains_and_time_constant_scale_with_the_physics_step() {
         let p = paper();
         let s = Settings::default();
         let coarse = Layout::new(&p, 2e-3, &s).unwrap();
         let fine = Layout::new(&p, 1e-3, &s).unwrap();
         assert!((fine.kp / coarse.kp - 4.0).abs() < 1e-12);
         assert!((fine.kv / coarse.kv - 2.0).abs() < 1e-12);
-        assert_eq!(fine.timeconst, 2e-3);
+        let h = 1e-3 / f64::from(s.substeps);
+        assert_eq!(fine.timestep, h);
+        assert_eq!(fine.timeconst, s.timeconst_steps * h);
+        let one = Settings { substeps: 1, ..s };
+        let single = Layout::new(&p, 1e-3, &one).unwrap();
+        let n = f64::from(s.substeps);
+        assert!((fine.kp / single.kp - n * n).abs() < 1e-9);
+        assert!(Layout::new(&p, 1e-3, &Settings { substeps: 0, ..s }).is_err());
         assert_eq!(fine.spring_stiffness, fine.load);
         assert_eq!(fine.spring_rest, -SPRING_STRETCH);
     }

@@ -34,4 +34,4 @@ pub use accuracy::ACCURACY;
 pub use compile::export_mjcf;
 pub use engine::{MujocoEngine, MujocoSimulation};
 pub use error::MjcfError;
-pub use layout::Settings;
+pub use layout::{Settings, SubstepCommand};

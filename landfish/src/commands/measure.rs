@@ -6,7 +6,9 @@
 //!   reference (the closed loop's amplification in all five directions);
 //! - `rapier-variants`: the rapier engines with other solver settings, or
 //!   without the two workarounds of rapier's multibody defects, compared
-//!   with the reference like `landfish compare`.
+//!   with the reference like `landfish compare`;
+//! - `mujoco-variants`: the MuJoCo engine with other substeps, command rule
+//!   or integrator, beside rapier.
 
 use clap::{Args, Subcommand};
 use compare::amplification::{growth, Direction};
@@ -33,6 +35,31 @@ pub enum Measurement {
     /// Each engine's model error: its runs at dt, dt/2, dt/4 extrapolated to
     /// dt → 0 and compared with the reference.
     ModelError(ModelErrorArgs),
+    /// The MuJoCo engine with other substeps, command rule or integrator,
+    /// beside rapier, against the reference.
+    MujocoVariants(MujocoVariantsArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct MujocoVariantsArgs {
+    /// Scenarios (built-in names or files); default: every built-in.
+    #[arg(long = "scenario")]
+    pub scenarios: Vec<String>,
+    /// Engine step (s), overriding each scenario's.
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// MuJoCo steps per harness step.
+    #[arg(long, default_value_t = 1)]
+    pub substeps: u32,
+    /// The command over the substeps: `hold` or `interpolate`.
+    #[arg(long, default_value = "hold")]
+    pub command: String,
+    /// MuJoCo's integrator: `Euler`, `implicitfast` or `RK4`.
+    #[arg(long, default_value = "Euler")]
+    pub integrator: String,
+    /// Skip the runs at dt/2 and dt/4.
+    #[arg(long)]
+    pub no_refine: bool,
 }
 
 #[derive(Debug, Args)]
@@ -88,7 +115,66 @@ pub fn run(args: &MeasureArgs) -> Result<(), CliError> {
         Measurement::Sensitivity(a) => sensitivity(a),
         Measurement::RapierVariants(a) => rapier_variants(a),
         Measurement::ModelError(a) => model_error(a),
+        Measurement::MujocoVariants(a) => mujoco_variants(a),
     }
+}
+
+fn mujoco_variants(args: &MujocoVariantsArgs) -> Result<(), CliError> {
+    let mut settings = mujoco_model::Settings {
+        substeps: args.substeps,
+        ..Default::default()
+    };
+    settings.command = match args.command.as_str() {
+        "hold" => mujoco_model::SubstepCommand::Hold,
+        "interpolate" => mujoco_model::SubstepCommand::Interpolate,
+        other => {
+            return Err(CliError::Input(format!(
+                "--command: `{other}` is not `hold` or `interpolate`"
+            )))
+        }
+    };
+    settings.integrator = match args.integrator.as_str() {
+        "Euler" => "Euler",
+        "implicitfast" => "implicitfast",
+        "RK4" => "RK4",
+        other => {
+            return Err(CliError::Input(format!(
+                "--integrator: `{other}` is not `Euler`, `implicitfast` or `RK4`"
+            )))
+        }
+    };
+    if args.substeps == 0 {
+        return Err(CliError::Input(
+            "--substeps: must be at least 1".to_string(),
+        ));
+    }
+    let engines = [
+        EngineUnderTest {
+            engine: Box::new(RapierEngine::default()),
+            accuracy: rapier_model::MULTIBODY_ACCURACY,
+        },
+        EngineUnderTest {
+            engine: Box::new(mujoco_model::MujocoEngine { settings }),
+            accuracy: mujoco_model::ACCURACY,
+        },
+    ];
+    println!("{settings:?}");
+    for mut scenario in scenarios(&args.scenarios)? {
+        if let Some(dt) = args.dt {
+            scenario.dt = dt;
+            scenario.validate()?;
+        }
+        let result = compare::comparison::run(
+            &scenario,
+            &engines,
+            &compare::Settings {
+                refine: !args.no_refine,
+                ..Default::default()
+            },
+        )?;
+        print!("{}", compare_command::text(&result));
+    }
+    Ok(())
 }
 
 fn scenarios(names: &[String]) -> Result<Vec<models::Scenario>, CliError> {

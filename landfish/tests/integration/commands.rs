@@ -247,16 +247,17 @@ fn report_covers_every_builtin_on_every_engine() {
 
 #[test]
 fn a_failed_engine_run_is_marked_and_the_others_go_on() {
-    // At dt = 0.01 MuJoCo's wheel contact cannot carry its preload, so its
-    // model refuses to build; rapier and RK4 still run.
+    // At dt = 0.04 (MuJoCo's physics step 0.01 s) MuJoCo's wheel contact
+    // cannot carry its preload, so its model refuses to build; rapier and
+    // RK4 still run.
     let o = landfish(&[
         "compare",
         "--scenario",
         "locked",
         "--dt",
-        "0.01",
+        "0.04",
         "--sample",
-        "0.01",
+        "0.04",
         "--duration",
         "2",
         "--json",

@@ -55,12 +55,13 @@ fn print_gates(name: &str, amplification: Option<f64>, gates: &[GateResult]) {
     }
 }
 
-/// Measured max |ΔJ_LT| / |ΔJ_RW| / |Δθ| at dt = 1e-3: locked 2.15e-4 /
-/// 1.15e-4 / 1.78e-4, sine 4.75e-4 / 2.45e-4 / 8.5e-5, locked-c1-negative
-/// 2.12e-4 / 1.50e-4 / 3.77e-4. The other gates, measured: slip over its
-/// first-order scale 0.950 (locked and locked-c1-negative), 0.271 (sine);
-/// energy drift 2.50e-5 (locked), 1.62e-4 (locked-c1-negative, 60 s);
-/// hinge error ≤ 1.8e-6 rad.
+/// Measured max |ΔJ_LT| / |ΔJ_RW| / |Δθ| at dt = 1e-3 (4 MuJoCo steps a
+/// harness step): locked 5.96e-5 / 3.18e-5 / 4.33e-5, sine 1.19e-4 /
+/// 6.20e-5 / 2.09e-5, locked-c1-negative 5.60e-5 / 3.37e-5 / 6.33e-5. The
+/// other gates, measured: slip over its first-order scale (in the harness
+/// step dt) 0.2375 (locked and locked-c1-negative), 0.068 (sine); energy
+/// drift 1.17e-5 (locked), 3.23e-5 (locked-c1-negative, 60 s); hinge error
+/// ≤ 1.2e-7 rad.
 #[test]
 fn open_loop_builtins_pass_every_gate_of_the_stated_accuracy() {
     for name in models::builtin_names() {
@@ -87,17 +88,18 @@ fn open_loop_builtins_pass_every_gate_of_the_stated_accuracy() {
     }
 }
 
-/// Measured, agreement gate (max |ΔJ_LT|, |ΔJ_RW|, |Δθ| over 1e-3·A):
-/// heading-k5 0.4934 / 1.327 (A = 1327) = 0.372; heading-k10 7.599 / 28.44
-/// (A = 2.844e4) = 0.267; two-step 4.564 / 35.37 (A = 3.537e4) = 0.129.
-/// On heading-k10 and two-step the limit exceeds the range the reference
+/// Measured, agreement gate (max |ΔJ_LT|, |ΔJ_RW|, |Δθ| over 1e-3·A), at
+/// 4 MuJoCo steps a harness step: heading-k5 0.0736 / 1.327 (A = 1327) =
+/// 0.055; heading-k10 2.874 / 28.44 (A = 2.844e4) = 0.101; two-step 5.024
+/// / 35.37 (A = 3.537e4) = 0.142 (at one step: 0.372, 0.267, 0.129). On
+/// heading-k10 and two-step the limit exceeds the range the reference
 /// sweeps (9.25 and 10.2), so the gate cannot fail there and says so; for
 /// those two the test pins the measured value instead (±[`BAND`]), the
 /// only way a change would be noticed. Final headings are within the
-/// settling band: 8.6e-3 rad (heading-k5), 7.3e-4 rad (heading-k10).
+/// settling band: 1.9e-3 rad (heading-k5), 2.1e-3 rad (heading-k10).
 #[test]
 fn closed_loop_builtins_pass_every_gate_of_the_stated_accuracy_times_the_amplification() {
-    let vacuous_measured = [("heading-k10", 7.599), ("two-step", 4.564)];
+    let vacuous_measured = [("heading-k10", 2.874), ("two-step", 5.024)];
     for name in models::builtin_names() {
         let s = builtin(name);
         if !s.control.is_closed_loop() {
@@ -137,25 +139,21 @@ fn two_step_first_stage() -> Scenario {
     s
 }
 
-/// A known limit: on two-step's first 20 s MuJoCo's error exceeds the
-/// amplified accuracy. Measured at dt = 1e-3: A = 366.7, limit 1e-3·A =
-/// 0.3667, max |ΔJ_RW| 0.6406 (|ΔJ_LT| 0.158, |Δθ| 0.109), so the value is
-/// 1.747 times the limit. The amplification model takes MuJoCo's error as
-/// a heading error of the open-loop size, 1e-3, made early in the run; in
-/// this stage MuJoCo's first-order error per unit time is larger than in
-/// the open-loop runs that bound was read from. It is first order in dt:
-/// at dt = 5e-4 the value is 0.3154 (0.860 of the limit, which then
-/// passes), at 2.5e-4 0.1567. (Over the whole 60 s run the gate passes,
-/// but vacuously: see above.)
+/// On two-step's first 20 s, where the head spins up fastest, MuJoCo at
+/// one step a harness step exceeded the amplified accuracy (1.747 × the
+/// limit 1e-3·A, A = 366.7: its first-order error per unit time is larger
+/// there than in the open-loop runs the bound was read from). At 4 steps a
+/// harness step (the physics step rapier takes) it is within it: measured
+/// 0.1567 against 0.3667, 0.427 of the limit.
 #[test]
-fn two_step_first_stage_exceeds_the_amplified_accuracy_by_the_measured_amount() {
+fn two_step_first_stage_is_within_the_amplified_accuracy() {
     let s = two_step_first_stage();
     let judged = judge(&s);
     print_gates(&s.name, judged.amplification, &judged.gates);
     let agreement = judged.agreement();
     assert!(agreement.can_fail, "{agreement:?}");
-    assert!(!agreement.passed, "it passes now: {agreement:?}");
-    assert_at_measured(&s.name, agreement.value / agreement.limit, 1.747);
+    assert!(agreement.passed, "{agreement:?}");
+    assert_at_measured(&s.name, agreement.value / agreement.limit, 0.4275);
 }
 
 /// Seeds of `random_open_loop`: even ones lock the head, odd ones drive it
@@ -179,16 +177,14 @@ fn random_locked_scenarios_agree_within_the_stated_accuracy() {
     }
 }
 
-/// A known limit: at dt = 1e-3 these random gaits (faster than the
-/// paper's) exceed the open-loop bound of 1e-3. Measured max |ΔJ_LT|,
-/// |ΔJ_RW|, |Δθ|: 1.186e-3 (seed 1, in J_LT), 2.863e-3 (seed 3, J_LT),
-/// 2.103e-3 (seed 7, J_RW). The excess is MuJoCo's first-order Euler
-/// integration error, not slip (a smaller slip by a 1.5× faster friction
-/// correction left |ΔJ| unchanged): a quarter of dt divides it by 3.96 to
-/// 4.02, see `random_sine_gaits_agree_within_the_stated_accuracy_at_quarter_dt`.
+/// These random gaits, faster than the paper's, exceeded the open-loop
+/// bound of 1e-3 at dt = 1e-3 with one MuJoCo step a harness step (1.19e-3,
+/// 2.86e-3, 2.10e-3: MuJoCo's first-order Euler error, not slip). At 4
+/// steps a harness step they are within it: measured 2.95e-4 (seed 1),
+/// 7.13e-4 (seed 3), 5.31e-4 (seed 7), a quarter of before.
 #[test]
-fn random_sine_gaits_exceed_1e3_at_dt_1e3_by_the_measured_amount() {
-    let measured = [1.186e-3, 2.863e-3, 2.103e-3];
+fn random_sine_gaits_agree_within_the_stated_accuracy_at_dt_1e3() {
+    let measured = [2.954e-4, 7.127e-4, 5.312e-4];
     // Every seed is run and printed before any assertion, so one run
     // reports all the measured values.
     let values: Vec<(String, f64)> = SINE_SEEDS
@@ -201,7 +197,7 @@ fn random_sine_gaits_exceed_1e3_at_dt_1e3_by_the_measured_amount() {
         })
         .collect();
     for ((name, value), measured) in values.iter().zip(measured) {
-        assert!(value > &ACCURACY.agreement.limit, "{name}: {value:e}");
+        assert!(value <= &ACCURACY.agreement.limit, "{name}: {value:e}");
         assert_at_measured(name, *value, measured);
     }
 }

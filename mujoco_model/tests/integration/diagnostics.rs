@@ -8,14 +8,15 @@
 
 use crate::common::{builtin, measure, metrics_of, reference, run_on};
 
-/// (scenario, measured max |slip| (m/s), measured max |φ − φ_c| (rad)).
+/// (scenario, measured max |slip| (m/s), measured max |φ − φ_c| (rad)), at
+/// 4 MuJoCo steps a harness step (at one: slip 4×, hinge error 16× these).
 const MEASURED: &[(&str, f64, f64)] = &[
-    ("locked", 2.43e-5, 3.09e-8),
-    ("sine", 2.12e-4, 1.81e-6),
-    ("heading-k5", 1.02e-3, 1.56e-5),
-    ("heading-k10", 2.04e-3, 3.11e-5),
-    ("two-step", 2.99e-3, 5.05e-5),
-    ("locked-c1-negative", 4.80e-5, 4.53e-7),
+    ("locked", 6.08e-6, 1.93e-9),
+    ("sine", 5.29e-5, 1.13e-7),
+    ("heading-k5", 2.57e-4, 9.85e-7),
+    ("heading-k10", 5.13e-4, 1.97e-6),
+    ("two-step", 7.47e-4, 3.16e-6),
+    ("locked-c1-negative", 1.20e-5, 2.25e-8),
 ];
 const HEADROOM: f64 = 1.25;
 
@@ -40,12 +41,16 @@ fn every_builtin_has_measured_diagnostics() {
     }
 }
 
-/// Halving dt (with the contact's timeconst tied to 2·dt) halves the J and
-/// θ differences and the slip: first order, MuJoCo's Euler step. The hinge
-/// error falls fourfold: the servo's lag is second order. Measured ratios
-/// dt = 1e-3 → 5e-4: locked 1.93 / 2.04 / 2.02 (J_LT / J_RW / θ), slip
-/// 2.00, hinge 4.00; sine 2.00 / 1.99 / 2.01, slip 2.00, hinge 4.00. The
-/// bands below accept first and second order and nothing else.
+/// Halving dt (with the contact's timeconst tied to 2 physics steps) halves
+/// the J and θ differences and the slip: first order, MuJoCo's Euler step.
+/// The hinge error falls fourfold: the servo's lag is second order.
+/// Measured ratios dt = 1e-3 → 5e-4 at 4 MuJoCo steps a harness step: sine
+/// J_LT / J_RW / θ in the band below, slip 2.00, hinge 4.00; locked slip
+/// 2.00, hinge 4.00, but J 1.76 / 1.44 / 2.07, because there the step error
+/// (6e-5) is no longer far above what does not fall with dt, MuJoCo's
+/// model error of about 1.2e-5 (`ACCURACY`), so only slip and hinge are
+/// asserted on locked. The bands accept first and second order and
+/// nothing else.
 #[test]
 fn errors_are_first_order_and_hinge_error_second_order_in_dt() {
     for name in ["locked", "sine"] {
@@ -55,15 +60,12 @@ fn errors_are_first_order_and_hinge_error_second_order_in_dt() {
         let coarse = measure(&coarse_s);
         let fine = measure(&fine_s);
         let (c, f) = (coarse.max_abs_error, fine.max_abs_error);
-        let ratios = [
-            c.j_lt / f.j_lt,
-            c.j_rw / f.j_rw,
-            c.theta / f.theta,
-            coarse.lateral_slip.max / fine.lateral_slip.max,
-        ];
+        let j_ratios = [c.j_lt / f.j_lt, c.j_rw / f.j_rw, c.theta / f.theta];
+        let slip = coarse.lateral_slip.max / fine.lateral_slip.max;
         let hinge = coarse.hinge_error.max / fine.hinge_error.max;
-        println!("{name}: ratios {ratios:?}, hinge {hinge}");
-        for r in ratios {
+        println!("{name}: J, θ ratios {j_ratios:?}, slip {slip}, hinge {hinge}");
+        let asserted: &[f64] = if name == "sine" { &j_ratios } else { &[] };
+        for &r in asserted.iter().chain(&[slip]) {
             assert!(
                 (1.8..2.2).contains(&r),
                 "{name}: ratio {r} is not first order"
@@ -78,7 +80,7 @@ fn errors_are_first_order_and_hinge_error_second_order_in_dt() {
 /// the contact's sticking regime throughout. Measured at dt = 1e-3, every
 /// step: max |f_t|/f_n 2.4e-5 (locked), 5.2e-4 (sine), 5.8e-3 (heading-k5),
 /// 1.16e-2 (heading-k10), 1.96e-2 (two-step), 1.9e-4 (locked-c1-negative);
-/// f_n = 999.16 N constant to 2.3e-14 relative (the keyframe starts the
+/// f_n = 999.89 N constant to 6e-15 relative (the keyframe starts the
 /// wheel at its loaded equilibrium; bound 1e-10).
 #[test]
 fn the_wheel_stays_in_contact_well_inside_its_friction_cone() {
@@ -88,7 +90,7 @@ fn the_wheel_stays_in_contact_well_inside_its_friction_cone() {
         let model = mujoco_model::compile::build(&s, &Default::default())
             .unwrap()
             .model;
-        let mut sim = mujoco_model::MujocoSimulation::new(&s, model).unwrap();
+        let mut sim = mujoco_model::MujocoSimulation::new(&s, model, &Default::default()).unwrap();
         let (mut worst_ratio, mut min_normal, mut max_normal) = (0.0f64, f64::INFINITY, 0.0f64);
         for _ in 0..s.steps() {
             sim.advance(1).unwrap();
@@ -132,7 +134,9 @@ fn the_floor_is_set_by_the_friction_timeconst_not_by_dt() {
         let mut s = builtin("locked");
         s.dt = dt;
         let settings = mujoco_model::Settings {
-            timeconst_steps: timeconst / dt,
+            // The time constant in physics steps (dt over the substeps).
+            timeconst_steps: timeconst
+                / (dt / f64::from(mujoco_model::Settings::default().substeps)),
             solimp: [0.99, 0.999, 0.001],
             ..Default::default()
         };

@@ -110,8 +110,8 @@ fn a_run_from_the_file_matches_the_in_process_run() {
     let text = export_mjcf(&s).unwrap();
     let (_dir, from_disk) = load_from_disk(&text);
     let in_process = MjModel::from_xml_string(&text).unwrap();
-    let mut a = MujocoSimulation::new(&s, from_disk).unwrap();
-    let mut b = MujocoSimulation::new(&s, in_process).unwrap();
+    let mut a = MujocoSimulation::new(&s, from_disk, &Default::default()).unwrap();
+    let mut b = MujocoSimulation::new(&s, in_process, &Default::default()).unwrap();
     // The engine's own path (mujoco_model::MujocoEngine) builds the same text.
     let mut c = models::Engine::start(&mujoco_model::MujocoEngine::default(), &s).unwrap();
     for _ in 0..50 {
@@ -126,7 +126,7 @@ fn a_run_from_the_file_matches_the_in_process_run() {
 /// Stock MuJoCo, no harness: load the file, reset to `initial`, step. The
 /// head is held by the keyframe's ctrl alone, and the run still matches the
 /// reference within the stated open-loop accuracy: measured max |ΔJ_LT|,
-/// |ΔJ_RW|, |Δθ| 2.15e-4, the harness's own run's value (the harness adds
+/// |ΔJ_RW|, |Δθ| 5.96e-5, the harness's own run's value (the harness adds
 /// nothing with the head locked: its ctrl stays at φ0, α0 = 0).
 #[test]
 fn stock_mujoco_reproduces_locked_from_the_file_alone() {
@@ -136,7 +136,9 @@ fn stock_mujoco_reproduces_locked_from_the_file_alone() {
     let mut data = MjData::new(&model);
     data.reset_keyframe(key).unwrap();
     let r = reference(&s);
-    let per_sample = s.steps_per_sample();
+    // The file's timestep is the physics step: its opening comment says
+    // how many of them a harness step takes.
+    let per_sample = s.steps_per_sample() * u64::from(mujoco_model::Settings::default().substeps);
     let mut differences = Differences::default();
     let mut observe = |t: f64, data: &MjData<&MjModel>, reference: &Sample| {
         let q = data.qpos();
