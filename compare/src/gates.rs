@@ -466,16 +466,7 @@ mod tests {
     use super::*;
     use models::Convergence;
 
-    const EXACT: Accuracy = Accuracy {
-        agreement: Measured::new(1e-9, "test"),
-        position: None,
-        slip_relative: None,
-        energy_drift: None,
-        hinge_error: None,
-        torque: None,
-        work_energy: None,
-        convergence: None,
-    };
+    const EXACT: Accuracy = Accuracy::agreement_only(Measured::new(1e-9, "test"));
 
     #[test]
     fn every_engine_gets_agreement_and_settling_gates() {

@@ -134,8 +134,14 @@ pub fn torque_check(scenario: &Scenario, run: &Trajectory) -> Option<TorqueCheck
         check.max_torque = check.max_torque.max(needed.abs());
         check.max_rate = check.max_rate.max(motion_rate(&scenario.params, &s.state));
         if let Some((t0, tau0)) = previous {
-            let rate = ((needed - tau0) / (s.state.t - t0)).abs();
-            check.max_torque_rate = check.max_torque_rate.max(rate);
+            // A switch makes the needed torque jump between the sample
+            // before it (the old law's last step) and the next: that is not
+            // a rate, and would loosen the check over the whole run.
+            let jumps_here = jumps[1..].iter().any(|&j| t0 <= j && j < s.state.t);
+            if !jumps_here {
+                let rate = ((needed - tau0) / (s.state.t - t0)).abs();
+                check.max_torque_rate = check.max_torque_rate.max(rate);
+            }
         }
         previous = Some((s.state.t, needed));
         if let Some(tau) = s.tau {
@@ -193,15 +199,34 @@ pub fn work_energy(scenario: &Scenario, run: &Trajectory) -> Option<WorkEnergy> 
         max_energy: points.iter().map(|p| p.energy).fold(0.0, f64::max),
         gross_work: 0.0,
     };
-    // Segment boundaries: the first sample at or after each switch.
+    // Segments between switches. A switch on a sample time ends its
+    // segment there, and that sample's power is the old law's (its torque
+    // is that of the step before it); a switch between two samples leaves
+    // the interval across it to the trapezoid rule, a jump inside it that
+    // no rule through the samples resolves (validation only puts switches
+    // on the step grid, the built-ins put them on the sample grid).
     let jumps = command_jumps(scenario);
-    let mut bounds: Vec<usize> = jumps
-        .iter()
-        .filter_map(|&j| points.iter().position(|p| p.t >= j - 1e-9 * scenario.dt))
-        .collect();
-    bounds.push(points.len() - 1);
-    bounds.sort_unstable();
-    bounds.dedup();
+    let tolerance = 1e-9 * scenario.sample;
+    let mut segments: Vec<(usize, usize, bool)> = Vec::new();
+    let mut start = 0;
+    let mut starts_at_switch = false;
+    for &j in &jumps[1..] {
+        let Some(k) = points.iter().position(|p| p.t >= j - tolerance) else {
+            break;
+        };
+        if k <= start {
+            continue;
+        }
+        if (points[k].t - j).abs() <= tolerance {
+            segments.push((start, k, starts_at_switch));
+            (start, starts_at_switch) = (k, true);
+        } else {
+            segments.push((start, k - 1, starts_at_switch));
+            segments.push((k - 1, k, false));
+            (start, starts_at_switch) = (k, false);
+        }
+    }
+    segments.push((start, points.len() - 1, starts_at_switch));
     let mut work = 0.0;
     let check = |work: f64, p: &Point, balance: &mut WorkEnergy| {
         let residual = (p.energy - energy0 - work).abs();
@@ -210,24 +235,29 @@ pub fn work_energy(scenario: &Scenario, run: &Trajectory) -> Option<WorkEnergy> 
             balance.t_max = p.t;
         }
     };
-    for (n, segment) in bounds.windows(2).enumerate() {
-        let mut i = segment[0];
-        // A segment that starts at a switch starts with a power the samples
-        // do not have: the switch's sample carries the torque of the step
-        // before it. Its first interval takes the quadratic through the
-        // next three samples instead, h·(23p₁ − 16p₂ + 5p₃)/12.
-        if n > 0 && i + 3 <= segment[1] {
-            let (p0, p1, p2, p3) = (&points[i], &points[i + 1], &points[i + 2], &points[i + 3]);
-            let h = p1.t - p0.t;
-            work += h / 12.0 * (23.0 * p1.power - 16.0 * p2.power + 5.0 * p3.power);
-            balance.gross_work += h * p1.power.abs();
-            check(work, p1, &mut balance);
+    for (first, last, starts_at_switch) in segments {
+        let mut i = first;
+        // The first interval after a switch on a sample: the sample at the
+        // switch carries the old law's power, so the new law's is taken
+        // from the samples after it, by the quadratic through the next
+        // three, h·(23p₁ − 16p₂ + 5p₃)/12, or by p₁ where there are fewer.
+        if starts_at_switch && i < last {
+            let h = points[i + 1].t - points[i].t;
+            let (p1, p2, p3) = (i + 1, i + 2, i + 3);
+            work += if p3 <= last {
+                h / 12.0
+                    * (23.0 * points[p1].power - 16.0 * points[p2].power + 5.0 * points[p3].power)
+            } else {
+                h * points[p1].power
+            };
+            balance.gross_work += h * points[p1].power.abs();
+            check(work, &points[p1], &mut balance);
             i += 1;
         }
-        while i < segment[1] {
+        while i < last {
             let (p0, p1) = (&points[i], &points[i + 1]);
             let h0 = p1.t - p0.t;
-            if i + 2 <= segment[1] {
+            if i + 2 <= last {
                 let p2 = &points[i + 2];
                 // Simpson's rule in its form for unequal halves: the last
                 // sample interval of a run may be shorter.

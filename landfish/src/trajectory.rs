@@ -8,7 +8,7 @@
 //! are read where present. Momenta, slip and kinetic energy are computed
 //! from the state through the scenario's parameters, as for every engine.
 //! Rows must lie on the scenario's sample grid, each sample time once, in
-//! order; anything else is refused with the row and column named.
+//! order; anything else is refused with the line and column named.
 
 use std::path::Path;
 
@@ -62,16 +62,9 @@ impl Judge {
                 }
                 accuracy
             }
-            Judge::Tolerance(x) => Accuracy {
-                agreement: Measured::new(x, "given by --tolerance"),
-                position: None,
-                slip_relative: None,
-                energy_drift: None,
-                hinge_error: None,
-                torque: None,
-                work_energy: None,
-                convergence: None,
-            },
+            Judge::Tolerance(x) => {
+                Accuracy::agreement_only(Measured::new(x, "given by --tolerance"))
+            }
         }
     }
 }
@@ -125,6 +118,16 @@ pub fn read(path: &Path, name: &str, scenario: &Scenario) -> Result<Trajectory, 
         .headers()
         .map_err(|e| bad(format!("cannot read the header: {}", csv_reason(&e))))?
         .clone();
+    if let Some((i, name)) = headers
+        .iter()
+        .enumerate()
+        .find(|(i, h)| headers.iter().take(*i).any(|earlier| earlier == *h))
+    {
+        return Err(bad(format!(
+            "the header names column `{name}` twice (again as column {})",
+            i + 1
+        )));
+    }
     let column = |name: &str| headers.iter().position(|h| h == name);
     let required: Vec<usize> = REQUIRED
         .iter()
@@ -147,20 +150,25 @@ pub fn read(path: &Path, name: &str, scenario: &Scenario) -> Result<Trajectory, 
     let params = scenario.params;
     let mut samples = Vec::with_capacity(times.len());
     for (index, record) in reader.records().enumerate() {
-        let row = index + 1;
-        let record = record.map_err(|e| bad(format!("row {row}: {}", csv_reason(&e))))?;
+        let record = record.map_err(|e| {
+            let line = e.position().map_or(index as u64 + 2, |p| p.line());
+            bad(format!("line {line}: {}", csv_reason(&e)))
+        })?;
+        // The file's own line number, header included: what an editor
+        // shows, whatever blank lines the reader skipped.
+        let row = record.position().map_or(index as u64 + 2, |p| p.line());
         let field = |i: usize| record.get(i).unwrap_or("");
         let number = |i: usize| -> Result<f64, CliError> {
             let text = field(i);
             let value: f64 = text.parse().map_err(|_| {
                 bad(format!(
-                    "row {row}, column `{}`: `{text}` is not a number",
+                    "line {row}, column `{}`: `{text}` is not a number",
                     &headers[i]
                 ))
             })?;
             if !value.is_finite() {
                 return Err(bad(format!(
-                    "row {row}, column `{}`: {text} is not finite",
+                    "line {row}, column `{}`: {text} is not finite",
                     &headers[i]
                 )));
             }
@@ -173,7 +181,7 @@ pub fn read(path: &Path, name: &str, scenario: &Scenario) -> Result<Trajectory, 
         let t = v[0];
         let Some(&expected) = times.get(index) else {
             return Err(bad(format!(
-                "row {row}: t = {t} lies beyond the scenario's {} samples, which end at {} s",
+                "line {row}: t = {t} lies beyond the scenario's {} samples, which end at {} s",
                 times.len(),
                 scenario.duration
             )));
@@ -185,7 +193,7 @@ pub fn read(path: &Path, name: &str, scenario: &Scenario) -> Result<Trajectory, 
                 "skips a sample"
             };
             return Err(bad(format!(
-                "row {row}, column `t`: {t} {why}: the scenario samples every {} s, so this row is t = {expected}",
+                "line {row}, column `t`: {t} {why}: the scenario samples every {} s, so this row is t = {expected}",
                 scenario.sample
             )));
         }

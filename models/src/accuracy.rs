@@ -54,6 +54,23 @@ pub struct Accuracy {
     pub convergence: Option<Convergence>,
 }
 
+impl Accuracy {
+    /// An accuracy that states the agreement bound and nothing else: only
+    /// the agreement gate (and the settling gate every run has) applies.
+    pub const fn agreement_only(agreement: Measured) -> Accuracy {
+        Accuracy {
+            agreement,
+            position: None,
+            slip_relative: None,
+            energy_drift: None,
+            hinge_error: None,
+            torque: None,
+            work_energy: None,
+            convergence: None,
+        }
+    }
+}
+
 /// An engine's convergence in dt.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Convergence {

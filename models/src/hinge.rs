@@ -110,8 +110,6 @@ impl HingeCommand {
 mod tests {
     use super::*;
 
-    /// A sine gait in open loop: the command's φ_c must follow the exact
-    /// φ(t) of α̇ = −A·sin(ωt) at second order in dt.
     #[test]
     fn within_a_step_the_command_runs_from_its_start_to_its_end() {
         let step = CommandStep {
@@ -127,6 +125,8 @@ mod tests {
         assert!((alpha + 0.25).abs() < 1e-15);
     }
 
+    /// A sine gait in open loop: the command's φ_c must follow the exact
+    /// φ(t) of α̇ = −A·sin(ωt) at second order in dt.
     #[test]
     fn the_command_is_second_order() {
         let mut s = crate::builtin("sine").expect("built-in");

@@ -61,21 +61,26 @@ fn every_engine_meets_its_torque_and_work_limits_on_random_scenarios() {
 
 /// The reference's τ and its kinetic energy, each computed from the state
 /// by its own formula, close the balance T(t) − T(0) = ∫τ·α dt to the
-/// quadrature's error: measured ≤ 3e-8 of max T with smooth laws (1 ms
-/// samples), where a τ with any term wrong by 1 % leaves 1e-3 or more.
+/// quadrature's error: measured ≤ 4.8e-13 of max T with smooth laws (1 ms
+/// samples), where a τ with any term wrong by 1 % leaves 1e-3 or more; on
+/// two-step runs, whose torque jumps at the switch, ≤ 9.2e-11.
 #[test]
 fn the_reference_closes_the_work_energy_balance() {
     let reference = (landfish::engines::reference().build)();
+    let (mut smooth, mut switching) = (0.0f64, 0.0f64);
     for (i, mut s) in random_scenarios().into_iter().enumerate() {
-        if matches!(s.control, models::Control::TwoStep { .. }) {
-            continue;
-        }
         s.sample = s.dt;
         let run = models::run(reference.as_ref(), &s).expect("the reference runs");
         let w = work_energy(&s, &run).expect("the reference reports τ");
         println!("{} {i}: residual {:.2e} of max T", s.name, w.relative());
-        assert!(w.relative() <= 1e-6, "{} {i}: {w:?}", s.name);
+        if matches!(s.control, models::Control::TwoStep { .. }) {
+            switching = switching.max(w.relative());
+        } else {
+            smooth = smooth.max(w.relative());
+        }
     }
+    assert!(smooth <= 1e-11, "smooth laws: {smooth:e}");
+    assert!(switching <= 1e-9, "two-step: {switching:e}");
 }
 
 #[test]

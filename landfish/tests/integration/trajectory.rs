@@ -84,7 +84,7 @@ fn a_correct_trajectory_agrees_and_a_wrong_one_does_not() {
 }
 
 #[test]
-fn a_damaged_trajectory_is_one_line_naming_row_and_column() {
+fn a_damaged_trajectory_is_one_line_naming_line_and_column() {
     let dir = tempfile::tempdir().unwrap();
     let good = dir.path().join("good.csv");
     run_into("analytic", &good);
@@ -119,13 +119,16 @@ fn a_damaged_trajectory_is_one_line_naming_row_and_column() {
             cells.join(",")
         })
         .collect();
+    let mut twice = owned(&lines);
+    twice[0] = lines[0].replacen("y,", "x,", 1);
     let cases = [
-        (write("missing.csv", missing), "row 5, column `t`"),
-        (write("duplicated.csv", duplicated), "row 5, column `t`"),
-        (write("inf.csv", not_finite), "row 7, column `x`"),
-        (write("letters.csv", letters), "row 3, column `x`"),
+        (write("missing.csv", missing), "line 6, column `t`"),
+        (write("duplicated.csv", duplicated), "line 6, column `t`"),
+        (write("inf.csv", not_finite), "line 8, column `x`"),
+        (write("letters.csv", letters), "line 4, column `x`"),
         (write("short.csv", short), "rows from t = 0.49 are missing"),
         (write("no-alpha.csv", no_alpha), "no column `alpha`"),
+        (write("twice.csv", twice), "names column `x` twice"),
     ];
     for (path, needle) in cases {
         let o = compare(&path, &["--like", "rapier"]);
