@@ -10,6 +10,7 @@ use models::Scenario;
 use crate::error::MjcfError;
 use crate::layout::{Layout, Settings};
 use crate::mjcf::{self, names, Keyframe};
+use crate::target::Target;
 
 /// A generated model: its text and the compiled model.
 pub struct Built {
@@ -44,7 +45,12 @@ pub fn build(scenario: &Scenario, settings: &Settings) -> Result<Built, MjcfErro
 /// `landfish export-mjcf` writes. Needs the MuJoCo library, which finds the
 /// wheel's loaded equilibrium depth for the keyframe.
 pub fn export_mjcf(scenario: &Scenario) -> Result<String, MjcfError> {
-    build(scenario, &Settings::default()).map(|built| built.mjcf)
+    export_mjcf_for(scenario, Target::Mujoco)
+}
+
+/// The scenario's MJCF for `target` (see [`Target`]).
+pub fn export_mjcf_for(scenario: &Scenario, target: Target) -> Result<String, MjcfError> {
+    build(scenario, &target.settings()).map(|built| built.mjcf)
 }
 
 fn load(text: &str) -> Result<MjModel, MjcfError> {

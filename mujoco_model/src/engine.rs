@@ -64,6 +64,8 @@ pub struct MujocoSimulation {
     /// The servos' mean force on the hinge over the last harness step
     /// (N·m); none before the first.
     tau: Option<f64>,
+    /// Every MuJoCo step's ctrl, when recording (see [`ctrl_trace`]).
+    recorded: Option<Vec<[f64; 2]>>,
 }
 
 impl MujocoSimulation {
@@ -97,6 +99,7 @@ impl MujocoSimulation {
             substeps: settings.substeps.max(1),
             command_over_substeps: settings.command,
             tau: None,
+            recorded: None,
         })
     }
 
@@ -122,6 +125,9 @@ impl MujocoSimulation {
             let ctrl = self.data.ctrl_mut();
             ctrl[0] = phi;
             ctrl[1] = alpha;
+            if let Some(trace) = &mut self.recorded {
+                trace.push([phi, alpha]);
+            }
             self.data.step();
             torque += self.data.qfrc_actuator()[self.dof[3]];
         }
@@ -175,6 +181,21 @@ impl Simulation for MujocoSimulation {
     fn hinge_torque(&self) -> Option<f64> {
         self.tau
     }
+}
+
+/// The servos' ctrl of every MuJoCo step of `scenario` run by this engine
+/// with `settings`, in order: what a replay of the exported file in another
+/// simulator writes before each of its steps, so that the command is
+/// computed once, here. In closed loop it is the command MuJoCo's own
+/// states gave.
+pub fn ctrl_trace(scenario: &Scenario, settings: &Settings) -> Result<Vec<[f64; 2]>, EngineError> {
+    let built = build(scenario, settings).map_err(failed)?;
+    let mut sim = MujocoSimulation::new(scenario, built.model, settings)?;
+    sim.recorded = Some(Vec::with_capacity(
+        (scenario.steps() * u64::from(settings.substeps)) as usize,
+    ));
+    sim.advance(scenario.steps())?;
+    Ok(sim.recorded.take().unwrap_or_default())
 }
 
 impl MujocoSimulation {

@@ -29,9 +29,11 @@ pub mod engine;
 mod error;
 pub mod layout;
 pub mod mjcf;
+pub mod target;
 
 pub use accuracy::ACCURACY;
-pub use compile::export_mjcf;
-pub use engine::{MujocoEngine, MujocoSimulation};
+pub use compile::{export_mjcf, export_mjcf_for};
+pub use engine::{ctrl_trace, MujocoEngine, MujocoSimulation};
 pub use error::MjcfError;
 pub use layout::{Settings, SubstepCommand};
+pub use target::Target;

@@ -90,9 +90,13 @@ pub fn generate(
     // the file should not have to find it in the docs.
     let _ = writeln!(
         w,
-        "<!-- written by landfish {}; its dynamics rely on: the noslip pass (noslip_iterations {}: it removes the soft contact's sideways leak; a simulator that ignores it lets the wheel slip), the elliptic friction cone, the {} integrator (the servos' gains are explicit under it), the contact's solref time constant of {} physics steps, and the tail body's mass and inertia reduced by the wheel's share so that tail and wheel together are the paper's tail -->",
+        "<!-- written by landfish {}; its dynamics rely on: {}, the elliptic friction cone, the {} integrator (the servos' gains are explicit under it), the contact's solref time constant of {} physics steps, and the tail body's mass and inertia reduced by the wheel's share so that tail and wheel together are the paper's tail -->",
         env!("CARGO_PKG_VERSION"),
-        s.noslip_iterations,
+        if s.noslip_iterations > 0 {
+            format!("the noslip pass (noslip_iterations {}: it removes the soft contact's sideways leak; a simulator that ignores it lets the wheel slip)", s.noslip_iterations)
+        } else {
+            "no noslip pass (for simulators without one, such as MJX: the soft contact's sideways leak stays)".to_string()
+        },
         s.integrator,
         n(s.timeconst_steps)
     );

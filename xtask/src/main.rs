@@ -12,9 +12,12 @@
 //!   that xtask itself compiles no engine);
 //! - `fuzz [SECONDS]`: the scenario fuzz target for SECONDS (default 60);
 //! - `test-trajectory`: `landfish compare --trajectory` on a run of the
-//!   exported MJCF in the official MuJoCo Python package (CI runs it).
+//!   exported MJCF in the official MuJoCo Python package (CI runs it);
+//! - `test-mjx`: the `mjx` export replayed in MJX and judged the same way
+//!   (CI runs it).
 
 mod fuzz;
+mod mjx_check;
 mod mujoco_runtime;
 mod python_env;
 mod trajectory_check;
@@ -26,7 +29,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 
 const USAGE: &str =
-    "usage: cargo xtask <setup | test | report | measure NAME | fuzz [SECONDS] | test-trajectory> \
+    "usage: cargo xtask <setup | test | report | measure NAME | fuzz [SECONDS] | test-trajectory | test-mjx> \
                      [args passed on to the command]";
 
 fn main() -> ExitCode {
@@ -75,6 +78,16 @@ fn run() -> Result<()> {
             )
         }
         Some("fuzz") => fuzz::run(&root, &rest),
+        Some("test-mjx") => {
+            setup(&root)?;
+            let start = Instant::now();
+            let result = mjx_check::run(&root);
+            eprintln!(
+                "xtask: test-mjx took {:.0} s",
+                start.elapsed().as_secs_f64()
+            );
+            result
+        }
         Some("test-trajectory") => {
             setup(&root)?;
             let start = Instant::now();

@@ -2,7 +2,10 @@
 
 use std::path::PathBuf;
 
+use std::fmt::Write as _;
+
 use clap::Args;
+use mujoco_model::Target;
 
 use super::scenario_args::ScenarioArgs;
 use crate::error::CliError;
@@ -15,6 +18,14 @@ pub struct ExportArgs {
     /// The MJCF file to write (.xml).
     #[arg(long)]
     pub out: PathBuf,
+    /// The simulator the file is for: `mujoco` (the engine's own model) or
+    /// `mjx` (without the noslip pass MJX does not implement).
+    #[arg(long, default_value = "mujoco")]
+    pub target: String,
+    /// Also write the servos' ctrl of every MuJoCo step of the run as CSV
+    /// (`ctrl_phi,ctrl_alpha`), for a replay elsewhere.
+    #[arg(long, value_name = "FILE")]
+    pub ctrl_trace: Option<PathBuf>,
 }
 
 pub fn run(args: &ExportArgs) -> Result<(), CliError> {
@@ -25,10 +36,35 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
             args.out.display()
         )));
     }
+    let target = match args.target.as_str() {
+        "mujoco" => Target::Mujoco,
+        "mjx" => Target::Mjx,
+        other => {
+            return Err(CliError::Input(format!(
+                "--target: `{other}` is not `mujoco` or `mjx`"
+            )))
+        }
+    };
     let out = AtomicFile::create(&args.out)?;
+    let trace_out = args
+        .ctrl_trace
+        .as_deref()
+        .map(AtomicFile::create)
+        .transpose()?;
     // The model is data of the scenario: a scenario MuJoCo cannot represent
     // (e.g. no mass left for the tail once the wheel's share is taken out) is
     // the user's input at fault.
-    let mjcf = mujoco_model::export_mjcf(&scenario).map_err(|e| CliError::Input(e.to_string()))?;
+    let mjcf = mujoco_model::export_mjcf_for(&scenario, target)
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    if let Some(trace_out) = trace_out {
+        let trace = mujoco_model::ctrl_trace(&scenario, &target.settings())
+            .map_err(|e| CliError::Run(e.to_string()))?;
+        let mut text = String::with_capacity(16 + 50 * trace.len());
+        text.push_str("ctrl_phi,ctrl_alpha\n");
+        for [phi, alpha] in trace {
+            let _ = writeln!(text, "{phi:.16e},{alpha:.16e}");
+        }
+        trace_out.commit(text.as_bytes())?;
+    }
     out.commit(mjcf.as_bytes())
 }

@@ -57,6 +57,9 @@ pub struct MujocoVariantsArgs {
     /// MuJoCo's integrator: `Euler`, `implicitfast` or `RK4`.
     #[arg(long, default_value = "Euler")]
     pub integrator: String,
+    /// Noslip iterations (0: no noslip pass, as in the `mjx` export).
+    #[arg(long)]
+    pub noslip: Option<u32>,
     /// Skip the runs at dt/2 and dt/4.
     #[arg(long)]
     pub no_refine: bool,
@@ -143,6 +146,9 @@ fn mujoco_variants(args: &MujocoVariantsArgs) -> Result<(), CliError> {
             )))
         }
     };
+    if let Some(n) = args.noslip {
+        settings.noslip_iterations = n;
+    }
     if args.substeps == 0 {
         return Err(CliError::Input(
             "--substeps: must be at least 1".to_string(),

@@ -174,10 +174,58 @@ fn export_mjcf_writes_a_deterministic_file_and_refuses_bad_targets() {
         ],
         vec!["export-mjcf", "--scenario", "sine", "--out", "model.txt"],
         vec!["export-mjcf", "--scenario", "nothing", "--out", "model.xml"],
+        vec![
+            "export-mjcf",
+            "--scenario",
+            "sine",
+            "--target",
+            "genesis",
+            "--out",
+            "model.xml",
+        ],
     ] {
         let o = landfish(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
         assert_eq!(stderr(&o).trim().lines().count(), 1, "{args:?}");
+    }
+}
+
+/// The `mjx` target leaves out the noslip pass MJX does not implement and
+/// says so; the control trace has one row per MuJoCo step, 4 a harness
+/// step, and with the head locked holds the initial hinge angle.
+#[test]
+fn export_mjcf_for_mjx_writes_the_file_and_its_control_trace() {
+    let dir = tempfile::tempdir().unwrap();
+    let (xml, trace) = (dir.path().join("m.xml"), dir.path().join("ctrl.csv"));
+    let o = landfish(&[
+        "export-mjcf",
+        "--scenario",
+        "locked",
+        "--duration",
+        "1",
+        "--target",
+        "mjx",
+        "--out",
+        xml.to_str().unwrap(),
+        "--ctrl-trace",
+        trace.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&xml).unwrap();
+    assert!(text.contains("noslip_iterations=\"0\""), "{text}");
+    assert!(text.contains("no noslip pass"));
+    let rows: Vec<String> = std::fs::read_to_string(&trace)
+        .unwrap()
+        .lines()
+        .map(str::to_string)
+        .collect();
+    assert_eq!(rows[0], "ctrl_phi,ctrl_alpha");
+    assert_eq!(rows.len() - 1, 1000 * 4, "one row per MuJoCo step");
+    let phi0 = models::builtin("locked").unwrap().initial.phi;
+    for row in &rows[1..] {
+        let (phi, alpha) = row.split_once(',').unwrap();
+        assert_eq!(phi.parse::<f64>().unwrap(), phi0);
+        assert_eq!(alpha.parse::<f64>().unwrap(), 0.0);
     }
 }
 

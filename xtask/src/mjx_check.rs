@@ -1,0 +1,82 @@
+//! `cargo xtask test-mjx`: the `mjx` export verified in MJX itself. For
+//! `locked` and `sine`, `landfish export-mjcf --target mjx --ctrl-trace`
+//! writes the file and the command of every MuJoCo step; MJX (JAX on the
+//! CPU, 64-bit) replays it from the keyframe (xtask/python/mjx_trajectory.py);
+//! `landfish compare --trajectory --tolerance 1e-3` (the open-loop target)
+//! must accept the run. The agreement is printed for the README's table.
+
+use std::fs;
+use std::path::Path;
+use std::process::Command;
+
+use anyhow::{bail, Context, Result};
+
+const SCENARIOS: [&str; 2] = ["locked", "sine"];
+/// The project's open-loop target at dt = 1e-3 (MuJoCo's stated agreement).
+const TOLERANCE: &str = "1e-3";
+
+pub fn run(root: &Path) -> Result<()> {
+    let python = crate::python_env::ensure(root)?;
+    crate::cargo(root, &["build", "--release", "--bin", "landfish"], &[])?;
+    let landfish = root.join("target/release/landfish");
+    let dir = root.join("target/mjx-check");
+    fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut failures = Vec::new();
+    for scenario in SCENARIOS {
+        let file = |ext: &str| dir.join(format!("{scenario}.{ext}"));
+        let (mjcf, trace, run) = (file("xml"), file("ctrl.csv"), file("csv"));
+        let export = Command::new(&landfish)
+            .args([
+                "export-mjcf",
+                "--scenario",
+                scenario,
+                "--target",
+                "mjx",
+                "--out",
+            ])
+            .arg(&mjcf)
+            .arg("--ctrl-trace")
+            .arg(&trace)
+            .status()
+            .context("cannot start landfish")?;
+        if !export.success() {
+            bail!("{scenario}: export-mjcf failed ({export})");
+        }
+        let replay = Command::new(&python)
+            .arg(root.join("xtask/python/mjx_trajectory.py"))
+            .arg(&mjcf)
+            .arg("--trace")
+            .arg(&trace)
+            .args(["--sample", "0.01", "--out"])
+            .arg(&run)
+            .status()
+            .context("cannot start the venv's python")?;
+        if !replay.success() {
+            bail!("{scenario}: the MJX replay failed ({replay})");
+        }
+        let compared = Command::new(&landfish)
+            .args(["compare", "--scenario", scenario, "--trajectory"])
+            .arg(&run)
+            .args([
+                "--name",
+                &format!("mjx-{scenario}"),
+                "--tolerance",
+                TOLERANCE,
+            ])
+            .output()
+            .context("cannot start landfish")?;
+        print!("{}", String::from_utf8_lossy(&compared.stdout));
+        eprint!("{}", String::from_utf8_lossy(&compared.stderr));
+        let code = compared.status.code().unwrap_or(-1);
+        eprintln!(
+            "xtask: {scenario} in MJX: `landfish compare --trajectory` exited {code} (expected 0)"
+        );
+        if code != 0 {
+            failures.push(format!("{scenario}: exit {code}"));
+        }
+    }
+    if !failures.is_empty() {
+        bail!("{}", failures.join("; "));
+    }
+    Ok(())
+}
