@@ -120,6 +120,7 @@ pub fn page(results: &Results, figures: &[(String, String)]) -> String {
          J_RW in kg·m²/s, θ and φ in rad, x and y in m; slip in m/s. Machine: {}.</p>",
         escape(&machine())
     );
+    summary_section(&mut h, results);
     gates_section(&mut h, results);
     claims_section(&mut h, &results.claims);
     if !results.power.is_empty() {
@@ -131,6 +132,90 @@ pub fn page(results: &Results, figures: &[(String, String)]) -> String {
     convergence_section(&mut h, &results.studies, figures);
     h.push_str("</body></html>\n");
     h
+}
+
+/// What a reader takes in first: how many runs and gates, which gates and
+/// claims fail where, and the run closest to (or furthest past) a limit.
+fn summary_section(h: &mut String, results: &Results) {
+    let runs: Vec<(&str, &EngineOutcome)> = results
+        .comparisons
+        .iter()
+        .flat_map(|c| c.engines.iter().map(move |e| (c.scenario.name.as_str(), e)))
+        .collect();
+    let gates: Vec<(&str, &str, &compare::gates::GateResult)> = runs
+        .iter()
+        .flat_map(|(s, e)| e.gates.iter().map(move |g| (*s, e.engine.as_str(), g)))
+        .collect();
+    let passed = gates.iter().filter(|(_, _, g)| g.passed).count();
+    let vacuous = gates.iter().filter(|(_, _, g)| !g.can_fail).count();
+    let failed_runs: Vec<String> = runs
+        .iter()
+        .filter(|(_, e)| !e.gates_passed)
+        .map(|(s, e)| format!("{} on {s}", e.engine))
+        .collect();
+    let mut failing_claims: Vec<(&str, &str, Vec<&str>)> = Vec::new();
+    for (engine, verdicts) in &results.claims {
+        for v in verdicts.iter().filter(|v| !v.holds) {
+            match failing_claims.iter_mut().find(|(id, _, _)| *id == v.id) {
+                Some((_, _, engines)) => engines.push(engine),
+                None => failing_claims.push((v.id, v.claim, vec![engine])),
+            }
+        }
+    }
+    // The judged gate with the largest value over its limit.
+    let closest = gates
+        .iter()
+        .filter(|(_, _, g)| g.can_fail && g.limit > 0.0 && g.value.is_finite())
+        .max_by(|a, b| (a.2.value / a.2.limit).total_cmp(&(b.2.value / b.2.limit)));
+    h.push_str("<h2 id=\"summary\">Summary</h2>\n<ul>\n");
+    let _ = writeln!(
+        h,
+        "<li><strong>{} runs</strong> of {} scenarios; <strong>{passed} of {} gates pass</strong>{}.</li>",
+        runs.len(),
+        results.comparisons.len(),
+        gates.len(),
+        if vacuous > 0 {
+            format!(" ({vacuous} of them cannot fail on their run and say so)")
+        } else {
+            String::new()
+        }
+    );
+    if failed_runs.is_empty() {
+        h.push_str("<li class=\"pass\">Every run passes every gate.</li>\n");
+    } else {
+        let _ = writeln!(
+            h,
+            "<li class=\"fail\">Failing a gate or not finishing: {}.</li>",
+            escape(&failed_runs.join(", "))
+        );
+    }
+    if let Some((scenario, engine, g)) = closest {
+        let _ = writeln!(
+            h,
+            "<li>Closest to its limit: {} on {}, {} = {:.2e} against {:.2e} ({:.0} % of it).</li>",
+            escape(engine),
+            escape(scenario),
+            escape(g.quantity.label()),
+            g.value,
+            g.limit,
+            100.0 * g.value / g.limit
+        );
+    }
+    if failing_claims.is_empty() {
+        h.push_str(
+            "<li class=\"pass\">Every claim of the paper checked holds on every engine.</li>\n",
+        );
+    } else {
+        for (_, claim, engines) in &failing_claims {
+            let _ = writeln!(
+                h,
+                "<li class=\"fail\">Does not hold: {} (on {}).</li>",
+                escape(claim),
+                escape(&engines.join(", "))
+            );
+        }
+    }
+    h.push_str("</ul>\n");
 }
 
 fn machine() -> String {

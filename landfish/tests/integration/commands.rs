@@ -276,6 +276,27 @@ fn report_covers_every_builtin_on_every_engine() {
         "claims on every engine and the reference"
     );
     let html = std::fs::read_to_string(dir.path().join("index.html")).unwrap();
+    // The page opens with its summary, whose counts are the JSON's.
+    let summary_at = html.find("<h2 id=\"summary\">").expect("a summary");
+    assert!(summary_at < html.find("<h2>Gates</h2>").expect("a gate table"));
+    let runs: usize = scenarios
+        .iter()
+        .map(|s| s["engines"].as_object().unwrap().len())
+        .sum();
+    let gates: usize = scenarios
+        .iter()
+        .flat_map(|s| s["engines"].as_object().unwrap().values())
+        .map(|e| e["gates"].as_array().unwrap().len())
+        .sum();
+    assert!(
+        html.contains(&format!("<strong>{runs} runs</strong>")),
+        "run count"
+    );
+    assert!(
+        html.contains(&format!(" of {gates} gates pass</strong>")),
+        "gate count"
+    );
+    assert!(html.contains("Closest to its limit: "));
     // Self-contained: no scripts, nothing fetched from elsewhere. The SVG
     // namespace is a name, not an address that is fetched.
     let html = html.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
