@@ -54,25 +54,18 @@ pub fn run(root: &Path) -> Result<()> {
         if !replay.success() {
             bail!("{scenario}: the MJX replay failed ({replay})");
         }
-        let compared = Command::new(&landfish)
-            .args(["compare", "--scenario", scenario, "--trajectory"])
-            .arg(&run)
-            .args([
-                "--name",
-                &format!("mjx-{scenario}"),
-                "--tolerance",
-                TOLERANCE,
-            ])
-            .output()
-            .context("cannot start landfish")?;
-        print!("{}", String::from_utf8_lossy(&compared.stdout));
-        eprint!("{}", String::from_utf8_lossy(&compared.stderr));
-        let code = compared.status.code().unwrap_or(-1);
-        eprintln!(
-            "xtask: {scenario} in MJX: `landfish compare --trajectory` exited {code} (expected 0)"
-        );
+        let label = format!("{scenario} in MJX");
+        let name = format!("mjx-{scenario}");
+        let code = crate::trajectory_check::judge(
+            &landfish,
+            scenario,
+            &run,
+            &name,
+            &["--tolerance", TOLERANCE],
+            &label,
+        )?;
         if code != 0 {
-            failures.push(format!("{scenario}: exit {code}"));
+            failures.push(format!("{scenario}: exit {code}, expected 0"));
         }
     }
     if !failures.is_empty() {

@@ -55,23 +55,15 @@ pub fn run(root: &Path) -> Result<()> {
         if !simulated.success() {
             bail!("{label}: the MuJoCo Python run failed ({simulated})");
         }
-        let compared = Command::new(&landfish)
-            .args(["compare", "--scenario", SCENARIO, "--trajectory"])
-            .arg(&csv)
-            .args([
-                "--name",
-                &format!("python-mujoco-{stem}"),
-                "--like",
-                "mujoco",
-            ])
-            .output()
-            .context("cannot start landfish")?;
-        print!("{}", String::from_utf8_lossy(&compared.stdout));
-        eprint!("{}", String::from_utf8_lossy(&compared.stderr));
-        let code = compared.status.code().unwrap_or(-1);
-        eprintln!(
-            "xtask: {label}: `landfish compare --trajectory` exited {code} (expected {expected})"
-        );
+        let name = format!("python-mujoco-{stem}");
+        let code = judge(
+            &landfish,
+            SCENARIO,
+            &csv,
+            &name,
+            &["--like", "mujoco"],
+            label,
+        )?;
         if code != expected {
             failures.push(format!("{label}: exit {code}, expected {expected}"));
         }
@@ -80,6 +72,30 @@ pub fn run(root: &Path) -> Result<()> {
         bail!("{}", failures.join("; "));
     }
     Ok(())
+}
+
+/// `landfish compare --scenario SCENARIO --trajectory CSV --name NAME
+/// JUDGE…`, its output passed on; the exit code, also printed under `label`.
+pub fn judge(
+    landfish: &Path,
+    scenario: &str,
+    csv: &Path,
+    name: &str,
+    judge_by: &[&str],
+    label: &str,
+) -> Result<i32> {
+    let compared = Command::new(landfish)
+        .args(["compare", "--scenario", scenario, "--trajectory"])
+        .arg(csv)
+        .args(["--name", name])
+        .args(judge_by)
+        .output()
+        .context("cannot start landfish")?;
+    print!("{}", String::from_utf8_lossy(&compared.stdout));
+    eprint!("{}", String::from_utf8_lossy(&compared.stderr));
+    let code = compared.status.code().unwrap_or(-1);
+    eprintln!("xtask: {label}: `landfish compare --trajectory` exited {code}");
+    Ok(code)
 }
 
 /// The scenario text with `SCALED`'s parameter multiplied and a new name.
