@@ -78,29 +78,20 @@ fn run() -> Result<()> {
             )
         }
         Some("fuzz") => fuzz::run(&root, &rest),
-        Some("test-mjx") => {
-            setup(&root)?;
-            let start = Instant::now();
-            let result = mjx_check::run(&root);
-            eprintln!(
-                "xtask: test-mjx took {:.0} s",
-                start.elapsed().as_secs_f64()
-            );
-            result
-        }
-        Some("test-trajectory") => {
-            setup(&root)?;
-            let start = Instant::now();
-            let result = trajectory_check::run(&root);
-            eprintln!(
-                "xtask: test-trajectory took {:.0} s",
-                start.elapsed().as_secs_f64()
-            );
-            result
-        }
+        Some("test-mjx") => timed_check(&root, "test-mjx", mjx_check::run),
+        Some("test-trajectory") => timed_check(&root, "test-trajectory", trajectory_check::run),
         Some(other) => bail!("unknown command `{other}`; {USAGE}"),
         None => bail!("{USAGE}"),
     }
+}
+
+/// Setup, then one of the checks CI runs after `test`, with its time.
+fn timed_check(root: &Path, name: &str, check: fn(&Path) -> Result<()>) -> Result<()> {
+    setup(root)?;
+    let start = Instant::now();
+    let result = check(root);
+    eprintln!("xtask: {name} took {:.0} s", start.elapsed().as_secs_f64());
+    result
 }
 
 fn setup(root: &Path) -> Result<()> {
