@@ -29,6 +29,9 @@
 //!   measure what the comparison can detect;
 //! - [`extrapolation`]: model error apart from step error (Richardson from
 //!   dt, dt/2, dt/4);
+//! - [`gait`]: what a periodic gait does per cycle; [`figures`]: the
+//!   figures a sweep cell's run is summed up by, and their errors against
+//!   the reference's;
 //! - [`power`]: the smallest parameter error each engine's gates detect;
 //! - [`convergence`]: error against dt, observed order and floor;
 //! - [`claims`]: the paper's qualitative claims, judged on one engine's
@@ -42,6 +45,8 @@ pub mod convergence;
 pub mod difference;
 pub mod error;
 pub mod extrapolation;
+pub mod figures;
+pub mod gait;
 pub mod gates;
 pub mod metrics;
 pub mod mutant;

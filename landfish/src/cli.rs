@@ -4,7 +4,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use crate::commands::{self, compare, converge, export, measure, power, report, run};
+use crate::commands::{self, compare, converge, export, measure, power, report, run, sweep};
 
 /// Cross-validation of the landfish's reduced model against rapier and MuJoCo.
 #[derive(Debug, Parser)]
@@ -30,6 +30,10 @@ enum Command {
     /// convergence and speed–accuracy, as an HTML report with metrics.json
     /// and CSVs.
     Report(report::ReportArgs),
+    /// A grid of scenarios (a built-in sweep or a TOML spec) on the
+    /// reference and the engines, in parallel, as cells.csv and cells.json;
+    /// sharded for clusters, resumable, merged with `sweep merge`.
+    Sweep(sweep::SweepArgs),
     /// Write the scenario's landfish as a standalone MJCF file, with its
     /// initial state as the keyframe `initial`.
     ExportMjcf(export::ExportArgs),
@@ -56,6 +60,7 @@ pub fn main() -> ExitCode {
         Command::Compare(args) => compare::run(&args),
         Command::Converge(args) => converge::run(&args),
         Command::Report(args) => report::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
         Command::ExportMjcf(args) => export::run(&args),
         Command::Power(args) => power::run(&args),
         Command::Measure(args) => measure::run(&args),

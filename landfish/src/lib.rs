@@ -8,6 +8,8 @@
 //! - [`engines`]: every engine, described once (name, builder, reference or
 //!   accuracy, plot colour);
 //! - [`report`]: the HTML report with its plots, `metrics.json` and CSVs;
+//! - [`sweep`]: grids of scenarios on several engines, sharded, resumed
+//!   and merged, written as `cells.csv` and `cells.json`;
 //! - [`csv`], [`json`], [`table`]: output formats; [`output`]: atomic
 //!   file writes; [`trajectory`]: a trajectory made elsewhere, read from
 //!   CSV to be judged like an engine's run.
@@ -21,6 +23,7 @@ pub mod error;
 pub mod json;
 pub mod output;
 pub mod report;
+pub mod sweep;
 pub mod table;
 pub mod trajectory;
 

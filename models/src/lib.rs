@@ -14,6 +14,9 @@
 //!   of a two-step switch); [`HingeCommand`]: the one integrator of the
 //!   commanded hinge angle and rate for engines driven by a hinge command;
 //! - [`Scenario`]: the TOML schema and the built-in scenarios;
+//! - [`Sweep`]: a grid of scenarios over any of a scenario's keys (or a
+//!   gait's amplitude and frequency), and the built-in sweeps;
+//!   [`Settle`]: the one rule for when a closed loop has settled;
 //! - [`Engine`] and [`run`]: the interface every engine implements and the
 //!   loop that samples it; [`Accuracy`]: what an engine states of its own
 //!   measured accuracy, for the comparison to judge it by.
@@ -29,7 +32,9 @@ pub mod momentum;
 pub mod params;
 pub mod scenario;
 pub mod schedule;
+pub mod settle;
 pub mod state;
+pub mod sweep;
 pub mod torque;
 
 pub use accuracy::{Accuracy, Convergence, Measured};
@@ -44,5 +49,7 @@ pub use momentum::{Momenta, TailVelocity};
 pub use params::Params;
 pub use scenario::{builtin, builtin_names, Initial, Scenario};
 pub use schedule::Schedule;
+pub use settle::{Settle, SettleClock};
 pub use state::State;
+pub use sweep::{Axis, Cell, Sweep};
 pub use torque::sample_torque;

@@ -9,6 +9,7 @@ pub mod report;
 pub mod run;
 pub mod scenario_args;
 pub mod scenarios;
+pub mod sweep;
 
 use crate::error::CliError;
 

@@ -95,7 +95,7 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
     let dir = report::out_dir(args.out.as_deref());
     let target = report::target::Target::prepare(&dir)?;
     let start = Instant::now();
-    let bar = report::progress_bar();
+    let bar = report::progress_bar("runs");
     let power_names: Option<Vec<String>> = args.power.then(|| {
         compared
             .iter()

@@ -257,12 +257,13 @@ pub fn out_dir(out: Option<&Path>) -> PathBuf {
         .unwrap_or_else(|| PathBuf::from("target").join("landfish-report"))
 }
 
-/// A progress bar on stderr (hidden when stderr is not a terminal).
-pub fn progress_bar() -> ProgressBar {
+/// A progress bar on stderr counting `unit`s (hidden when stderr is not a
+/// terminal).
+pub fn progress_bar(unit: &str) -> ProgressBar {
     let bar = ProgressBar::new(0);
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} runs")
-            .expect("the template is valid"),
+    let template = format!(
+        "{{spinner}} [{{elapsed_precise}}] {{bar:40}} {{pos}}/{{len}} {unit} (eta {{eta}})"
     );
+    bar.set_style(ProgressStyle::with_template(&template).expect("the template is valid"));
     bar
 }

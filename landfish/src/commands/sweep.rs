@@ -1,0 +1,115 @@
+//! `landfish sweep`: a grid of scenarios on several engines, written as
+//! `cells.csv` and `cells.json`; `landfish sweep merge` joins shards.
+
+use std::path::PathBuf;
+
+use clap::{Args, Subcommand};
+
+use crate::engines::{self, Role};
+use crate::error::CliError;
+use crate::sweep::{self, Shard, SweepEngines};
+
+#[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct SweepArgs {
+    #[command(subcommand)]
+    pub merge: Option<MergeCommand>,
+    /// A built-in sweep's name (see --list) or a spec file (TOML).
+    #[arg(long, required_unless_present_any = ["list"])]
+    pub spec: Option<String>,
+    /// The directory to write `cells.csv` and `cells.json` into.
+    #[arg(long, required_unless_present_any = ["list"])]
+    pub out: Option<PathBuf>,
+    /// Comma-separated engines besides the reference, which always runs
+    /// (default: every physics engine: rapier, rapier-impulse, mujoco).
+    #[arg(long)]
+    pub engines: Option<String>,
+    /// Run only the cells whose index ≡ I (mod N), I from 0; join the
+    /// shards with `landfish sweep merge`.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Continue the sweep already in --out from its journal (the same spec,
+    /// engines and shard), running only the cells it has not finished.
+    #[arg(long)]
+    pub resume: bool,
+    /// Threads to run cells on (default: every core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// List the built-in sweeps.
+    #[arg(long, exclusive = true)]
+    pub list: bool,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum MergeCommand {
+    /// Join finished shards into the files one unsharded sweep writes.
+    Merge {
+        /// The shards' directories.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// The directory to write the merged sweep into.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+pub fn run(args: &SweepArgs) -> Result<(), CliError> {
+    if let Some(MergeCommand::Merge { shards, out }) = &args.merge {
+        return sweep::merge(shards, out);
+    }
+    if args.list {
+        let mut text = String::new();
+        for (name, description) in models::sweep::builtin_sweeps() {
+            text.push_str(&format!("{name:<22} {description}\n"));
+        }
+        return crate::output::to_stdout(text.as_bytes());
+    }
+    let (Some(spec), Some(out)) = (&args.spec, &args.out) else {
+        unreachable!("clap requires --spec and --out without --list");
+    };
+    let threads = match args.threads {
+        Some(0) => return Err(CliError::Input("--threads: must be at least 1".into())),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, usize::from),
+    };
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
+    let sweep = models::Sweep::resolve(spec)?;
+    let engines = sweep_engines(args.engines.as_deref())?;
+    let bar = crate::report::progress_bar("cells");
+    let result = sweep::run(&sweep, &engines, out, shard, args.resume, threads, &bar);
+    bar.finish_and_clear();
+    result?;
+    eprintln!(
+        "sweep `{}` written to {}",
+        sweep.name,
+        out.join("cells.csv").display()
+    );
+    Ok(())
+}
+
+/// The reference and the engines named (by default every physics engine:
+/// the RK4 engine solves the reference's own equations and adds nothing to
+/// a map of what the engines do). Any engine may be swept, mutants too.
+fn sweep_engines(list: Option<&str>) -> Result<SweepEngines, CliError> {
+    let reference = (engines::reference().build)();
+    let others = match list {
+        Some(list) => list
+            .split(',')
+            .map(|name| {
+                let chosen = engines::by_name("--engines", name.trim())?;
+                if chosen.entry.role == Role::Reference {
+                    return Err(CliError::Input(format!(
+                        "--engines: `{}` is the reference, which every sweep runs first",
+                        chosen.engine.name()
+                    )));
+                }
+                Ok(chosen.engine)
+            })
+            .collect::<Result<Vec<_>, _>>()?,
+        None => ["rapier", "rapier-impulse", "mujoco"]
+            .into_iter()
+            .map(|name| Ok(engines::by_name("--engines", name)?.engine))
+            .collect::<Result<Vec<_>, CliError>>()?,
+    };
+    Ok(SweepEngines { reference, others })
+}
