@@ -598,6 +598,19 @@ mod tests {
     }
 
     #[test]
+    fn the_gait_of_amplitude_1_and_frequency_1_is_the_papers_sine_gait() {
+        let s = Sweep::from_toml(
+            "name = \"g\"\nbase = \"sine\"\n[gait]\ncycles = 3\nphi_amplitude = 1.0\nomega = 1.0\n",
+            "test",
+        )
+        .unwrap();
+        let (cell, paper) = (&s.cells[0].scenario, builtin("sine").unwrap());
+        assert_eq!(cell.control, paper.control);
+        assert_eq!(cell.initial, paper.initial);
+        assert_eq!(cell.duration, (3.0 * std::f64::consts::TAU / 1e-3).round() * 1e-3);
+    }
+
+    #[test]
     fn cells_are_row_major_and_keys_reach_arrays() {
         let s = Sweep::from_toml(
             r#"

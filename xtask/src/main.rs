@@ -14,12 +14,16 @@
 //! - `test-trajectory`: `landfish compare --trajectory` on a run of the
 //!   exported MJCF in the official MuJoCo Python package (CI runs it);
 //! - `test-mjx`: the `mjx` export replayed in MJX and judged the same way
-//!   (CI runs it).
+//!   (CI runs it);
+//! - `test-slurm`: the sweep's job-array script on a single-node Slurm
+//!   started for the check (installs Debian's slurm-wlm and munge where
+//!   missing: meant for CI and disposable machines; CI runs it).
 
 mod fuzz;
 mod mjx_check;
 mod mujoco_runtime;
 mod python_env;
+mod slurm_check;
 mod trajectory_check;
 
 use std::path::{Path, PathBuf};
@@ -29,7 +33,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 
 const USAGE: &str =
-    "usage: cargo xtask <setup | test | report | measure NAME | fuzz [SECONDS] | test-trajectory | test-mjx> \
+    "usage: cargo xtask <setup | test | report | measure NAME | fuzz [SECONDS] | test-trajectory | test-mjx | test-slurm> \
                      [args passed on to the command]";
 
 fn main() -> ExitCode {
@@ -80,6 +84,7 @@ fn run() -> Result<()> {
         Some("fuzz") => fuzz::run(&root, &rest),
         Some("test-mjx") => timed_check(&root, "test-mjx", mjx_check::run),
         Some("test-trajectory") => timed_check(&root, "test-trajectory", trajectory_check::run),
+        Some("test-slurm") => timed_check(&root, "test-slurm", slurm_check::run),
         Some(other) => bail!("unknown command `{other}`; {USAGE}"),
         None => bail!("{USAGE}"),
     }
