@@ -607,7 +607,10 @@ mod tests {
         let (cell, paper) = (&s.cells[0].scenario, builtin("sine").unwrap());
         assert_eq!(cell.control, paper.control);
         assert_eq!(cell.initial, paper.initial);
-        assert_eq!(cell.duration, (3.0 * std::f64::consts::TAU / 1e-3).round() * 1e-3);
+        assert_eq!(
+            cell.duration,
+            (3.0 * std::f64::consts::TAU / 1e-3).round() * 1e-3
+        );
     }
 
     #[test]

@@ -17,8 +17,8 @@ use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context, Result};
 
-/// Small enough for CI's shared time: 16 gait cells of 4 cycles on the
-/// reference, rapier and MuJoCo, about 7 s of one core.
+/// Small enough for CI's shared time: 16 gait cells of 3 cycles on the
+/// reference, rapier and MuJoCo, about 4 s of one core.
 const SPEC: &str = "gaits-small";
 const ENGINES: &str = "rapier,mujoco";
 const TASKS: usize = 3;

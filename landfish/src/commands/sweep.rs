@@ -55,7 +55,13 @@ pub enum MergeCommand {
 
 pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     if let Some(MergeCommand::Merge { shards, out }) = &args.merge {
-        return sweep::merge(shards, out);
+        sweep::merge(shards, out)?;
+        eprintln!(
+            "{} shards merged into {}",
+            shards.len(),
+            out.join("cells.csv").display()
+        );
+        return Ok(());
     }
     if args.list {
         let mut text = String::new();
@@ -74,7 +80,11 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     };
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let sweep = models::Sweep::resolve(spec)?;
-    let engines = sweep_engines(args.engines.as_deref())?;
+    let (reference, others) = sweep_engines(args.engines.as_deref())?;
+    let engines = SweepEngines {
+        reference: reference.as_ref(),
+        others: others.iter().map(AsRef::as_ref).collect(),
+    };
     let bar = crate::report::progress_bar("cells");
     let result = sweep::run(&sweep, &engines, out, shard, args.resume, threads, &bar);
     bar.finish_and_clear();
@@ -90,7 +100,9 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
 /// The reference and the engines named (by default every physics engine:
 /// the RK4 engine solves the reference's own equations and adds nothing to
 /// a map of what the engines do). Any engine may be swept, mutants too.
-fn sweep_engines(list: Option<&str>) -> Result<SweepEngines, CliError> {
+type Engines = (Box<dyn models::Engine>, Vec<Box<dyn models::Engine>>);
+
+fn sweep_engines(list: Option<&str>) -> Result<Engines, CliError> {
     let reference = (engines::reference().build)();
     let others = match list {
         Some(list) => list
@@ -111,5 +123,5 @@ fn sweep_engines(list: Option<&str>) -> Result<SweepEngines, CliError> {
             .map(|name| Ok(engines::by_name("--engines", name)?.engine))
             .collect::<Result<Vec<_>, CliError>>()?,
     };
-    Ok(SweepEngines { reference, others })
+    Ok((reference, others))
 }

@@ -86,13 +86,13 @@ fn runs_of(c: &Comparison) -> Vec<&Trajectory> {
     runs
 }
 
-fn escape(text: &str) -> String {
+pub(super) fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
 }
 
-fn figure<'a>(figures: &'a [(String, String)], name: &str) -> &'a str {
+pub(super) fn figure<'a>(figures: &'a [(String, String)], name: &str) -> &'a str {
     figures
         .iter()
         .find(|(n, _)| n == name)
@@ -103,7 +103,7 @@ fn figure<'a>(figures: &'a [(String, String)], name: &str) -> &'a str {
 const STYLE: &str = "body{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;color:#222}
 table{border-collapse:collapse;margin:1em 0;font-size:0.9em}th,td{border:1px solid #bbb;padding:0.25em 0.5em;text-align:left;vertical-align:top}
 th{background:#eee}.pass{background:#d8f0d8}.fail{background:#f6d0d0}.none{color:#888}
-svg{max-width:100%;height:auto}code{background:#f3f3f3;padding:0 0.2em}h2{border-bottom:1px solid #ccc;margin-top:2em}";
+svg{max-width:100%;height:auto}.maps{display:flex;flex-wrap:wrap}.maps figure{margin:0.3em;width:460px}code{background:#f3f3f3;padding:0 0.2em}h2{border-bottom:1px solid #ccc;margin-top:2em}";
 
 /// The whole page.
 pub fn page(results: &Results, figures: &[(String, String)]) -> String {
@@ -130,6 +130,7 @@ pub fn page(results: &Results, figures: &[(String, String)]) -> String {
         scenario_section(&mut h, c, figures);
     }
     convergence_section(&mut h, &results.studies, figures);
+    super::sweeps::sections(&mut h, &results.sweeps, figures);
     h.push_str("</body></html>\n");
     h
 }

@@ -8,6 +8,7 @@
 
 mod html;
 mod plots;
+pub mod sweeps;
 pub mod target;
 
 use std::collections::BTreeMap;
@@ -41,6 +42,8 @@ pub struct Results {
     pub studies: Vec<(String, Vec<Study>)>,
     /// Per built-in and engine, the detection power; empty unless asked for.
     pub power: Vec<Power>,
+    /// The gait map and the two-step design map, on small grids.
+    pub sweeps: Vec<sweeps::SweepResult>,
 }
 
 /// Runs everything the report needs: `compared` are the engines measured
@@ -62,18 +65,28 @@ pub fn collect(
     let total = scenarios.len() * (compared.len() + 2)
         + judged.len() * claims::claim_runs().len()
         + CONVERGENCE_SCENARIOS.len() * compared.len() * (convergence::DEFAULT_DTS.len() + 1)
-        + power.map_or(0, |names| scenarios.len() * names.len() * Param::ALL.len());
+        + power.map_or(0, |names| scenarios.len() * names.len() * Param::ALL.len())
+        + sweeps::cell_count();
     progress.set_length(total as u64);
-    let (((comparisons, claims), studies), power) = rayon::join(
+    let sweep_engines = crate::sweep::SweepEngines {
+        reference: &reference,
+        others: compared.iter().map(|e| e.engine.as_ref()).collect(),
+    };
+    let ((((comparisons, claims), studies), sweeps), power) = rayon::join(
         || {
             rayon::join(
                 || {
                     rayon::join(
-                        || run_comparisons(&scenarios, compared, progress),
-                        || run_claims(&judged, progress),
+                        || {
+                            rayon::join(
+                                || run_comparisons(&scenarios, compared, progress),
+                                || run_claims(&judged, progress),
+                            )
+                        },
+                        || run_studies(compared, progress),
                     )
                 },
-                || run_studies(compared, progress),
+                || sweeps::run(&sweep_engines, &|| progress.inc(1)),
             )
         },
         || match power {
@@ -86,6 +99,7 @@ pub fn collect(
         claims,
         studies: studies?,
         power: power?,
+        sweeps: sweeps?,
     })
 }
 
@@ -202,7 +216,13 @@ pub fn write(dir: &Path, results: &Results) -> Result<(), CliError> {
             }
         }
     }
-    let figures = html::figures(results).map_err(CliError::Run)?;
+    for result in &results.sweeps {
+        let sweep_dir = dir.join("sweeps").join(&result.sweep.name);
+        create_dir(&sweep_dir)?;
+        crate::sweep::write(&sweep_dir, &result.header, &result.rows)?;
+    }
+    let mut figures = html::figures(results).map_err(CliError::Run)?;
+    figures.extend(sweeps::figures(&results.sweeps).map_err(CliError::Run)?);
     let plots_dir = dir.join("plots");
     create_dir(&plots_dir)?;
     for (name, svg) in &figures {

@@ -368,3 +368,123 @@ pub fn log_log(
     }
     Ok(svg)
 }
+
+/// A map of one figure over a two-axis sweep.
+pub struct Heatmap<'a> {
+    pub title: &'a str,
+    /// The second axis, across (its name and each column's label).
+    pub x: (&'a str, &'a [String]),
+    /// The first axis, up (its name and each row's label).
+    pub y: (&'a str, &'a [String]),
+    /// Row-major from the first row (y) and column (x): cell index
+    /// y_index·columns + x_index, as sweeps number their cells. `None`
+    /// where the figure is missing (the run did not finish).
+    pub values: &'a [Option<f64>],
+    /// What the colour bar measures, with its unit.
+    pub scale: &'a str,
+}
+
+const MAP_WIDTH: u32 = 460;
+const MAP_HEIGHT: u32 = 360;
+/// The colour bar's strip and its labels.
+const BAR_WIDTH: u32 = 130;
+const MISSING: RGBColor = RGBColor(215, 215, 215);
+
+/// `map` as an SVG heatmap (viridis, the colour bar at the right, cells
+/// without a value grey).
+pub fn heatmap(map: &Heatmap) -> Result<String, String> {
+    let (columns, rows) = (map.x.1.len(), map.y.1.len());
+    let (lo, hi) = {
+        let present = map.values.iter().flatten().copied();
+        let (lo, hi) = present.fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        if lo > hi {
+            (0.0, 1.0)
+        } else if hi - lo < 1e-300 {
+            (lo - 0.5, hi + 0.5)
+        } else {
+            (lo, hi)
+        }
+    };
+    let color = |v: f64| ViridisRGB::get_color_normalized(v, lo, hi);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (MAP_WIDTH, MAP_HEIGHT)).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err)?;
+        let (plot, bar) = root.split_horizontally(MAP_WIDTH - BAR_WIDTH);
+
+        let mut chart = ChartBuilder::on(&plot)
+            .caption(map.title, ("sans-serif", 15))
+            .margin(8)
+            .x_label_area_size(40)
+            .y_label_area_size(55)
+            .build_cartesian_2d(-0.5..columns as f64 - 0.5, -0.5..rows as f64 - 0.5)
+            .map_err(draw_err)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_labels(columns)
+            .y_labels(rows)
+            .x_label_formatter(&|v| tick(map.x.1, *v))
+            .y_label_formatter(&|v| tick(map.y.1, *v))
+            .x_desc(map.x.0)
+            .y_desc(map.y.0)
+            .label_style(("sans-serif", 12))
+            .axis_desc_style(("sans-serif", 13))
+            .draw()
+            .map_err(draw_err)?;
+        chart
+            .draw_series(map.values.iter().enumerate().map(|(i, v)| {
+                let (row, column) = ((i / columns) as f64, (i % columns) as f64);
+                let fill = v.map_or(MISSING, color);
+                Rectangle::new(
+                    [(column - 0.5, row - 0.5), (column + 0.5, row + 0.5)],
+                    fill.filled(),
+                )
+            }))
+            .map_err(draw_err)?;
+        let mut strip = ChartBuilder::on(&bar)
+            .margin_top(30)
+            .margin_bottom(48)
+            .margin_right(14)
+            .y_label_area_size(64)
+            .build_cartesian_2d(0.0..1.0, lo..hi)
+            .map_err(draw_err)?;
+        strip
+            .configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_labels(5)
+            .y_label_formatter(&|v| bar_label(*v, hi - lo))
+            .y_label_style(("sans-serif", 12))
+            .axis_desc_style(("sans-serif", 12))
+            .y_desc(map.scale)
+            .draw()
+            .map_err(draw_err)?;
+        const STEPS: usize = 64;
+        strip
+            .draw_series((0..STEPS).map(|k| {
+                let a = lo + (hi - lo) * k as f64 / STEPS as f64;
+                let b = lo + (hi - lo) * (k + 1) as f64 / STEPS as f64;
+                Rectangle::new([(0.0, a), (1.0, b)], color(0.5 * (a + b)).filled())
+            }))
+            .map_err(draw_err)?;
+        root.present().map_err(draw_err)?;
+    }
+    Ok(svg)
+}
+
+/// The label of the row or column at `v`, blank between them.
+fn tick(labels: &[String], v: f64) -> String {
+    let i = v.round();
+    if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < labels.len() {
+        labels[i as usize].clone()
+    } else {
+        String::new()
+    }
+}
+
+/// A colour-bar label with as many decimals as the bar's span needs.
+fn bar_label(v: f64, span: f64) -> String {
+    let decimals = (2.0 - span.abs().max(1e-300).log10().floor()).clamp(0.0, 12.0) as usize;
+    format!("{v:.decimals$}")
+}

@@ -58,12 +58,12 @@ impl Shard {
 
 /// The engines a sweep runs, the reference first: what each row's errors
 /// are measured against.
-pub struct SweepEngines {
-    pub reference: Box<dyn Engine>,
-    pub others: Vec<Box<dyn Engine>>,
+pub struct SweepEngines<'a> {
+    pub reference: &'a dyn Engine,
+    pub others: Vec<&'a dyn Engine>,
 }
 
-impl SweepEngines {
+impl SweepEngines<'_> {
     pub fn names(&self) -> Vec<String> {
         std::iter::once(&self.reference)
             .chain(&self.others)
@@ -128,23 +128,35 @@ pub fn run(
         .build()
         .map_err(|e| CliError::Run(format!("cannot start {threads} threads: {e}")))?;
     let dir = Mutex::new(dir);
-    let fresh: Vec<Vec<Row>> = pool.install(|| {
-        pending
-            .par_iter()
-            .map(|cell| {
-                let rows = run_cell(sweep, cell, engines);
-                dir.lock()
-                    .unwrap_or_else(|e| e.into_inner())
-                    .record(&rows)?;
-                progress.inc(1);
-                Ok(rows)
-            })
-            .collect::<Result<_, CliError>>()
+    let fresh = pool.install(|| {
+        run_cells(sweep, &pending, engines, &|rows| {
+            dir.lock().unwrap_or_else(|e| e.into_inner()).record(rows)?;
+            progress.inc(1);
+            Ok(())
+        })
     })?;
     let dir = dir.into_inner().unwrap_or_else(|e| e.into_inner());
     let mut rows: Vec<Row> = done.into_iter().chain(fresh).flatten().collect();
     rows.sort_by_key(|r| r.cell);
     write(dir.path(), &header, &rows)
+}
+
+/// Runs `cells` in parallel (on the current rayon pool), handing each
+/// cell's rows to `done` as it finishes; the rows in the order of `cells`.
+pub fn run_cells(
+    sweep: &Sweep,
+    cells: &[&Cell],
+    engines: &SweepEngines,
+    done: &(dyn Fn(&[Row]) -> Result<(), CliError> + Sync),
+) -> Result<Vec<Vec<Row>>, CliError> {
+    cells
+        .par_iter()
+        .map(|cell| {
+            let rows = run_cell(sweep, cell, engines);
+            done(&rows)?;
+            Ok(rows)
+        })
+        .collect()
 }
 
 /// Writes the two files atomically.
@@ -228,10 +240,10 @@ pub fn run_cell(sweep: &Sweep, cell: &Cell, engines: &SweepEngines) -> Vec<Row> 
         };
         (row, trajectory)
     };
-    let (reference, reference_run) = row(engines.reference.as_ref());
+    let (reference, reference_run) = row(engines.reference);
     let mut rows = vec![reference.clone()];
     for engine in &engines.others {
-        let (mut r, run) = row(engine.as_ref());
+        let (mut r, run) = row(*engine);
         if let (Some(a), Some(b)) = (&r.figures, &reference.figures) {
             r.errors = Some(FigureErrors::between((a, &run), (b, &reference_run)));
         }

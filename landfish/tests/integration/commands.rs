@@ -310,6 +310,31 @@ fn report_covers_every_builtin_on_every_engine() {
         "figures missing"
     );
     assert!(html.ends_with("</html>\n"), "index.html is not complete");
+    // The gait map and the two-step design map: their sections, one map per
+    // figure (and engine), and the cells as a sweep writes them.
+    for (id, name) in [
+        ("gaits", "gaits-small"),
+        ("two-step-design", "two-step-design-small"),
+    ] {
+        assert!(html.contains(&format!("<h2 id=\"{id}\">")), "{id} section");
+        let csv = std::fs::read_to_string(dir.path().join("sweeps").join(name).join("cells.csv"))
+            .unwrap();
+        let sweep = models::Sweep::resolve(name).unwrap();
+        assert_eq!(
+            csv.lines().count(),
+            1 + sweep.cells.len() * 5,
+            "{name}: a row per cell on the reference and the four engines"
+        );
+    }
+    let plots = dir.path().join("plots");
+    for engine in ["analytic", "rapier", "rapier-impulse", "mujoco"] {
+        for stem in [
+            format!("gaits-small-j_lt_gain_per_cycle-{engine}"),
+            format!("two-step-design-small-settling-{engine}"),
+        ] {
+            assert!(plots.join(format!("{stem}.svg")).is_file(), "{stem}");
+        }
+    }
     let raw = std::fs::read_to_string(dir.path().join("index.html")).unwrap();
     assert!(raw.contains("<svg"));
 }
