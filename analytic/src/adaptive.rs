@@ -132,19 +132,35 @@ impl Simulation for AdaptiveSimulation {
             return Ok(());
         }
         let end = self.steps_done + steps;
-        let inner: Vec<u64> = self
-            .schedule
-            .switch_steps()
-            .filter(|&s| s > self.steps_done && s < end)
-            .collect();
-        for switch in inner {
-            self.integrate_to(switch)?;
+        while self.steps_done < end {
+            // While a stage that ends when settled is in force, one step at
+            // a time, each to the solver's tolerance, so that the heading is
+            // checked at every grid time.
+            if self.schedule.watching(self.steps_done) {
+                let state = self.state();
+                self.schedule
+                    .observe(self.steps_done, state.theta, state.theta_dot);
+                if self.schedule.watching(self.steps_done) {
+                    self.integrate_to(self.steps_done + 1)?;
+                    continue;
+                }
+            }
+            let next = self
+                .schedule
+                .switch_steps()
+                .find(|&s| s > self.steps_done && s < end)
+                .unwrap_or(end);
+            self.integrate_to(next)?;
         }
-        self.integrate_to(end)
+        Ok(())
     }
 
     fn state(&self) -> State {
         unpack(&self.system.params, self.t, &self.y)
+    }
+
+    fn switches(&self) -> Vec<models::Switch> {
+        self.schedule.switches().to_vec()
     }
 
     fn hinge_torque(&self) -> Option<f64> {

@@ -84,6 +84,11 @@ impl Rk4Simulation {
         let t0 = self.t;
         // Times are i·dt, not accumulated sums, so long runs keep their grid.
         let t1 = (self.steps_done + 1) as f64 * self.dt;
+        if self.schedule.watching(self.steps_done) {
+            let state = self.state();
+            self.schedule
+                .observe(self.steps_done, state.theta, state.theta_dot);
+        }
         self.system.law = self.schedule.law_at(self.steps_done);
         self.y = rk4_step(&self.system, t0, t1 - t0, &self.y);
         self.t = t1;
@@ -101,6 +106,10 @@ impl Simulation for Rk4Simulation {
 
     fn state(&self) -> State {
         unpack(&self.system.params, self.t, &self.y)
+    }
+
+    fn switches(&self) -> Vec<models::Switch> {
+        self.schedule.switches().to_vec()
     }
 
     fn hinge_torque(&self) -> Option<f64> {

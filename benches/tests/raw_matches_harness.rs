@@ -13,16 +13,16 @@ fn raw_loops_match_their_engines_on_the_bench_scenario() {
     check_raw_matches_harness(&benches::scenario(BENCH_DT));
 }
 
-/// A closed loop through its switch of law: `two-step` to one second past
+/// A closed loop through its switch of law: `two-step-20s` to one second past
 /// its switch at 20 s, so that the raw loops' command follows the heading
 /// and the schedule as the engines' does.
 #[test]
 fn raw_loops_match_their_engines_through_a_closed_loop_switch() {
-    let mut scenario = models::builtin("two-step").expect("`two-step` is built in");
+    let mut scenario = models::builtin("two-step-20s").expect("`two-step-20s` is built in");
     scenario.duration = 21.0;
     scenario.sample = 1.0;
     scenario
         .validate()
-        .expect("21 s of `two-step` is a valid scenario");
+        .expect("21 s of `two-step-20s` is a valid scenario");
     check_raw_matches_harness(&scenario);
 }

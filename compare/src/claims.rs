@@ -9,8 +9,8 @@ use std::collections::BTreeMap;
 
 use models::{Scenario, Trajectory};
 
-use crate::bands::HEADING_BAND;
-use crate::series::{correlation, max_abs_in, settling_time, window};
+use crate::series::{correlation, max_abs_in, window};
+use models::Settle;
 
 /// "θ̇ → 0": the final |θ̇| is below this fraction of its largest value.
 pub const THETA_DOT_DECAY: f64 = 1e-3;
@@ -57,7 +57,7 @@ pub fn claim_runs() -> Vec<(&'static str, Scenario)> {
         ("locked-120s", locked_long),
         ("locked-c1-negative-120s", c1_negative_long),
     ];
-    for name in ["locked-c1-negative", "sine", "two-step"] {
+    for name in ["locked-c1-negative", "sine", "two-step", "two-step-20s"] {
         runs.push((name, models::builtin(name).expect("built-in")));
     }
     for (key, name) in [
@@ -91,7 +91,7 @@ type Check = fn(&Runs) -> Option<(bool, String)>;
 /// Every claim judged on one engine's runs of [`claim_runs`]. A claim whose
 /// runs are missing (the engine failed them) is reported as not holding.
 pub fn judge(runs: &Runs) -> Vec<Verdict> {
-    let claims: [(&str, &str, &str, Check); 13] = [
+    let claims: [(&str, &str, &str, Check); 14] = [
         ("j_lt-sign-c1", "4", "With a locked head J_LT ends with the sign of c1", j_lt_takes_sign_of_c1),
         ("theta-dot-decays", "4", "With a locked head θ̇ → 0: the heading becomes constant", theta_dot_decays),
         ("lyapunov-non-increasing", "4, eq. 11", "With a locked head V = (J_RW + c2/M·J_LT)² does not increase where c1·J_LT > 0", lyapunov_non_increasing),
@@ -104,7 +104,8 @@ pub fn judge(runs: &Runs) -> Vec<Verdict> {
         ("heading-converges", "6, Figs 7–8", "Heading control drives θ to θ_d, J_LT to a constant, J_RW to an oscillation of constant magnitude", heading_converges),
         ("k10-sooner", "6, Fig 9", "k = 10 settles sooner than k = 5", k10_settles_sooner),
         ("k10-larger-momenta", "6, Fig 9", "k = 10 ends with larger momenta than k = 5", k10_larger_momenta),
-        ("two-step-rest", "6, Fig 10", "Two-step control reaches θ_d = 0 with φ̇ → 0", two_step_rests),
+        ("two-step-rest", "6, Fig 10", "Two-step control, switching once settled, reaches θ_d = 0 with φ̇ → 0", |r| two_step_rests(r, "two-step")),
+        ("two-step-20s-rest", "6, Fig 10", "Two-step control, switching at a fixed 20 s, reaches θ_d = 0 with φ̇ → 0", |r| two_step_rests(r, "two-step-20s")),
     ];
     claims
         .into_iter()
@@ -311,11 +312,9 @@ fn heading_converges(runs: &Runs) -> Option<(bool, String)> {
     for name in ["heading-k5-240s", "heading-k10-240s"] {
         let (s, t) = run(runs, name)?;
         let end = s.duration;
-        let Some(settle) = settling_time(t, theta_d_of(s), HEADING_BAND) else {
+        let Some(settle) = Settle::DEFAULT.settling_time(&t.samples, theta_d_of(s)) else {
             holds = false;
-            evidence.push(format!(
-                "{name}: θ never settles within {HEADING_BAND} rad of θ_d"
-            ));
+            evidence.push(format!("{name}: θ never settles on θ_d"));
             continue;
         };
         let mid = 0.5 * (settle + end);
@@ -337,8 +336,8 @@ fn heading_converges(runs: &Runs) -> Option<(bool, String)> {
 fn k10_settles_sooner(runs: &Runs) -> Option<(bool, String)> {
     let (s5, t5) = run(runs, "heading-k5-240s")?;
     let (s10, t10) = run(runs, "heading-k10-240s")?;
-    let a = settling_time(t5, theta_d_of(s5), HEADING_BAND);
-    let b = settling_time(t10, theta_d_of(s10), HEADING_BAND);
+    let a = Settle::DEFAULT.settling_time(&t5.samples, theta_d_of(s5));
+    let b = Settle::DEFAULT.settling_time(&t10.samples, theta_d_of(s10));
     let show = |x: Option<f64>| x.map_or("never".to_string(), |t| format!("{t:.2} s"));
     let holds = matches!((a, b), (Some(a), Some(b)) if b < a);
     Some((
@@ -362,15 +361,35 @@ fn k10_larger_momenta(runs: &Runs) -> Option<(bool, String)> {
     ))
 }
 
-fn two_step_rests(runs: &Runs) -> Option<(bool, String)> {
-    let (s, t) = run(runs, "two-step")?;
+/// "switched at 23.49 s (settled); " where a stage ended when settled.
+fn switch_note(s: &Scenario, t: &Trajectory) -> String {
+    if !s.control.ends_when_settled() {
+        return String::new();
+    }
+    t.switches
+        .iter()
+        .map(|w| {
+            let cause = match w.cause {
+                models::SwitchCause::Settled => "settled",
+                models::SwitchCause::Deadline => "deadline, not settled",
+                models::SwitchCause::Time => "until",
+            };
+            format!("switched at {:.3} s ({cause}); ", w.step as f64 * s.dt)
+        })
+        .collect()
+}
+
+fn two_step_rests(runs: &Runs, name: &str) -> Option<(bool, String)> {
+    let (s, t) = run(runs, name)?;
     let last = t.last().state;
     let theta_d = theta_d_of(s);
-    let settle = settling_time(t, theta_d, HEADING_BAND);
+    let settle = Settle::DEFAULT.settling_time(&t.samples, theta_d);
+    let settled = Settle::DEFAULT.settled_at_end(&t.samples, theta_d);
     Some((
-        settle.is_some() && last.alpha.abs() < ALPHA_AT_REST,
+        settled && last.alpha.abs() < ALPHA_AT_REST,
         format!(
-            "at {:.0} s: θ = {:.4} (θ_d = {theta_d}), φ̇ = {:.4} rad/s; settles: {}",
+            "{}at {:.0} s: θ = {:.4} (θ_d = {theta_d}), φ̇ = {:.4} rad/s; settled at the end: {settled}; first settles: {}",
+            switch_note(s, t),
             last.t,
             last.theta,
             last.alpha,

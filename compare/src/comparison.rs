@@ -8,7 +8,6 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::amplification::amplification;
-use crate::bands::HEADING_BAND;
 use crate::error::CompareError;
 use crate::extrapolation::{self, Scalar};
 use crate::gates::{
@@ -330,13 +329,14 @@ fn refine(
     }))
 }
 
-/// Whether the reference ends within the settling band of the final θ_d,
+/// Whether the reference ends settled on the final θ_d
+/// ([`models::Settle::DEFAULT`]),
 /// the range its momenta and heading sweep, how far and how fast it moves.
 pub fn facts(scenario: &Scenario, reference: &Trajectory) -> ReferenceFacts {
     let settles = scenario
         .control
         .final_theta_d()
-        .is_some_and(|d| (reference.last().state.theta - d).abs() < HEADING_BAND);
+        .is_some_and(|d| models::Settle::DEFAULT.settled_at_end(&reference.samples, d));
     let range = |f: fn(&Sample) -> f64| {
         let (lo, hi) = reference
             .samples

@@ -1,7 +1,7 @@
 //! The figures one run of a sweep cell is summed up by, and each figure's
 //! error against the reference's run of the same cell.
 
-use models::{Control, Scenario, Settle, State, Trajectory};
+use models::{Control, Scenario, Settle, Trajectory};
 use serde::{Deserialize, Serialize};
 
 use crate::difference::max_momentum_heading_error;
@@ -37,19 +37,15 @@ impl RunFigures {
         let first = &trajectory.samples[0];
         let last = trajectory.last();
         let theta_d = scenario.control.final_theta_d();
-        let states: Vec<State> = match theta_d {
-            Some(_) => trajectory.samples.iter().map(|s| s.state).collect(),
-            None => Vec::new(),
-        };
-        let rule = Settle::DEFAULT;
+        let (rule, samples) = (Settle::DEFAULT, &trajectory.samples);
         RunFigures {
             duration: last.state.t,
             displacement: (last.state.x - first.state.x).hypot(last.state.y - first.state.y),
             heading_change: last.state.theta - first.state.theta,
             gait: models::sweep::control_period(&scenario.control)
                 .and_then(|period| per_cycle(trajectory, period)),
-            settled: theta_d.map(|d| rule.settled_at_end(&states, d)),
-            settling_time: theta_d.and_then(|d| rule.settling_time(&states, d)),
+            settled: theta_d.map(|d| rule.settled_at_end(samples, d)),
+            settling_time: theta_d.and_then(|d| rule.settling_time(samples, d)),
             final_theta: last.state.theta,
             final_phi_dot: last.state.alpha,
             final_j_lt: last.momenta.j_lt,

@@ -141,6 +141,7 @@ mod tests {
             engine: "e".into(),
             scenario: "s".into(),
             samples,
+            switches: Vec::new(),
         };
         let f = per_cycle(&run, period).unwrap();
         assert_eq!(f.cycles, 4);

@@ -2,7 +2,7 @@
 //! [`Accuracy`] into limits.
 //!
 //! Every limit comes from the engine's own stated measurement (declared
-//! once in the engine's crate) or from a band of [`crate::bands`]. The
+//! once in the engine's crate) or from [`models::Settle`]'s band. The
 //! policy is the same for every engine:
 //! - open loop, the agreement limit is the engine's measured bound;
 //! - closed loop, it is that bound scaled by the scenario's measured
@@ -35,7 +35,6 @@
 use models::{Accuracy, Measured, Scenario};
 use serde::Serialize;
 
-use crate::bands::HEADING_BAND;
 use crate::extrapolation::{ModelError, Scalar};
 use crate::metrics::EngineMetrics;
 
@@ -87,8 +86,8 @@ pub enum Quantity {
     /// Largest |lateral slip| over dt·max|v|(|θ̇| + |α|): the slip of a
     /// velocity-level constraint in units of its first-order defect.
     LateralSlipRelative,
-    /// |θ − θ_d| at the end of a closed-loop run whose reference settles
-    /// within [`HEADING_BAND`] of θ_d (rad).
+    /// |θ − θ_d| at the end of a closed-loop run whose reference ends
+    /// settled ([`models::Settle::DEFAULT`]) on θ_d (rad).
     FinalHeadingError,
     /// Largest |φ_engine − φ_commanded| (rad).
     HingeError,
@@ -178,8 +177,8 @@ const OUTCOME: Measured = Measured::new(
 
 /// A closed loop whose reference settles must settle too.
 const SETTLES: Measured = Measured::new(
-    HEADING_BAND,
-    "the settling band; applied where the reference settles",
+    models::Settle::DEFAULT.band,
+    "the settling band; applied where the reference ends settled",
 );
 
 /// The gates an engine of this accuracy is judged by, in table order.

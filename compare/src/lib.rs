@@ -14,8 +14,8 @@
 //! - [`metrics`]: one engine's run against the reference, with its own
 //!   diagnostics (slip, hinge error, energy drift, outcomes);
 //! - [`gates`]: the gate kinds and the one policy that turns an engine's
-//!   measured accuracy into limits; [`bands`]: the bands that give the
-//!   paper's words a number;
+//!   measured accuracy into limits ("settled" is [`models::Settle`]'s, one
+//!   rule for the gates, the claims and the sweeps);
 //! - [`scales`]: the rates and lengths limits are stated in, so that they
 //!   carry over between scenarios;
 //! - [`comparison`]: one scenario on several engines, measured and judged;
@@ -38,7 +38,6 @@
 //!   runs; [`series`]: the small statistics they use.
 
 pub mod amplification;
-pub mod bands;
 pub mod claims;
 pub mod comparison;
 pub mod convergence;

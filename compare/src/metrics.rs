@@ -6,9 +6,8 @@ use std::time::{Duration, Instant};
 use models::{Control, Engine, EngineError, Scenario, Trajectory};
 use serde::Serialize;
 
-use crate::bands::HEADING_BAND;
 use crate::difference::{Differences, PerQuantity};
-use crate::series::{max_abs_in, settling_time};
+use crate::series::max_abs_in;
 use crate::shadow::Shadow;
 use crate::torque::{torque_check, work_energy, TorqueCheck, WorkEnergy};
 
@@ -39,7 +38,7 @@ pub struct Outcomes {
     pub final_heading: f64,
     /// J_LT at the end (kg·m/s).
     pub final_j_lt: f64,
-    /// First time after which |θ − θ_d| stays inside [`HEADING_BAND`] (s).
+    /// [`models::Settle::DEFAULT`]'s settling time on the final θ_d (s).
     pub settling_time: Option<f64>,
     /// |φ̇| at the end (rad/s).
     pub final_hinge_rate: f64,
@@ -190,7 +189,7 @@ pub fn outcomes(scenario: &Scenario, run: &Trajectory) -> Option<Outcomes> {
     Some(Outcomes {
         final_heading: last.state.theta,
         final_j_lt: last.momenta.j_lt,
-        settling_time: settling_time(run, theta_d, HEADING_BAND),
+        settling_time: models::Settle::DEFAULT.settling_time(&run.samples, theta_d),
         final_hinge_rate: last.state.alpha.abs(),
         late_j_rw_amplitude: max_abs_in(run, 0.75 * end, end, |s| s.momenta.j_rw),
     })

@@ -18,20 +18,6 @@ pub fn max_abs_in(trajectory: &Trajectory, from: f64, to: f64, f: impl Fn(&Sampl
         .fold(0.0, f64::max)
 }
 
-/// The first time (s) from which |θ − θ_d| stays below `band` to the end of
-/// the run, or `None` if it never settles.
-pub fn settling_time(trajectory: &Trajectory, theta_d: f64, band: f64) -> Option<f64> {
-    let samples = &trajectory.samples;
-    let outside = samples
-        .iter()
-        .rposition(|s| (s.state.theta - theta_d).abs() >= band);
-    match outside {
-        None => Some(samples[0].state.t),
-        Some(i) if i + 1 < samples.len() => Some(samples[i + 1].state.t),
-        Some(_) => None,
-    }
-}
-
 /// Pearson correlation of two quantities over the whole run.
 pub fn correlation(
     trajectory: &Trajectory,

@@ -59,6 +59,9 @@ pub struct Shadow {
 /// of `window` seconds: a whole number of the scenario's samples.
 pub fn shadow(scenario: &Scenario, run: &Trajectory, window: f64) -> Result<Shadow, CompareError> {
     let per_window = samples_per_window(scenario, window)?;
+    // Restarted references switch where the run switched: a stage that ends
+    // when settled must not start its settling clock afresh in each window.
+    let scenario = &scenario.replaying(&run.switches);
     let samples = &run.samples;
     let mut windows = Vec::new();
     let mut dropped_slip = 0.0f64;

@@ -112,8 +112,11 @@ fn command_jumps(scenario: &Scenario) -> Vec<f64> {
 /// The torque check of `run` on `scenario`; `None` where the run reports
 /// no torque.
 pub fn torque_check(scenario: &Scenario, run: &Trajectory) -> Option<TorqueCheck> {
-    let schedule = scenario.schedule();
-    let jumps = command_jumps(scenario);
+    // The run's own switches: a stage that ends when settled ended where
+    // this run's heading settled.
+    let replayed = scenario.replaying(&run.switches);
+    let schedule = replayed.schedule();
+    let jumps = command_jumps(&replayed);
     // A run no longer than the settling is judged whole.
     let settling = |t: f64| {
         scenario.duration > SERVO_SETTLING
@@ -205,7 +208,10 @@ pub fn work_energy(scenario: &Scenario, run: &Trajectory) -> Option<WorkEnergy> 
     // the interval across it to the trapezoid rule, a jump inside it that
     // no rule through the samples resolves (validation only puts switches
     // on the step grid, the built-ins put them on the sample grid).
-    let jumps = command_jumps(scenario);
+    // The run's own switches: a stage that ends when settled ended where
+    // this run's heading settled.
+    let replayed = scenario.replaying(&run.switches);
+    let jumps = command_jumps(&replayed);
     let tolerance = 1e-9 * scenario.sample;
     let mut segments: Vec<(usize, usize, bool)> = Vec::new();
     let mut start = 0;

@@ -110,6 +110,17 @@ const TIME_TOLERANCE: f64 = 1e-6;
 pub fn read(path: &Path, name: &str, scenario: &Scenario) -> Result<Trajectory, CliError> {
     let file = path.display().to_string();
     let bad = |what: String| CliError::Input(format!("{file}: {what}"));
+    // The switches of a run made elsewhere are those fixed in advance; a
+    // stage that ends when settled ended wherever that simulator's heading
+    // settled, which its rows do not record.
+    let schedule = scenario.schedule();
+    if scenario.control.ends_when_settled() {
+        return Err(bad(format!(
+            "scenario `{}` has a stage that ends when settled, and a trajectory made elsewhere does not \
+             record where it switched: judge it on a scenario with a fixed `until`",
+            scenario.name
+        )));
+    }
     let mut reader = ::csv::ReaderBuilder::new()
         .trim(::csv::Trim::All)
         .from_path(path)
@@ -236,6 +247,7 @@ pub fn read(path: &Path, name: &str, scenario: &Scenario) -> Result<Trajectory, 
         engine: name.to_string(),
         scenario: scenario.name.clone(),
         samples,
+        switches: schedule.switches().to_vec(),
     })
 }
 

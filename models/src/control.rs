@@ -33,15 +33,78 @@ pub enum Control {
     TwoStep { stages: Vec<Stage> },
 }
 
-/// One stage of a [`Control::TwoStep`] controller: active from the previous
-/// stage's `until` (or t = 0) to its own `until` (s); the last stage has none.
+/// One stage of a [`Control::TwoStep`] controller: active from the end of
+/// the previous stage (or t = 0) to its own `until`; the last stage has
+/// none.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Stage {
     pub k: f64,
     pub theta_d: f64,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub until: Option<f64>,
+    pub until: Option<Until>,
+    /// With `until = "settled"`: the time (s) at which the stage ends
+    /// anyway if the heading has not settled by then.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deadline: Option<f64>,
+}
+
+/// When a stage ends: at a time (s), written as a number, or once the
+/// heading has settled on the stage's θ_d ([`crate::Settle::DEFAULT`],
+/// checked on the step grid), written `"settled"`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Until {
+    At(f64),
+    Settled,
+}
+
+impl Until {
+    /// The fixed end time (s), if the stage has one.
+    pub fn time(self) -> Option<f64> {
+        match self {
+            Until::At(t) => Some(t),
+            Until::Settled => None,
+        }
+    }
+}
+
+impl Serialize for Until {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Until::At(t) => serializer.serialize_f64(*t),
+            Until::Settled => serializer.serialize_str("settled"),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Until {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Until, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = Until;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a time in s or \"settled\"")
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<Until, E> {
+                Ok(Until::At(v))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<Until, E> {
+                Ok(Until::At(v as f64))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<Until, E> {
+                Ok(Until::At(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Until, E> {
+                match v {
+                    "settled" => Ok(Until::Settled),
+                    other => Err(E::custom(format!(
+                        "until = {other:?}: expected a time in s or \"settled\""
+                    ))),
+                }
+            }
+        }
+        deserializer.deserialize_any(Visitor)
+    }
 }
 
 /// The control law in force between two switch times: what an integrator
@@ -88,6 +151,12 @@ impl Control {
         }
     }
 
+    /// Whether a stage ends when the heading has settled, so that where it
+    /// switches depends on the run.
+    pub fn ends_when_settled(&self) -> bool {
+        matches!(self, Control::TwoStep { stages } if stages.iter().any(|s| s.until == Some(Until::Settled)))
+    }
+
     /// Closed-loop controllers feed back the engine's own heading.
     pub fn is_closed_loop(&self) -> bool {
         matches!(self, Control::Heading { .. } | Control::TwoStep { .. })
@@ -121,8 +190,11 @@ impl Control {
 
     /// The same controller as seen by a run that starts at time `t0` (s) of
     /// this one: the sine gait's phase advanced by ω·t0, two-step stages
-    /// that ended by `t0` dropped and the rest's `until` moved back by `t0`.
-    /// What a reference restarted mid-run integrates.
+    /// that ended by `t0` dropped and the rest's `until` (and `deadline`)
+    /// moved back by `t0`. What a reference restarted mid-run integrates;
+    /// a stage that ends when settled is best first fixed at the switch the
+    /// run took ([`Control::with_switch_times`]), since a restarted run
+    /// would start its settling clock afresh.
     pub fn after(&self, t0: f64) -> Control {
         match self {
             Control::Sine {
@@ -137,10 +209,38 @@ impl Control {
             Control::TwoStep { stages } => Control::TwoStep {
                 stages: stages
                     .iter()
-                    .filter(|s| s.until.is_none_or(|until| until > t0))
+                    .filter(|s| s.until.and_then(Until::time).is_none_or(|until| until > t0))
                     .map(|s| Stage {
-                        until: s.until.map(|until| until - t0),
+                        until: s.until.map(|until| match until {
+                            Until::At(t) => Until::At(t - t0),
+                            Until::Settled => Until::Settled,
+                        }),
+                        deadline: s.deadline.map(|d| d - t0),
                         ..*s
+                    })
+                    .collect(),
+            },
+            other => other.clone(),
+        }
+    }
+
+    /// This controller with each stage that ends when settled ending
+    /// instead at the time (s) of `times` in its place: the switches a run
+    /// took, in stage order, so that a run that replays it switches at the
+    /// same instant. Stages without a time in `times` are kept as they are.
+    pub fn with_switch_times(&self, times: &[f64]) -> Control {
+        match self {
+            Control::TwoStep { stages } => Control::TwoStep {
+                stages: stages
+                    .iter()
+                    .enumerate()
+                    .map(|(i, s)| match (s.until, times.get(i)) {
+                        (Some(Until::Settled), Some(&t)) => Stage {
+                            until: Some(Until::At(t)),
+                            deadline: None,
+                            ..*s
+                        },
+                        _ => *s,
                     })
                     .collect(),
             },
@@ -199,6 +299,7 @@ fn validate_stages(stages: &[Stage]) -> Result<(), ModelError> {
         ));
     }
     let mut previous_until = 0.0;
+    let mut after_settled = false;
     for (i, stage) in stages.iter().enumerate() {
         let field = |name: &str| format!("control.stages[{i}].{name}");
         finite(&field("k"), stage.k)?;
@@ -217,8 +318,15 @@ fn validate_stages(stages: &[Stage]) -> Result<(), ModelError> {
                     "missing: every stage but the last needs `until`",
                 ))
             }
-            (Some(until), false) => {
+            (Some(Until::At(until)), false) => {
                 finite(&field("until"), until)?;
+                if after_settled {
+                    return Err(ModelError::invalid(
+                        field("until"),
+                        "a fixed time after a stage that ends when settled: that stage's end is not known \
+                         in advance, so the stages after it end when settled too (or are the last)",
+                    ));
+                }
                 if until <= previous_until {
                     return Err(ModelError::invalid(
                         field("until"),
@@ -227,7 +335,26 @@ fn validate_stages(stages: &[Stage]) -> Result<(), ModelError> {
                 }
                 previous_until = until;
             }
+            (Some(Until::Settled), false) => {
+                after_settled = true;
+                if let Some(deadline) = stage.deadline {
+                    finite(&field("deadline"), deadline)?;
+                    if deadline <= previous_until {
+                        return Err(ModelError::invalid(
+                            field("deadline"),
+                            format!("{deadline} must be after {previous_until}"),
+                        ));
+                    }
+                    previous_until = deadline;
+                }
+            }
             (None, true) => {}
+        }
+        if stage.deadline.is_some() && stage.until != Some(Until::Settled) {
+            return Err(ModelError::invalid(
+                field("deadline"),
+                "applies only to a stage with until = \"settled\"",
+            ));
         }
     }
     Ok(())
@@ -266,19 +393,21 @@ mod tests {
                 Stage {
                     k: 10.0,
                     theta_d: 0.2,
-                    until: Some(20.0),
+                    until: Some(Until::At(20.0)),
+                    deadline: None,
                 },
                 Stage {
                     k: 1.0,
                     theta_d: 0.0,
                     until: None,
+                    deadline: None,
                 },
             ],
         };
         let Control::TwoStep { stages } = two.after(5.0) else {
             panic!("stays two-step")
         };
-        assert_eq!(stages[0].until, Some(15.0));
+        assert_eq!(stages[0].until, Some(Until::At(15.0)));
         let Control::TwoStep { stages } = two.after(20.0) else {
             panic!("stays two-step")
         };

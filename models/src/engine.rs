@@ -11,6 +11,7 @@ use crate::error::readable;
 use crate::momentum::Momenta;
 use crate::params::Params;
 use crate::scenario::Scenario;
+use crate::schedule::Switch;
 use crate::state::State;
 
 /// Largest |lateral slip| (m/s) a run may show before it is stopped as
@@ -52,6 +53,10 @@ pub trait Simulation {
     /// continuously. `None` where there is none to report yet: an engine
     /// that applies torque per step has applied none at t = 0.
     fn hinge_torque(&self) -> Option<f64>;
+    /// The two-step switches the run has taken so far: fixed ones, and
+    /// where a stage ends when settled, the step at which this engine's own
+    /// heading settled ([`crate::schedule`]).
+    fn switches(&self) -> Vec<Switch>;
     /// Hinge tracking error φ_engine − φ_commanded (rad): how far the engine's
     /// hinge is from the angle the controller asked for. Zero for engines that
     /// impose φ exactly.
@@ -98,6 +103,8 @@ pub struct Trajectory {
     pub engine: String,
     pub scenario: String,
     pub samples: Vec<Sample>,
+    /// The two-step switches the run took (none for other controls).
+    pub switches: Vec<Switch>,
 }
 
 impl Trajectory {
@@ -112,7 +119,7 @@ impl Trajectory {
 /// at the final time.
 pub fn run(engine: &dyn Engine, scenario: &Scenario) -> Result<Trajectory, EngineError> {
     let mut samples = Vec::with_capacity(scenario.sample_count());
-    run_each(engine, scenario, |s| {
+    let switches = run_each(engine, scenario, |s| {
         samples.push(*s);
         Ok::<(), EngineError>(())
     })?;
@@ -120,17 +127,19 @@ pub fn run(engine: &dyn Engine, scenario: &Scenario) -> Result<Trajectory, Engin
         engine: engine.name().to_string(),
         scenario: scenario.name.clone(),
         samples,
+        switches,
     })
 }
 
 /// Runs `scenario` on `engine` and hands each sample to `each` as it is
 /// taken, holding none: memory does not grow with the run's length. The
-/// first error, the engine's or `each`'s, stops the run.
+/// first error, the engine's or `each`'s, stops the run. Returns the
+/// switches the run took.
 pub fn run_each<E: From<EngineError>>(
     engine: &dyn Engine,
     scenario: &Scenario,
     mut each: impl FnMut(&Sample) -> Result<(), E>,
-) -> Result<(), E> {
+) -> Result<Vec<Switch>, E> {
     let mut sim = engine.start(scenario)?;
     let params = engine.model_params(scenario);
     let mut done = 0;
@@ -139,7 +148,7 @@ pub fn run_each<E: From<EngineError>>(
         done = step;
         each(&observe(engine.name(), &params, sim.as_ref())?)?;
     }
-    Ok(())
+    Ok(sim.switches())
 }
 
 fn observe(engine: &str, params: &Params, sim: &dyn Simulation) -> Result<Sample, EngineError> {

@@ -22,7 +22,7 @@
 
 use crate::control::Law;
 use crate::scenario::Scenario;
-use crate::schedule::Schedule;
+use crate::schedule::{Schedule, Switch};
 
 /// The command over one step: where it starts and where it ends.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -82,6 +82,11 @@ impl HingeCommand {
         self.alpha
     }
 
+    /// The switches the run has taken so far.
+    pub fn switches(&self) -> Vec<Switch> {
+        self.schedule.switches().to_vec()
+    }
+
     /// The law in force over the next step.
     pub fn law(&self) -> Law {
         self.schedule.law_at(self.steps_done)
@@ -90,6 +95,8 @@ impl HingeCommand {
     /// Advances the command over the next step from the engine's heading
     /// θ (rad) and turning rate θ̇ (rad/s) at the step's start.
     pub fn advance(&mut self, theta: f64, theta_dot: f64) -> CommandStep {
+        // A stage that ends when settled ends on the engine's own heading.
+        self.schedule.observe(self.steps_done, theta, theta_dot);
         let half = 0.5 * self.dt;
         let t = self.steps_done as f64 * self.dt;
         let alpha_dot = self.law().alpha_dot(t + half, theta + half * theta_dot);

@@ -38,7 +38,7 @@ pub mod sweep;
 pub mod torque;
 
 pub use accuracy::{Accuracy, Convergence, Measured};
-pub use control::{Control, Law, Stage};
+pub use control::{Control, Law, Stage, Until};
 pub use engine::{
     check_limits, run, run_each, Engine, EngineError, Sample, Simulation, Trajectory, HINGE_LIMIT,
     SLIP_LIMIT,
@@ -48,7 +48,7 @@ pub use hinge::{CommandStep, HingeCommand};
 pub use momentum::{Momenta, TailVelocity};
 pub use params::Params;
 pub use scenario::{builtin, builtin_names, Initial, Scenario};
-pub use schedule::Schedule;
+pub use schedule::{Schedule, Switch, SwitchCause};
 pub use settle::{Settle, SettleClock};
 pub use state::State;
 pub use sweep::{Axis, Cell, Sweep};

@@ -108,6 +108,10 @@ const BUILTINS: &[(&str, &str)] = &[
     ("heading-k10", include_str!("../scenarios/heading-k10.toml")),
     ("two-step", include_str!("../scenarios/two-step.toml")),
     (
+        "two-step-20s",
+        include_str!("../scenarios/two-step-20s.toml"),
+    ),
+    (
         "locked-c1-negative",
         include_str!("../scenarios/locked-c1-negative.toml"),
     ),
@@ -295,8 +299,10 @@ impl Scenario {
             // The switch must fall on a step boundary, so that every engine
             // switches at the same instant (see `crate::schedule`).
             for (i, stage) in stages.iter().enumerate() {
-                if let Some(until) = stage.until {
-                    let field = format!("control.stages[{i}].until");
+                let fixed = stage.until.and_then(crate::control::Until::time);
+                let ends = [("until", fixed), ("deadline", stage.deadline)];
+                for (name, until) in ends.into_iter().filter_map(|(n, t)| Some((n, t?))) {
+                    let field = format!("control.stages[{i}].{name}");
                     whole_steps(&field, until, self.dt)?;
                     if until >= self.duration {
                         return Err(ModelError::invalid(
@@ -322,6 +328,19 @@ impl Scenario {
             ));
         }
         Ok(())
+    }
+
+    /// This scenario as a run of it switched: each stage that ends when
+    /// settled ends at the step the run's `switches` say. What a measurement
+    /// of the run (its torque segments, a reference restarted from its
+    /// state) must use, since the run's heading, not the scenario, decided
+    /// the switch.
+    pub fn replaying(&self, switches: &[crate::schedule::Switch]) -> Scenario {
+        let times: Vec<f64> = switches.iter().map(|s| s.step as f64 * self.dt).collect();
+        Scenario {
+            control: self.control.with_switch_times(&times),
+            ..self.clone()
+        }
     }
 
     /// Which control law governs which step.

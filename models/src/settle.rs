@@ -6,6 +6,7 @@
 //! needed: the heading crosses θ_d fast (|θ̇| up to 1 rad/s on the heading
 //! built-ins) and turns back slowly far from it, and neither alone is rest.
 
+use crate::engine::Sample;
 use crate::state::State;
 
 /// The rule: |θ − θ_d| < `band` (rad) and |θ̇| < `rate` (rad/s), for `hold`
@@ -37,40 +38,42 @@ impl Settle {
 
     /// Whether `state` is at rest on `theta_d` at its instant.
     pub fn holds(&self, state: &State, theta_d: f64) -> bool {
-        (state.theta - theta_d).abs() < self.band && state.theta_dot.abs() < self.rate
+        self.holds_at(state.theta, state.theta_dot, theta_d)
     }
 
-    /// The settling time (s): the first instant at which the rule has held
-    /// for `hold` seconds at every state seen since it began to hold, or
-    /// `None` if it never does. States come in time order.
-    pub fn settling_time<'a>(
-        &self,
-        states: impl IntoIterator<Item = &'a State>,
-        theta_d: f64,
-    ) -> Option<f64> {
+    /// Whether a heading θ (rad) turning at θ̇ (rad/s) is at rest on
+    /// `theta_d`.
+    pub fn holds_at(&self, theta: f64, theta_dot: f64, theta_d: f64) -> bool {
+        (theta - theta_d).abs() < self.band && theta_dot.abs() < self.rate
+    }
+
+    /// The settling time (s) of a run's samples (in time order): the first
+    /// instant at which the rule has held for `hold` seconds at every
+    /// sample since it began to hold, or `None` if it never does.
+    pub fn settling_time(&self, samples: &[Sample], theta_d: f64) -> Option<f64> {
         let mut clock = SettleClock::new(*self, theta_d);
-        states.into_iter().find_map(|s| clock.observe(s))
+        samples.iter().find_map(|s| clock.observe(&s.state))
     }
 
-    /// Whether the rule holds at every state of the last `hold` seconds of
-    /// a run whose states are `states` (in time order, the last the end).
-    pub fn settled_at_end(&self, states: &[State], theta_d: f64) -> bool {
-        let Some(end) = states.last() else {
+    /// Whether the rule holds at every sample of the last `hold` seconds of
+    /// a run (samples in time order, the last the end).
+    pub fn settled_at_end(&self, samples: &[Sample], theta_d: f64) -> bool {
+        let (Some(first), Some(end)) = (samples.first(), samples.last()) else {
             return false;
         };
-        if end.t - states[0].t < self.hold {
+        if end.state.t - first.state.t < self.hold {
             return false;
         }
-        states
+        samples
             .iter()
             .rev()
-            .take_while(|s| s.t >= end.t - self.hold)
-            .all(|s| self.holds(s, theta_d))
+            .take_while(|s| s.state.t >= end.state.t - self.hold)
+            .all(|s| self.holds(&s.state, theta_d))
     }
 }
 
 /// [`Settle`] fed one state at a time, as a run produces them.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SettleClock {
     rule: Settle,
     theta_d: f64,
@@ -89,12 +92,21 @@ impl SettleClock {
     /// The settling time once the rule has held for `hold` seconds up to
     /// this state; `None` before.
     pub fn observe(&mut self, state: &State) -> Option<f64> {
-        if !self.rule.holds(state, self.theta_d) {
+        self.observe_at(state.t, state.theta, state.theta_dot)
+    }
+
+    /// [`SettleClock::observe`] from the time t (s), heading θ (rad) and
+    /// turning rate θ̇ (rad/s) alone: what an engine that drives a hinge
+    /// command knows at a step's start.
+    pub fn observe_at(&mut self, t: f64, theta: f64, theta_dot: f64) -> Option<f64> {
+        if !self.rule.holds_at(theta, theta_dot, self.theta_d) {
             self.since = None;
             return None;
         }
-        let since = *self.since.get_or_insert(state.t);
-        (state.t - since >= self.rule.hold).then_some(state.t)
+        let since = *self.since.get_or_insert(t);
+        // The hold is counted on the step grid: allow for the rounding of
+        // n·dt, so that 2 s of 1 ms steps is 2 s.
+        (t - since >= self.rule.hold - 1e-9).then_some(t)
     }
 }
 
@@ -102,12 +114,19 @@ impl SettleClock {
 mod tests {
     use super::*;
 
-    fn at(t: f64, theta: f64, theta_dot: f64) -> State {
-        State {
-            t,
-            theta,
-            theta_dot,
-            ..State::default()
+    fn at(t: f64, theta: f64, theta_dot: f64) -> Sample {
+        Sample {
+            state: State {
+                t,
+                theta,
+                theta_dot,
+                ..State::default()
+            },
+            momenta: crate::Momenta::default(),
+            lateral_slip: 0.0,
+            kinetic_energy: 0.0,
+            tau: None,
+            hinge_error: 0.0,
         }
     }
 
@@ -119,7 +138,7 @@ mod tests {
             hold: 1.0,
         };
         // In the band but fast at 0.5 s (a crossing), then at rest from 1 s.
-        let states: Vec<State> = (0..=40)
+        let states: Vec<Sample> = (0..=40)
             .map(|i| {
                 let t = f64::from(i) * 0.1;
                 match i {
@@ -138,7 +157,7 @@ mod tests {
         // Leaving the band in the last second undoes "settled at the end",
         // not the settling time already reached.
         let mut late = states.clone();
-        late[38].theta = 0.5;
+        late[38].state.theta = 0.5;
         assert!(!rule.settled_at_end(&late, 0.0));
         assert!(rule.settling_time(&late, 0.0).is_some());
     }

@@ -618,7 +618,7 @@ mod tests {
         let s = Sweep::from_toml(
             r#"
             name = "t"
-            base = "two-step"
+            base = "two-step-20s"
             set = { duration = 30 }
             [[axes]]
             key = "control.stages.0.theta_d"

@@ -155,6 +155,10 @@ impl Simulation for MujocoSimulation {
         Ok(())
     }
 
+    fn switches(&self) -> Vec<models::Switch> {
+        self.command.switches()
+    }
+
     fn state(&self) -> State {
         let q = self.data.qpos();
         let v = self.data.qvel();

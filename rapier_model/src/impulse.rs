@@ -139,6 +139,10 @@ impl Simulation for ImpulseSimulation {
         model::check_finite("rapier-impulse", &self.state())
     }
 
+    fn switches(&self) -> Vec<models::Switch> {
+        self.command.switches()
+    }
+
     fn state(&self) -> State {
         let tail = &self.world.bodies[self.tail];
         let head = &self.world.bodies[self.head];

@@ -329,6 +329,10 @@ impl Simulation for MultibodySimulation {
         model::check_finite("rapier", &self.state())
     }
 
+    fn switches(&self) -> Vec<models::Switch> {
+        self.command.switches()
+    }
+
     fn state(&self) -> State {
         self.model.state(model::time_at(self.steps_done, self.dt))
     }

@@ -42,12 +42,14 @@ pub fn random_scenario(rng: &mut ChaCha8Rng, kind: &str, duration: f64) -> Scena
                 Stage {
                     k: rng.gen_range(2.0..10.0),
                     theta_d: rng.gen_range(-0.5..0.5),
-                    until: Some(duration / 2.0),
+                    until: Some(models::Until::At(duration / 2.0)),
+                    deadline: None,
                 },
                 Stage {
                     k: rng.gen_range(0.5..2.0),
                     theta_d: 0.0,
                     until: None,
+                    deadline: None,
                 },
             ],
         },

@@ -9,14 +9,14 @@ use rayon::prelude::*;
 
 #[test]
 fn every_two_decimal_switch_time_runs_on_the_reference() {
-    let base = models::builtin("two-step").expect("built-in");
+    let base = models::builtin("two-step-20s").expect("built-in");
     let failures: Vec<String> = (1..6000u32)
         .into_par_iter()
         .filter_map(|hundredths| {
             let mut s = base.clone();
             let until = f64::from(hundredths) / 100.0;
             if let models::Control::TwoStep { stages } = &mut s.control {
-                stages[0].until = Some(until);
+                stages[0].until = Some(models::Until::At(until));
             }
             // Half a second past the switch: the switch is under test.
             s.duration = until + 0.5;

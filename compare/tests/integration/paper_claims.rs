@@ -9,10 +9,11 @@ use compare::claims::{claim_runs, judge};
 use models::Engine;
 
 /// Claims that do not hold with the default parameters, measured on the
-/// reference: two-step control never settles back to θ_d = 0 — after the
-/// switch to k = 1 at t = 20 s the heading swings wider (|θ| up to ≈1.3 rad)
-/// and φ̇ ends near −4 rad/s at 60 s.
-const KNOWN_NOT_HOLDING: &[&str] = &["two-step-rest"];
+/// reference: two-step control never settles back to θ_d = 0, whether it
+/// switches to k = 1 once settled on the overshoot (at 23.494 s: θ ends at
+/// −1.42 rad, φ̇ at −3.49 rad/s at 60 s) or at a fixed 20 s (θ ends at
+/// 1.02 rad, φ̇ at −4.11 rad/s).
+const KNOWN_NOT_HOLDING: &[&str] = &["two-step-rest", "two-step-20s-rest"];
 
 fn check(engine: &dyn Engine) {
     let runs: BTreeMap<_, _> = claim_runs()

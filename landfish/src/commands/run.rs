@@ -40,7 +40,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         buffer.clear();
         Ok(())
     };
-    models::run_each(engine.as_ref(), &scenario, |sample| {
+    let switches = models::run_each(engine.as_ref(), &scenario, |sample| {
         if buffer.len() >= CHUNK {
             flush(&mut buffer)?;
         }
@@ -48,8 +48,25 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         Ok::<(), CliError>(())
     })?;
     flush(&mut buffer)?;
-    match out {
-        Some(file) => file.finish(),
-        None => Ok(()),
+    if let Some(file) = out {
+        file.finish()?;
     }
+    // Where a stage ended when settled, say where: the rows do not.
+    if !scenario.control.ends_when_settled() {
+        return Ok(());
+    }
+    let decimals = (-scenario.dt.log10()).ceil().max(0.0) as usize;
+    for (i, s) in switches.iter().enumerate() {
+        let cause = match s.cause {
+            models::SwitchCause::Time => "its until",
+            models::SwitchCause::Settled => "settled",
+            models::SwitchCause::Deadline => "its deadline, not settled",
+        };
+        eprintln!(
+            "{}: stage {i} ended at t = {:.decimals$} s ({cause})",
+            engine.name(),
+            s.step as f64 * scenario.dt
+        );
+    }
+    Ok(())
 }

@@ -305,7 +305,7 @@ fn design_section(h: &mut String, result: &SweepResult, figures: &[(String, Stri
     let _ = write!(
         h,
         "<h2 id=\"two-step-design\">Two-step design</h2>\n<p>The paper's two-step controller (k1 = 10 towards the overshoot \
-         θ_d1 until 20 s, then k2 towards 0) over θ_d1 and k2, {} s, on a {} grid (<code>landfish sweep --spec {}</code>; \
+         θ_d1 until settled there, at 40 s at the latest, then k2 towards 0) over θ_d1 and k2, {} s, on a {} grid (<code>landfish sweep --spec {}</code>; \
          the full map is <code>--spec two-step-design</code>). Success is settled on θ_d = 0 (|θ| &lt; 0.02 rad and \
          |θ̇| &lt; 0.05 rad/s for the last 2 s) with |φ̇| &lt; {AT_REST} rad/s at the end. On the reference {wins} of {} \
          cells succeed. ",

@@ -197,21 +197,29 @@ fn bounded_run(
         }
         Ok(())
     });
-    let stop = match result {
-        Ok(()) => None,
-        Err(Stop::Alpha { t, alpha, limit }) => Some((
-            Status::Diverged,
-            format!("|alpha| passed max_alpha = {limit} rad/s at t = {t} s (alpha = {alpha:.4})"),
-        )),
+    let (stop, switches) = match result {
+        Ok(switches) => (None, switches),
+        Err(Stop::Alpha { t, alpha, limit }) => (
+            Some((
+                Status::Diverged,
+                format!(
+                    "|alpha| passed max_alpha = {limit} rad/s at t = {t} s (alpha = {alpha:.4})"
+                ),
+            )),
+            Vec::new(),
+        ),
         Err(Stop::Engine(e @ EngineError::Diverged { .. })) => {
-            Some((Status::Diverged, e.to_string()))
+            (Some((Status::Diverged, e.to_string())), Vec::new())
         }
-        Err(Stop::Engine(e @ EngineError::Failed { .. })) => Some((Status::Failed, e.to_string())),
+        Err(Stop::Engine(e @ EngineError::Failed { .. })) => {
+            (Some((Status::Failed, e.to_string())), Vec::new())
+        }
     };
     let trajectory = Trajectory {
         engine: engine.name().to_string(),
         scenario: cell.scenario.name.clone(),
         samples,
+        switches,
     };
     (trajectory, stop)
 }

@@ -62,12 +62,14 @@ pub fn random_scenario(rng: &mut ChaCha8Rng, kind: usize) -> Scenario {
                 Stage {
                     k: rng.gen_range(5.0..10.0),
                     theta_d,
-                    until: Some(2.0),
+                    until: Some(models::Until::At(2.0)),
+                    deadline: None,
                 },
                 Stage {
                     k: rng.gen_range(1.0..3.0),
                     theta_d: theta_d - 0.2,
                     until: None,
+                    deadline: None,
                 },
             ],
         },

@@ -8,6 +8,7 @@ mod determinism;
 mod edges;
 mod outputs;
 mod position;
+mod settled_switch;
 mod sweep;
 mod symmetry;
 mod torque;

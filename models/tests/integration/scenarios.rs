@@ -53,7 +53,7 @@ fn builtins_follow_the_paper() {
         assert_eq!(s.control, Control::Heading { k, theta_d: 0.0 });
         assert_eq!((s.initial.theta, s.duration), (0.5, 40.0));
     }
-    let two = models::builtin("two-step").unwrap();
+    let two = models::builtin("two-step-20s").unwrap();
     assert_eq!(
         two.schedule().switch_steps().collect::<Vec<_>>(),
         vec![20_000]
@@ -123,7 +123,7 @@ fn bad_timing_is_named() {
 
 #[test]
 fn two_step_stages_are_checked() {
-    let base = include_str!("../../scenarios/two-step.toml");
+    let base = include_str!("../../scenarios/two-step-20s.toml");
     let e = error_of(&base.replace("until = 20.0\n", ""));
     assert!(e.contains("control.stages[0].until"), "{e}");
     let e = error_of(&base.replace("theta_d = 0.0\n", "theta_d = 0.0\nuntil = 50.0\n"));
@@ -142,7 +142,7 @@ fn sample_times_cover_zero_to_duration() {
 
 #[test]
 fn two_step_switches_at_until() {
-    let s = models::builtin("two-step").unwrap();
+    let s = models::builtin("two-step-20s").unwrap();
     let schedule = s.schedule();
     // until = 20 s at dt = 1e-3: step 19 999 is the first stage's last.
     assert_eq!(schedule.stage_at(19_999), 0);
@@ -153,7 +153,7 @@ fn two_step_switches_at_until() {
 
 #[test]
 fn a_switch_between_steps_is_rejected() {
-    let base = include_str!("../../scenarios/two-step.toml");
+    let base = include_str!("../../scenarios/two-step-20s.toml");
     let e = error_of(&base.replace("until = 20.0", "until = 20.0005"));
     assert!(
         e.starts_with("control.stages[0].until: 20.0005 must be a whole number of steps"),
@@ -163,7 +163,7 @@ fn a_switch_between_steps_is_rejected() {
 
 #[test]
 fn a_switch_at_or_after_the_end_is_refused() {
-    let base = include_str!("../../scenarios/two-step.toml");
+    let base = include_str!("../../scenarios/two-step-20s.toml");
     for until in ["60.0", "75.0"] {
         let e = error_of(&base.replace("until = 20.0", &format!("until = {until}")));
         assert!(
@@ -175,7 +175,7 @@ fn a_switch_at_or_after_the_end_is_refused() {
 
 #[test]
 fn too_many_stages_are_refused() {
-    let mut text = include_str!("../../scenarios/two-step.toml").to_string();
+    let mut text = include_str!("../../scenarios/two-step-20s.toml").to_string();
     let stages: String = (1..=1001)
         .map(|i| {
             format!(

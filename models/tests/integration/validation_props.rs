@@ -6,7 +6,7 @@
 //! `from_toml`), the path a user's file takes.
 
 use models::scenario::{MAX_SAMPLES, MAX_STEPS};
-use models::{Control, Initial, ModelError, Params, Scenario, Stage};
+use models::{Control, Initial, ModelError, Params, Scenario, Stage, Until};
 use proptest::prelude::*;
 
 const PARAM_NAMES: [&str; 6] = ["m_t", "m_h", "i_t", "i_h", "a", "b"];
@@ -121,7 +121,8 @@ fn stages_on(dt: f64, n: u64) -> impl Strategy<Value = Vec<Stage>> {
             .map(|(i, (k, theta_d, _))| Stage {
                 k,
                 theta_d,
-                until: cuts.get(i).map(|&c| c as f64 * dt),
+                until: cuts.get(i).map(|&c| Until::At(c as f64 * dt)),
+                deadline: None,
             })
             .collect()
     })
@@ -385,7 +386,7 @@ proptest! {
         let schedule = s.schedule();
         let untils: Vec<u64> = stages
             .iter()
-            .filter_map(|st| st.until)
+            .filter_map(|st| st.until.and_then(Until::time))
             .map(|u| (u / s.dt).round() as u64)
             .collect();
         prop_assert_eq!(schedule.switch_steps().collect::<Vec<_>>(), untils.clone());
@@ -403,9 +404,9 @@ proptest! {
     ) {
         let mut s = base();
         let mut stages = stages;
-        let until = stages[0].until.unwrap();
+        let until = stages[0].until.and_then(Until::time).unwrap();
         // Inside the step before the switch: never within rounding of the grid.
-        stages[0].until = Some(until - fraction * s.dt);
+        stages[0].until = Some(Until::At(until - fraction * s.dt));
         s.control = Control::TwoStep { stages };
         assert_rejected(&s, "control.stages[0].until")?;
     }
@@ -423,14 +424,14 @@ proptest! {
             // A stage but the last without `until`.
             0 => { stages[i].until = None; format!("control.stages[{i}].until") }
             // The last stage with one.
-            1 => { stages[n - 1].until = Some(1e9); format!("control.stages[{}].until", n - 1) }
+            1 => { stages[n - 1].until = Some(Until::At(1e9)); format!("control.stages[{}].until", n - 1) }
             // An `until` not after the previous one (or not after 0).
             2 => {
-                let previous = if i == 0 { 0.0 } else { stages[i - 1].until.unwrap() };
-                stages[i].until = Some(previous);
+                let previous = if i == 0 { 0.0 } else { stages[i - 1].until.and_then(Until::time).unwrap() };
+                stages[i].until = Some(Until::At(previous));
                 format!("control.stages[{i}].until")
             }
-            3 => { stages[i].until = Some(f64::NAN); format!("control.stages[{i}].until") }
+            3 => { stages[i].until = Some(Until::At(f64::NAN)); format!("control.stages[{i}].until") }
             _ => { stages[i].k = f64::INFINITY; format!("control.stages[{i}].k") }
         };
         let mut s = base();

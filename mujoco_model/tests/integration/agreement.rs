@@ -90,16 +90,21 @@ fn open_loop_builtins_pass_every_gate_of_the_stated_accuracy() {
 
 /// Measured, agreement gate (max |ΔJ_LT|, |ΔJ_RW|, |Δθ| over 1e-3·A), at
 /// 4 MuJoCo steps a harness step: heading-k5 0.0736 / 1.327 (A = 1327) =
-/// 0.055; heading-k10 2.874 / 28.44 (A = 2.844e4) = 0.101; two-step 5.024
-/// / 35.37 (A = 3.537e4) = 0.142 (at one step: 0.372, 0.267, 0.129). On
-/// heading-k10 and two-step the limit exceeds the range the reference
-/// sweeps (9.25 and 10.2), so the gate cannot fail there and says so; for
-/// those two the test pins the measured value instead (±[`BAND`]), the
+/// 0.055; heading-k10 2.874 / 28.44 (A = 2.844e4) = 0.101; two-step-20s
+/// 5.024 / 35.37 (A = 3.537e4) = 0.142 (at one step: 0.372, 0.267, 0.129);
+/// two-step (switching once settled) 2.763 / 23.80 (A = 2.380e4) = 0.116.
+/// On heading-k10 and both two-steps the limit exceeds the range the
+/// reference sweeps, so the gate cannot fail there and says so; for those
+/// the test pins the measured value instead (±[`BAND`]), the
 /// only way a change would be noticed. Final headings are within the
 /// settling band: 1.9e-3 rad (heading-k5), 2.1e-3 rad (heading-k10).
 #[test]
 fn closed_loop_builtins_pass_every_gate_of_the_stated_accuracy_times_the_amplification() {
-    let vacuous_measured = [("heading-k10", 2.874), ("two-step", 5.024)];
+    let vacuous_measured = [
+        ("heading-k10", 2.874),
+        ("two-step", 2.763),
+        ("two-step-20s", 5.024),
+    ];
     for name in models::builtin_names() {
         let s = builtin(name);
         if !s.control.is_closed_loop() {
@@ -125,7 +130,7 @@ fn closed_loop_builtins_pass_every_gate_of_the_stated_accuracy_times_the_amplifi
 /// The first 20 s of two-step: its first stage's heading law alone (a
 /// stage that would switch at the run's end is refused as input).
 fn two_step_first_stage() -> Scenario {
-    let mut s = builtin("two-step");
+    let mut s = builtin("two-step-20s");
     s.name = "two-step (first stage)".to_string();
     s.duration = 20.0;
     let models::Control::TwoStep { stages } = &s.control else {

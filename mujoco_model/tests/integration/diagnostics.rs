@@ -16,6 +16,7 @@ const MEASURED: &[(&str, f64, f64)] = &[
     ("heading-k5", 2.57e-4, 9.85e-7),
     ("heading-k10", 5.13e-4, 1.97e-6),
     ("two-step", 7.47e-4, 3.16e-6),
+    ("two-step-20s", 7.47e-4, 3.16e-6),
     ("locked-c1-negative", 1.20e-5, 2.25e-8),
 ];
 const HEADROOM: f64 = 1.25;

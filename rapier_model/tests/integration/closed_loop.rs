@@ -38,7 +38,8 @@ fn assert_within_discriminating_gates(agreements: &[Agreement]) {
     assert!(failed.is_empty(), "{failed:#?}");
 }
 
-/// heading-k5, heading-k10 and two-step (every closed-loop built-in).
+/// heading-k5, heading-k10, two-step and two-step-20s (every closed-loop
+/// built-in).
 #[test]
 fn closed_loop_builtins_are_within_the_amplified_limit() {
     let agreements: Vec<Agreement> = builtin_judgements()
@@ -46,7 +47,7 @@ fn closed_loop_builtins_are_within_the_amplified_limit() {
         .filter(|j| j.scenario.control.is_closed_loop())
         .flat_map(agreement_of)
         .collect();
-    assert_eq!(agreements.len(), 6, "three built-ins, two variants");
+    assert_eq!(agreements.len(), 8, "four built-ins, two variants");
     let failed: Vec<String> = agreements
         .iter()
         .filter(|a| !a.passed())

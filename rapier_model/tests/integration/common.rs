@@ -352,12 +352,14 @@ pub fn random_two_step(seed: u64, count: usize, dt: f64) -> Vec<Scenario> {
                 models::Stage {
                     k: uniform(&mut rng, 5.0, 10.0),
                     theta_d,
-                    until: Some(10.0),
+                    until: Some(models::Until::At(10.0)),
+                    deadline: None,
                 },
                 models::Stage {
                     k: uniform(&mut rng, 1.0, 3.0),
                     theta_d: theta_d - 0.2,
                     until: None,
+                    deadline: None,
                 },
             ];
             let alpha = uniform(&mut rng, -1.0, 1.0);

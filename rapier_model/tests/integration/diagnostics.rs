@@ -58,7 +58,7 @@ fn assert_gate(quantity: Quantity) -> usize {
 /// of slip and scale need not coincide.
 #[test]
 fn lateral_slip_is_the_first_order_defect_of_the_velocity_constraint() {
-    assert_eq!(assert_gate(Quantity::LateralSlipRelative), 12);
+    assert_eq!(assert_gate(Quantity::LateralSlipRelative), 14);
 }
 
 /// The hinge's tracking error against each variant's `hinge_error`.
@@ -69,11 +69,12 @@ fn lateral_slip_is_the_first_order_defect_of_the_velocity_constraint() {
 /// 60 s), against 1e-12. `rapier-impulse`'s motor row is solved together
 /// with the hinge's and the wheel's rows by one PGS sweep per substep, and
 /// what the sweep leaves is corrected in the next step's target, so the
-/// error stays at one step's residual: measured at most 5.75e-6 (two-step),
+/// error stays at one step's residual: measured at most 5.75e-6 (two-step-20s;
+/// 5.46e-6 on two-step),
 /// 3.3e-6 (heading-k10), 1.4e-7 (sine), 4e-9 (locked), against 1.2e-5.
 #[test]
 fn hinge_tracks_the_command() {
-    assert_eq!(assert_gate(Quantity::HingeError), 12);
+    assert_eq!(assert_gate(Quantity::HingeError), 14);
 }
 
 /// The relative kinetic-energy drift max_t |KE(t) − KE(0)|/KE(0) with the

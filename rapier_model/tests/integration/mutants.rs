@@ -81,7 +81,7 @@ fn two_percent_mutants_fail_on_every_builtin() {
         let mut undetected = passing(&s, &mutants());
         undetected.sort();
         let expected: &[&str] = match s.name.as_str() {
-            "two-step" => &["rapier-impulse+i_t*1.02"],
+            "two-step-20s" => &["rapier-impulse+i_t*1.02"],
             _ => &[],
         };
         assert_eq!(undetected, expected, "{}", s.name);
