@@ -79,16 +79,7 @@ fn parallel(c: &mut Criterion) {
         .warm_up_time(Duration::from_millis(300))
         .measurement_time(Duration::from_secs(2));
     for engine in engines() {
-        for threads in [1, 2] {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .expect("a thread pool");
-            let label = if threads == 1 {
-                "1-thread"
-            } else {
-                "2-threads"
-            };
+        for (pool, label) in common::thread_pools() {
             group.bench_function(BenchmarkId::new(engine.name(), label), |b| {
                 b.iter(|| {
                     pool.install(|| {

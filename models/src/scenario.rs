@@ -147,23 +147,10 @@ impl Scenario {
     /// and `/dev/zero` or a wrong path to a large file must fail at once,
     /// not fill the memory. Pipes (`/dev/stdin`, `<(…)`) are read alike.
     pub fn from_file(path: &Path) -> Result<Scenario, ModelError> {
-        use std::io::Read;
-        let read_error = |reason: String| ModelError::Read {
+        let text = read_capped(path, "scenario file").map_err(|reason| ModelError::Read {
             path: path.to_path_buf(),
             reason,
-        };
-        let file = std::fs::File::open(path).map_err(|e| read_error(e.to_string()))?;
-        let mut bytes = Vec::new();
-        file.take(MAX_FILE_BYTES + 1)
-            .read_to_end(&mut bytes)
-            .map_err(|e| read_error(e.to_string()))?;
-        if bytes.len() as u64 > MAX_FILE_BYTES {
-            return Err(read_error(format!(
-                "more than {MAX_FILE_BYTES} bytes: not a scenario file"
-            )));
-        }
-        let text =
-            String::from_utf8(bytes).map_err(|e| read_error(format!("not UTF-8 text: {e}")))?;
+        })?;
         Scenario::from_toml(&text, &path.display().to_string())
     }
 
@@ -378,6 +365,22 @@ impl Scenario {
         let (n, every) = (self.steps(), self.steps_per_sample());
         (n / every + 1 + u64::from(n % every != 0)) as usize
     }
+}
+
+/// The UTF-8 text of the file at `path`, read up to [`MAX_FILE_BYTES`]
+/// and refused past it (`what` names the kind of file in the message), so
+/// that `/dev/zero` or a wrong path to a large file fails at once.
+pub(crate) fn read_capped(path: &Path, what: &str) -> Result<String, String> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| e.to_string())?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(format!("more than {MAX_FILE_BYTES} bytes: not a {what}"));
+    }
+    String::from_utf8(bytes).map_err(|e| format!("not UTF-8 text: {e}"))
 }
 
 fn positive(field: &str, value: f64) -> Result<(), ModelError> {

@@ -36,7 +36,7 @@ use toml::{Table, Value};
 
 use crate::control::Control;
 use crate::error::{readable, ModelError};
-use crate::scenario::{builtin, Scenario, MAX_FILE_BYTES};
+use crate::scenario::{builtin, Scenario};
 
 /// The most cells one sweep may have: a million cells of MuJoCo at 0.35 s
 /// each is four days of one core, past what anyone runs by mistake.
@@ -176,7 +176,9 @@ impl Sweep {
                 ),
             ));
         }
-        let text = read_capped(path)?;
+        let text = crate::scenario::read_capped(path, "sweep spec").map_err(|reason| {
+            ModelError::invalid("--spec", format!("{}: {reason}", path.display()))
+        })?;
         Sweep::from_toml(&text, &path.display().to_string())
     }
 
@@ -299,23 +301,6 @@ pub fn describe(axes: &[Axis], coordinates: &[Value]) -> String {
         .map(|(a, v)| format!("{} = {v}", a.key))
         .collect::<Vec<_>>()
         .join(", ")
-}
-
-fn read_capped(path: &Path) -> Result<String, ModelError> {
-    use std::io::Read;
-    let read_error =
-        |reason: String| ModelError::invalid("--spec", format!("{}: {reason}", path.display()));
-    let file = std::fs::File::open(path).map_err(|e| read_error(e.to_string()))?;
-    let mut bytes = Vec::new();
-    file.take(MAX_FILE_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| read_error(e.to_string()))?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Err(read_error(format!(
-            "more than {MAX_FILE_BYTES} bytes: not a sweep spec"
-        )));
-    }
-    String::from_utf8(bytes).map_err(|e| read_error(format!("not UTF-8 text: {e}")))
 }
 
 fn base_scenario(base: &Value) -> Result<Scenario, String> {

@@ -190,3 +190,15 @@ impl std::fmt::Display for Quartiles {
         )
     }
 }
+
+/// A rayon pool of one thread and one of two, with their bench-id labels:
+/// what the wall-time groups compare for the two-core speed-up.
+pub fn thread_pools() -> [(rayon::ThreadPool, &'static str); 2] {
+    [(1, "1-thread"), (2, "2-threads")].map(|(threads, label)| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a thread pool");
+        (pool, label)
+    })
+}
