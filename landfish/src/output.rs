@@ -149,6 +149,7 @@ fn resolve_link(link: &Path) -> std::io::Result<PathBuf> {
 /// reader's choice and ends the output quietly, as Unix tools do; any other
 /// failure (a full disk, a closed descriptor) is an error of the run.
 pub fn to_stdout(bytes: &[u8]) -> Result<(), CliError> {
+    check_stdout()?;
     let mut stdout = std::io::stdout().lock();
     match stdout.write_all(bytes).and_then(|_| stdout.flush()) {
         Ok(()) => Ok(()),
@@ -157,20 +158,104 @@ pub fn to_stdout(bytes: &[u8]) -> Result<(), CliError> {
     }
 }
 
+/// Fails if the program was started with standard output closed (`>&-`).
+/// Rust's runtime reopens a closed descriptor 0–2 on `/dev/null` before
+/// `main` (read–write), so writes would vanish and a run would exit 0 with
+/// its rows lost; commands that write to standard output check first. A
+/// shell's `> /dev/null` opens it write-only and is left alone; a
+/// read–write `/dev/null` (Python's `subprocess.DEVNULL` opens one too)
+/// cannot be told apart from a closed descriptor, so the message says how
+/// to discard the output on purpose.
+pub fn check_stdout() -> Result<(), CliError> {
+    if stdout_was_closed() {
+        return Err(CliError::Run(
+            "standard output is closed (or /dev/null opened read-write): give --out FILE, or --out /dev/null to discard it".to_string(),
+        ));
+    }
+    Ok(())
+}
+
+/// Descriptor 1 is closed, or is `/dev/null` opened read–write: what the
+/// runtime puts in place of a closed one.
+fn stdout_was_closed() -> bool {
+    // SAFETY: fcntl and fstat on descriptor 1 read its state and change
+    // nothing; `st` is a valid out-pointer.
+    unsafe {
+        let flags = libc::fcntl(1, libc::F_GETFL);
+        if flags == -1 {
+            return true;
+        }
+        let mut st: libc::stat = std::mem::zeroed();
+        if libc::fstat(1, &mut st) != 0 {
+            return true;
+        }
+        let dev_null = (st.st_mode & libc::S_IFMT) == libc::S_IFCHR
+            && libc::major(st.st_rdev) == 1
+            && libc::minor(st.st_rdev) == 3;
+        dev_null && (flags & libc::O_ACCMODE) == libc::O_RDWR
+    }
+}
+
 /// Writes `contents` to `path` atomically.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), CliError> {
     AtomicFile::create(path)?.commit(contents)
 }
 
+/// What every temporary output file's name starts with, before the PID of
+/// the process writing it.
+const TEMP_PREFIX: &str = ".landfish-";
+
 /// A temporary file in `dir`, readable by all like any file the user would
 /// create (tempfile's default is owner-only, which would follow the rename).
+/// Its name carries this process's PID (`.landfish-PID-XXXXXX`), so that a
+/// later write into the same directory can tell a file left by a killed
+/// process (SIGKILL cannot be caught) from one being written now, and
+/// remove the first ([`sweep_stale`]).
 fn temp_file_in(dir: &Path) -> std::io::Result<NamedTempFile> {
+    sweep_stale(dir);
     let mut builder = tempfile::Builder::new();
-    builder.prefix(".landfish-");
+    let prefix = format!("{TEMP_PREFIX}{}-", std::process::id());
+    builder.prefix(&prefix);
     #[cfg(unix)]
     {
         use std::os::unix::fs::PermissionsExt;
         builder.permissions(std::fs::Permissions::from_mode(0o644));
     }
     builder.tempfile_in(dir)
+}
+
+/// Removes this program's temporary files in `dir` whose writing process is
+/// gone. Only names of the exact form `.landfish-PID-XXXXXX` with a PID that
+/// no longer runs are touched; anything else is left alone.
+fn sweep_stale(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(pid) = name
+            .to_str()
+            .and_then(|n| n.strip_prefix(TEMP_PREFIX))
+            .and_then(|rest| rest.split_once('-'))
+            .filter(|(_, random)| {
+                random.len() == 6 && random.chars().all(|c| c.is_ascii_alphanumeric())
+            })
+            .and_then(|(pid, _)| pid.parse::<libc::pid_t>().ok())
+            .filter(|pid| *pid > 0)
+        else {
+            continue;
+        };
+        let is_file = entry.file_type().is_ok_and(|t| t.is_file());
+        if is_file && !running(pid) {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
+/// Whether a process with this PID exists (signal 0 checks, sends nothing).
+fn running(pid: libc::pid_t) -> bool {
+    // SAFETY: kill with signal 0 performs the permission and existence
+    // checks only.
+    let rc = unsafe { libc::kill(pid, 0) };
+    rc == 0 || std::io::Error::last_os_error().raw_os_error() != Some(libc::ESRCH)
 }

@@ -1,6 +1,8 @@
-//! `cargo xtask fuzz [SECONDS] [libFuzzer options]`: runs the `scenario`
-//! fuzz target (fuzz/fuzz_targets/scenario.rs) for a bounded time, 60 s by
-//! default.
+//! `cargo xtask fuzz [SECONDS] [libFuzzer options]`: runs each fuzz target
+//! for a bounded time, SECONDS each (60 by default): `scenario`
+//! (fuzz/fuzz_targets/scenario.rs: parsing and validation) and
+//! `two_step_times` (fuzz/fuzz_targets/two_step_times.rs: switch times on
+//! the step grid against the reference).
 //!
 //! cargo-fuzz passes nightly-only flags to rustc; only the stable toolchain
 //! is installed here, so the run sets `RUSTC_BOOTSTRAP=1`. cargo-fuzz is
@@ -16,7 +18,9 @@ use std::process::Command;
 
 use anyhow::{bail, Context, Result};
 
-const TARGET: &str = "scenario";
+/// Each target, and whether it reads scenario text (its corpus is then
+/// seeded from the built-in scenarios, and it gets the TOML dictionary).
+const TARGETS: [(&str, bool); 2] = [("scenario", true), ("two_step_times", false)];
 const DEFAULT_SECONDS: u64 = 60;
 
 pub fn run(root: &Path, args: &[String]) -> Result<()> {
@@ -36,29 +40,38 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
     ensure_cargo_fuzz(&cargo)?;
     let fuzz_dir = root.join("fuzz");
-    let corpus = fuzz_dir.join("corpus").join(TARGET);
-    seed(&root.join("models").join("scenarios"), &corpus)?;
-
-    let status = Command::new(&cargo)
-        .args(["fuzz", "run", "--sanitizer", "none", TARGET])
-        .arg(&corpus)
-        .arg("--")
-        .arg(format!("-max_total_time={seconds}"))
-        .arg("-timeout=10")
-        .arg(format!(
-            "-dict={}",
-            fuzz_dir.join("scenario.dict").display()
-        ))
-        .args(extra)
-        .env("RUSTC_BOOTSTRAP", "1")
-        .current_dir(&fuzz_dir)
-        .status()
-        .with_context(|| format!("cannot start `{cargo} fuzz`"))?;
-    if !status.success() {
-        bail!(
-            "fuzz target `{TARGET}` failed ({status}); the input is in {}",
-            fuzz_dir.join("artifacts").join(TARGET).display()
-        );
+    for (target, scenarios) in TARGETS {
+        let corpus = fuzz_dir.join("corpus").join(target);
+        std::fs::create_dir_all(&corpus)
+            .with_context(|| format!("cannot create {}", corpus.display()))?;
+        if scenarios {
+            seed(&root.join("models").join("scenarios"), &corpus)?;
+        }
+        let mut command = Command::new(&cargo);
+        command
+            .args(["fuzz", "run", "--sanitizer", "none", target])
+            .arg(&corpus)
+            .arg("--")
+            .arg(format!("-max_total_time={seconds}"))
+            .arg("-timeout=10");
+        if scenarios {
+            command.arg(format!(
+                "-dict={}",
+                fuzz_dir.join("scenario.dict").display()
+            ));
+        }
+        let status = command
+            .args(extra)
+            .env("RUSTC_BOOTSTRAP", "1")
+            .current_dir(&fuzz_dir)
+            .status()
+            .with_context(|| format!("cannot start `{cargo} fuzz`"))?;
+        if !status.success() {
+            bail!(
+                "fuzz target `{target}` failed ({status}); the input is in {}",
+                fuzz_dir.join("artifacts").join(target).display()
+            );
+        }
     }
     Ok(())
 }

@@ -10,7 +10,8 @@
 //! - `measure NAME [ARGS]`: setup, then one of the lab measurements behind
 //!   the documented numbers (`landfish measure`, run as a subprocess so
 //!   that xtask itself compiles no engine);
-//! - `fuzz [SECONDS]`: the scenario fuzz target for SECONDS (default 60);
+//! - `fuzz [SECONDS]`: each fuzz target (scenario parsing; two-step switch
+//!   times against the reference) for SECONDS (default 60);
 //! - `test-trajectory`: `landfish compare --trajectory` on a run of the
 //!   exported MJCF in the official MuJoCo Python package (CI runs it);
 //! - `test-mjx`: the `mjx` export replayed in MJX and judged the same way

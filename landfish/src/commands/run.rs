@@ -24,8 +24,12 @@ pub struct RunArgs {
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let engine = engines::by_name("--engine", &args.engine)?.engine;
     let scenario = args.scenario.load()?;
-    // Open the output before running, so an unwritable path fails at once.
+    // Open the output before running, so an unwritable path (or a closed
+    // standard output) fails at once.
     let mut out = args.out.as_deref().map(AtomicFile::create).transpose()?;
+    if out.is_none() {
+        output::check_stdout()?;
+    }
     // Rows go out in chunks as the run makes them: memory stays the same
     // whatever the run's length.
     const CHUNK: usize = 1 << 16;

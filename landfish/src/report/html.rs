@@ -103,7 +103,7 @@ pub(super) fn figure<'a>(figures: &'a [(String, String)], name: &str) -> &'a str
 const STYLE: &str = "body{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;color:#222}
 table{border-collapse:collapse;margin:1em 0;font-size:0.9em}th,td{border:1px solid #bbb;padding:0.25em 0.5em;text-align:left;vertical-align:top}
 th{background:#eee}.pass{background:#d8f0d8}.fail{background:#f6d0d0}.none{color:#888}
-svg{max-width:100%;height:auto}.maps{display:flex;flex-wrap:wrap}.maps figure{margin:0.3em;width:460px}code{background:#f3f3f3;padding:0 0.2em}h2{border-bottom:1px solid #ccc;margin-top:2em}";
+svg{max-width:100%;height:auto}figcaption{font-size:0.85em;color:#444;margin-top:0.2em}summary{cursor:pointer}.maps{display:flex;flex-wrap:wrap}.maps figure{margin:0.3em;width:460px}code{background:#f3f3f3;padding:0 0.2em}h2{border-bottom:1px solid #ccc;margin-top:2em}";
 
 /// The whole page.
 pub fn page(results: &Results, figures: &[(String, String)]) -> String {
@@ -278,7 +278,30 @@ fn gate_cell(e: &EngineOutcome) -> String {
         })
         .collect();
     let class = if e.gates_passed { "pass" } else { "fail" };
-    format!("<td class=\"{class}\">{}</td>", lines.join("<br>"))
+    // One mark and the decisive number; the gates themselves one click
+    // away. The decisive gate: the first failing one, else the one closest
+    // to its limit among those that can fail.
+    let passed = e.gates.iter().filter(|g| g.passed).count();
+    let decisive = e.gates.iter().find(|g| !g.passed).or_else(|| {
+        e.gates
+            .iter()
+            .filter(|g| g.can_fail && g.limit > 0.0)
+            .max_by(|a, b| (a.value / a.limit).total_cmp(&(b.value / b.limit)))
+    });
+    let mark = if e.gates_passed { "✓" } else { "✗" };
+    let headline = match decisive {
+        Some(g) => format!(
+            "{mark} {passed}/{} · {} at {:.2} of its limit",
+            e.gates.len(),
+            escape(g.quantity.label()),
+            g.value / g.limit
+        ),
+        None => format!("{mark} {passed}/{}", e.gates.len()),
+    };
+    format!(
+        "<td class=\"{class}\"><details><summary>{headline}</summary>{}</details></td>",
+        lines.join("<br>")
+    )
 }
 
 fn power_section(h: &mut String, power: &[compare::power::Power]) {
@@ -344,7 +367,7 @@ fn claims_section(h: &mut String, claims: &[(String, Vec<Verdict>)]) {
             };
             let _ = write!(
                 h,
-                "<td class=\"{class}\"><b>{word}</b><br>{}</td>",
+                "<td class=\"{class}\"><details><summary><b>{word}</b></summary>{}</details></td>",
                 escape(&v.evidence)
             );
         }
@@ -376,14 +399,24 @@ fn scenario_section(h: &mut String, c: &Comparison, figures: &[(String, String)]
     }
     h.push_str("</p>\n");
     metrics_table(h, c);
-    for kind in ["trajectory", "j_lt", "j_rw", "tau", "error", "shadow"] {
+    for (kind, caption) in FIGURE_CAPTIONS {
         let _ = writeln!(
             h,
-            "<figure>{}</figure>",
+            "<figure>{}<figcaption>{caption}</figcaption></figure>",
             figure(figures, &format!("{}-{kind}", s.name))
         );
     }
 }
+
+/// Each scenario figure and the sentence under it: what to look for.
+const FIGURE_CAPTIONS: [(&str, &str); 6] = [
+    ("trajectory", "The tail's path on every engine, the landfish drawn from the reference at evenly spaced times: where the paths part, an engine has drifted."),
+    ("j_lt", "The forward momentum J_LT on every engine: the reduced model's main state, where an engine's model error shows first."),
+    ("j_rw", "The rotational momentum J_RW on every engine."),
+    ("tau", "The hinge torque each engine applied (the reduced model's is the one it needs): the servos' start-up transients and any lag show here."),
+    ("error", "Each engine's difference from the reference over time, on a log scale: first-order engines grow with time; a jump marks a switch or a transient."),
+    ("shadow", "The error within each shadow window, the reference restarted from the engine's own state: the engine's error without the closed loop's amplification."),
+];
 
 fn metrics_table(h: &mut String, c: &Comparison) {
     h.push_str("<table><tr><th>engine</th><th>max |ΔJ_LT|</th><th>max |ΔJ_RW|</th><th>max |Δθ|</th><th>max |Δx|</th>\
@@ -479,10 +512,13 @@ fn convergence_section(
             h.push_str("</tr>\n");
         }
         h.push_str("</table>\n");
-        for kind in ["convergence", "speed-accuracy"] {
+        for (kind, caption) in [
+            ("convergence", "Error against dt on log axes: a slope of 1 is first order; where a line flattens, the engine has reached its floor."),
+            ("speed-accuracy", "Error against wall time per simulated second: lower and further left is better."),
+        ] {
             let _ = writeln!(
                 h,
-                "<figure>{}</figure>",
+                "<figure>{}<figcaption>{caption}</figcaption></figure>",
                 figure(figures, &format!("{name}-{kind}"))
             );
         }

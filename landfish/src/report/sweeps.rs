@@ -254,8 +254,9 @@ fn gaits_section(h: &mut String, result: &SweepResult, figures: &[(String, Strin
     for (name, _) in GAIT_FIGURES {
         let _ = writeln!(
             h,
-            "<figure>{}</figure>",
-            super::html::figure(figures, &format!("{}-{name}", s.name))
+            "<figure>{}<figcaption>{} on the reference over Φ and ω: brighter is larger.</figcaption></figure>",
+            super::html::figure(figures, &format!("{}-{name}", s.name)),
+            name
         );
     }
     h.push_str("</div>\n<p>Each engine's error on the three figures, on a log scale (−3 is 1e-3 in the figure's unit):</p>\n<div class=\"maps\">\n");
@@ -263,8 +264,9 @@ fn gaits_section(h: &mut String, result: &SweepResult, figures: &[(String, Strin
         for (name, _) in GAIT_FIGURES {
             let _ = writeln!(
                 h,
-                "<figure>{}</figure>",
-                super::html::figure(figures, &format!("{}-{name}-{engine}", s.name))
+                "<figure>{}<figcaption>{}'s error on {name}: brighter is a larger error; a bright corner is where the engine departs.</figcaption></figure>",
+                super::html::figure(figures, &format!("{}-{name}-{engine}", s.name)),
+                escape(engine)
             );
         }
     }
@@ -351,8 +353,9 @@ fn design_section(h: &mut String, result: &SweepResult, figures: &[(String, Stri
     for engine in &result.header.engines {
         let _ = writeln!(
             h,
-            "<figure>{}</figure>",
-            super::html::figure(figures, &format!("{}-settling-{engine}", s.name))
+            "<figure>{}<figcaption>Where {} succeeds, and how soon it settles (darker is sooner); grey does not succeed.</figcaption></figure>",
+            super::html::figure(figures, &format!("{}-settling-{engine}", s.name)),
+            escape(engine)
         );
     }
     h.push_str("</div>\n<p>Grey: the cell does not succeed (or did not run to the end).</p>\n");

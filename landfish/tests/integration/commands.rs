@@ -310,6 +310,19 @@ fn report_covers_every_builtin_on_every_engine() {
         "figures missing"
     );
     assert!(html.ends_with("</html>\n"), "index.html is not complete");
+    // Compact tables: a mark and the decisive number per gate cell, the
+    // gates and the claims' evidence one click away; every figure has its
+    // sentence.
+    assert!(html.contains("<details><summary>✓ "), "compact gate cells");
+    assert!(
+        html.contains("<details><summary><b>holds</b></summary>"),
+        "compact claim cells"
+    );
+    assert_eq!(
+        html.matches("<figure>").count(),
+        html.matches("<figcaption>").count(),
+        "a caption under every figure"
+    );
     // The gait map and the two-step design map: their sections, one map per
     // figure (and engine), and the cells as a sweep writes them.
     for (id, name) in [

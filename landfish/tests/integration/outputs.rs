@@ -335,3 +335,66 @@ fn a_killed_report_leaves_one_whole_report() {
     let beside = fs::read_dir(dir.path()).unwrap().count();
     assert_eq!(beside, 2, "the report and its lock file");
 }
+
+#[test]
+fn a_closed_standard_output_is_one_line_and_exit_1_not_lost_rows() {
+    // `>&-` closes descriptor 1; Rust's stdout would take the writes as
+    // done and the run would exit 0 with its rows lost.
+    for command in [
+        "run --scenario locked",
+        "scenarios",
+        "compare --scenario locked --engines analytic --no-refine",
+    ] {
+        let o = std::process::Command::new("sh")
+            .arg("-c")
+            .arg(format!("exec \"$0\" {command} >&-"))
+            .arg(env!("CARGO_BIN_EXE_landfish"))
+            .output()
+            .unwrap();
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{command}: {e}");
+        assert_eq!(
+            e.trim(),
+            "landfish: standard output is closed (or /dev/null opened read-write): give --out FILE, or --out /dev/null to discard it",
+            "{command}"
+        );
+    }
+    // A shell's `> /dev/null` (write-only) is a place to discard output.
+    let o = std::process::Command::new("sh")
+        .arg("-c")
+        .arg("exec \"$0\" run --scenario locked --duration 0.1 > /dev/null")
+        .arg(env!("CARGO_BIN_EXE_landfish"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn temporary_files_of_killed_runs_are_swept_by_the_next_write() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // Above any pid_max Linux allows (2^22): a process that cannot exist.
+    let stale = d.join(".landfish-2147483646-a1B2c3");
+    let live = d.join(format!(".landfish-{}-d4E5f6", std::process::id()));
+    let other = d.join(".landfish-notes");
+    for p in [&stale, &live, &other] {
+        std::fs::write(p, "x").unwrap();
+    }
+    let out = d.join("run.csv");
+    let o = landfish(&[
+        "run",
+        "--scenario",
+        "locked",
+        "--duration",
+        "0.1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stale.exists(), "the dead process's file is removed");
+    assert!(
+        live.exists() && other.exists(),
+        "a live writer's file and other names stay"
+    );
+    assert!(out.is_file());
+}
