@@ -18,8 +18,12 @@
 //!   (CI runs it);
 //! - `test-slurm`: the sweep's job-array script on a single-node Slurm
 //!   started for the check (installs Debian's slurm-wlm and munge where
-//!   missing: meant for CI and disposable machines; CI runs it).
+//!   missing: meant for CI and disposable machines; CI runs it);
+//! - `test-browser`: a report opened in headless chromium at 1280 px and
+//!   measured as rendered (installs Debian's chromium where missing; CI
+//!   runs it).
 
+mod browser_check;
 mod fuzz;
 mod mjx_check;
 mod mujoco_runtime;
@@ -34,7 +38,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 
 const USAGE: &str =
-    "usage: cargo xtask <setup | test | report | measure NAME | fuzz [SECONDS] | test-trajectory | test-mjx | test-slurm> \
+    "usage: cargo xtask <setup | test | report | measure NAME | fuzz [SECONDS] | test-trajectory | test-mjx | test-slurm | test-browser> \
                      [args passed on to the command]";
 
 fn main() -> ExitCode {
@@ -86,6 +90,7 @@ fn run() -> Result<()> {
         Some("test-mjx") => timed_check(&root, "test-mjx", mjx_check::run),
         Some("test-trajectory") => timed_check(&root, "test-trajectory", trajectory_check::run),
         Some("test-slurm") => timed_check(&root, "test-slurm", slurm_check::run),
+        Some("test-browser") => timed_check(&root, "test-browser", browser_check::run),
         Some(other) => bail!("unknown command `{other}`; {USAGE}"),
         None => bail!("{USAGE}"),
     }

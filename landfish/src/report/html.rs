@@ -26,6 +26,14 @@ pub fn figures(results: &Results) -> Result<Vec<(String, String)>, String> {
             plots::trajectory(&c.scenario.params, &runs, SNAPSHOTS)?,
         ));
         out.push((
+            format!("{name}-animation"),
+            super::animation::animation(
+                &format!("{name}: the landfish on every engine"),
+                &c.scenario.params,
+                &runs,
+            ),
+        ));
+        out.push((
             format!("{name}-j_lt"),
             plots::against_time("J_LT", "J_LT (kg·m/s)", &runs, |s| Some(s.momenta.j_lt))?,
         ));
@@ -101,7 +109,7 @@ pub(super) fn figure<'a>(figures: &'a [(String, String)], name: &str) -> &'a str
 }
 
 const STYLE: &str = "body{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;color:#222}
-table{border-collapse:collapse;margin:1em 0;font-size:0.9em}th,td{border:1px solid #bbb;padding:0.25em 0.5em;text-align:left;vertical-align:top}
+table{border-collapse:collapse;margin:1em 0;font-size:0.9em;display:block;max-width:100%;overflow-x:auto}th,td{border:1px solid #bbb;padding:0.25em 0.5em;text-align:left;vertical-align:top}
 th{background:#eee}.pass{background:#d8f0d8}.fail{background:#f6d0d0}.none{color:#888}
 svg{max-width:100%;height:auto}figcaption{font-size:0.85em;color:#444;margin-top:0.2em}summary{cursor:pointer}.maps{display:flex;flex-wrap:wrap}.maps figure{margin:0.3em;width:460px}code{background:#f3f3f3;padding:0 0.2em}h2{border-bottom:1px solid #ccc;margin-top:2em}";
 
@@ -409,7 +417,8 @@ fn scenario_section(h: &mut String, c: &Comparison, figures: &[(String, String)]
 }
 
 /// Each scenario figure and the sentence under it: what to look for.
-const FIGURE_CAPTIONS: [(&str, &str); 6] = [
+const FIGURE_CAPTIONS: [(&str, &str); 7] = [
+    ("animation", "The landfish on every engine in its colour, 12 s for the whole run (wheel, tail and head, over each engine's path): watch where the engines part. A viewer that does not animate shows the end of the run."),
     ("trajectory", "The tail's path on every engine, the landfish drawn from the reference at evenly spaced times: where the paths part, an engine has drifted."),
     ("j_lt", "The forward momentum J_LT on every engine: the reduced model's main state, where an engine's model error shows first."),
     ("j_rw", "The rotational momentum J_RW on every engine."),

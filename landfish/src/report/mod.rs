@@ -6,6 +6,7 @@
 //! Stages: [`collect`] runs everything (in parallel, with a progress bar),
 //! [`write()`] lays the results out on disk; `plots` draws, `html` composes.
 
+mod animation;
 mod html;
 mod plots;
 pub mod sweeps;

@@ -310,6 +310,16 @@ fn report_covers_every_builtin_on_every_engine() {
         "figures missing"
     );
     assert!(html.ends_with("</html>\n"), "index.html is not complete");
+    // An animation per scenario, SMIL only (no script was allowed above).
+    assert_eq!(
+        html.matches("class=\"animation\"").count(),
+        names.len(),
+        "animations"
+    );
+    assert!(
+        html.contains("<animate attributeName=\"x1\""),
+        "SMIL elements"
+    );
     // Compact tables: a mark and the decisive number per gate cell, the
     // gates and the claims' evidence one click away; every figure has its
     // sentence.
