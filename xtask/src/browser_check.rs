@@ -165,26 +165,6 @@ fn ensure_chromium() -> Result<std::path::PathBuf> {
         return Ok(path);
     }
     eprintln!("xtask: test-browser: installing Debian's chromium");
-    let install = || {
-        Command::new("apt-get")
-            .args([
-                "install",
-                "-y",
-                "--no-install-recommends",
-                "chromium",
-                "fonts-dejavu-core",
-            ])
-            .env("DEBIAN_FRONTEND", "noninteractive")
-            .status()
-    };
-    let ok = install().is_ok_and(|s| s.success())
-        || (Command::new("apt-get")
-            .arg("update")
-            .status()
-            .is_ok_and(|s| s.success())
-            && install().is_ok_and(|s| s.success()));
-    if !ok {
-        bail!("cannot install chromium with apt-get (it needs root and Debian's package mirror)");
-    }
+    crate::apt::install(&["chromium", "fonts-dejavu-core"])?;
     find().context("chromium installed but not found in /usr/bin")
 }

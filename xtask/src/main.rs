@@ -23,6 +23,7 @@
 //!   measured as rendered (installs Debian's chromium where missing; CI
 //!   runs it).
 
+mod apt;
 mod browser_check;
 mod fuzz;
 mod mjx_check;

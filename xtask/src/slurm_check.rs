@@ -60,28 +60,7 @@ fn ensure_installed() -> Result<()> {
         "xtask: test-slurm: {} missing; installing Debian's slurm-wlm and munge",
         missing.join(", ")
     );
-    let install = || {
-        Command::new("apt-get")
-            .args([
-                "install",
-                "-y",
-                "--no-install-recommends",
-                "slurm-wlm",
-                "munge",
-            ])
-            .env("DEBIAN_FRONTEND", "noninteractive")
-            .status()
-    };
-    let ok = install().is_ok_and(|s| s.success())
-        || (Command::new("apt-get")
-            .arg("update")
-            .status()
-            .is_ok_and(|s| s.success())
-            && install().is_ok_and(|s| s.success()));
-    if !ok {
-        bail!("cannot install slurm-wlm and munge with apt-get (it needs root and Debian's package mirror)");
-    }
-    Ok(())
+    crate::apt::install(&["slurm-wlm", "munge"])
 }
 
 /// `name` on PATH or in /usr/sbin (not on every user's PATH).
