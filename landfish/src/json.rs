@@ -24,7 +24,34 @@ pub fn scenario_value(c: &Comparison) -> Value {
     })
 }
 
-/// One comparison as pretty JSON text.
+/// One comparison as pretty JSON text, with the provenance record.
 pub fn comparison(c: &Comparison) -> String {
-    serde_json::to_string_pretty(&scenario_value(c)).expect("JSON values serialize")
+    pretty(stamped(scenario_value(c)))
+}
+
+/// `value` (an object) with `schema_version` and `provenance` first.
+pub fn stamped(value: Value) -> Value {
+    let mut out = Map::new();
+    out.insert(
+        "schema_version".into(),
+        json!(crate::provenance::SCHEMA_VERSION),
+    );
+    out.insert(
+        "provenance".into(),
+        crate::provenance::Provenance::now().value(),
+    );
+    if let Value::Object(fields) = value {
+        out.extend(fields);
+    }
+    Value::Object(out)
+}
+
+/// A list as `{"schema_version", "provenance", key: list}`.
+pub fn stamped_list(key: &str, list: Value) -> Value {
+    stamped(json!({ key: list }))
+}
+
+/// Pretty JSON text ending in a newline.
+pub fn pretty(value: Value) -> String {
+    serde_json::to_string_pretty(&value).expect("JSON values serialize") + "\n"
 }

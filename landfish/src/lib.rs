@@ -11,7 +11,8 @@
 //! - [`sweep`]: grids of scenarios on several engines, sharded, resumed
 //!   and merged, written as `cells.csv` and `cells.json`;
 //! - [`csv`], [`json`], [`table`]: output formats; [`output`]: atomic
-//!   file writes; [`trajectory`]: a trajectory made elsewhere, read from
+//!   file writes; [`provenance`]: what produced a result, in every JSON
+//!   output and report; [`trajectory`]: a trajectory made elsewhere, read from
 //!   CSV to be judged like an engine's run.
 
 pub mod cleanup;
@@ -22,6 +23,7 @@ pub mod engines;
 pub mod error;
 pub mod json;
 pub mod output;
+pub mod provenance;
 pub mod report;
 pub mod sweep;
 pub mod table;

@@ -111,3 +111,13 @@ pub fn joint_qpos(model: &MjModel, name: &str) -> Result<usize, MjcfError> {
 pub fn joint_dof(model: &MjModel, name: &str) -> Result<usize, MjcfError> {
     Ok(model.jnt_dofadr()[joint_id(model, name)?] as usize)
 }
+
+/// The version of the MuJoCo library this process loaded (`mj_versionString`),
+/// which names what actually ran, whatever mujoco-rs was built against.
+pub fn library_version() -> String {
+    // SAFETY: mj_versionString returns a pointer to a static NUL-terminated
+    // string owned by the library.
+    unsafe { std::ffi::CStr::from_ptr(mujoco_rs::mujoco_c::mj_versionString()) }
+        .to_string_lossy()
+        .into_owned()
+}

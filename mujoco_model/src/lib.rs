@@ -32,7 +32,7 @@ pub mod mjcf;
 pub mod target;
 
 pub use accuracy::ACCURACY;
-pub use compile::{export_mjcf, export_mjcf_for};
+pub use compile::{export_mjcf, export_mjcf_for, library_version};
 pub use engine::{ctrl_trace, MujocoEngine, MujocoSimulation};
 pub use error::MjcfError;
 pub use layout::{Settings, SubstepCommand};

@@ -110,7 +110,7 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
             .push(context.judge_trajectory(&name, trajectory, &accuracy, &settings)?);
     }
     if args.json {
-        output::to_stdout(format!("{}\n", json::comparison(&result)).as_bytes())?;
+        output::to_stdout(json::comparison(&result).as_bytes())?;
     } else {
         output::to_stdout(text(&result).as_bytes())?;
     }

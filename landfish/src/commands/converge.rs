@@ -36,7 +36,10 @@ pub fn run(args: &ConvergeArgs) -> Result<(), CliError> {
         .map(|e| convergence::study(e.engine.as_ref(), &scenario, &dts))
         .collect::<Result<Vec<_>, _>>()?;
     let out = if args.json {
-        serde_json::to_string_pretty(&studies).expect("studies serialize") + "\n"
+        crate::json::pretty(crate::json::stamped_list(
+            "studies",
+            serde_json::to_value(&studies).expect("studies serialize"),
+        ))
     } else {
         text(&scenario.name, &studies)
     };

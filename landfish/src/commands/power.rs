@@ -52,7 +52,10 @@ pub fn run(args: &PowerArgs) -> Result<(), CliError> {
         )?);
     }
     let out = if args.json {
-        serde_json::to_string_pretty(&results).expect("power results serialize") + "\n"
+        crate::json::pretty(crate::json::stamped_list(
+            "power",
+            serde_json::to_value(&results).expect("power results serialize"),
+        ))
     } else {
         text(&scenario.name, &results)
     };

@@ -125,8 +125,8 @@ pub fn page(results: &Results, figures: &[(String, String)]) -> String {
         h,
         "<p>Every built-in scenario run on every engine and measured against <code>analytic-adaptive</code> \
          (the paper's reduced equations (8), DOP853 at rtol = atol = 1e-12). Errors are absolute: J_LT in kg·m/s, \
-         J_RW in kg·m²/s, θ and φ in rad, x and y in m; slip in m/s. Machine: {}.</p>",
-        escape(&machine())
+         J_RW in kg·m²/s, θ and φ in rad, x and y in m; slip in m/s.</p>\n<p class=\"provenance\">Made by {}.</p>",
+        escape(&results.provenance.line())
     );
     summary_section(&mut h, results);
     gates_section(&mut h, results);
@@ -225,19 +225,6 @@ fn summary_section(h: &mut String, results: &Results) {
         }
     }
     h.push_str("</ul>\n");
-}
-
-fn machine() -> String {
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|t| {
-            t.lines()
-                .find(|l| l.starts_with("model name"))
-                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown CPU".to_string());
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    format!("{cpu}, {cores} cores")
 }
 
 fn gates_section(h: &mut String, results: &Results) {

@@ -45,6 +45,8 @@ pub struct Results {
     pub power: Vec<Power>,
     /// The gait map and the two-step design map, on small grids.
     pub sweeps: Vec<sweeps::SweepResult>,
+    /// What produced the report, taken when its runs began.
+    pub provenance: crate::provenance::Provenance,
 }
 
 /// Runs everything the report needs: `compared` are the engines measured
@@ -56,6 +58,7 @@ pub fn collect(
     power: Option<&[String]>,
     progress: &ProgressBar,
 ) -> Result<Results, CliError> {
+    let provenance = crate::provenance::Provenance::now();
     let scenarios: Vec<Scenario> = models::builtin_names()
         .into_iter()
         .map(|n| models::builtin(n).expect("listed built-ins exist"))
@@ -101,6 +104,7 @@ pub fn collect(
         studies: studies?,
         power: power?,
         sweeps: sweeps?,
+        provenance,
     })
 }
 
@@ -260,6 +264,8 @@ pub fn metrics_json(results: &Results) -> String {
         .map(|(s, v)| (s.clone(), v.clone()))
         .collect();
     let mut value = json!({
+        "schema_version": crate::provenance::SCHEMA_VERSION,
+        "provenance": results.provenance.value(),
         "reference": compare::reference::name(),
         "scenarios": scenarios,
         "claims": claims,

@@ -52,6 +52,8 @@ pub struct Row {
 /// What the files say about the sweep besides its rows.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Header {
+    /// [`crate::provenance::SCHEMA_VERSION`].
+    pub schema_version: u32,
     pub sweep: String,
     /// [`models::Sweep::identity`]: shards and resumed runs are matched by it.
     pub identity: String,

@@ -24,7 +24,7 @@ pub const MARKER: &str = ".landfish-sweep";
 const LOCK: &str = ".landfish-sweep.lock";
 pub const JOURNAL: &str = "journal.jsonl";
 /// What a finished sweep writes besides the marker and journal.
-const OUTPUTS: [&str; 2] = ["cells.csv", "cells.json"];
+const OUTPUTS: [&str; 3] = ["cells.csv", "cells.json", "provenance.json"];
 
 /// What a sweep directory holds: matched exactly by a resumed sweep.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -75,6 +75,7 @@ impl SweepEngines<'_> {
 /// The header of `sweep`'s files run on `engines`.
 pub fn header(sweep: &Sweep, engines: &SweepEngines) -> Header {
     Header {
+        schema_version: crate::provenance::SCHEMA_VERSION,
         sweep: sweep.name.clone(),
         identity: sweep.identity(),
         axes: sweep.axes.iter().map(|a| a.key.clone()).collect(),
@@ -103,6 +104,7 @@ pub fn run(
     threads: usize,
     progress: &indicatif::ProgressBar,
 ) -> Result<(), CliError> {
+    let provenance = crate::provenance::Provenance::now().value();
     let header = header(sweep, engines);
     let manifest = Manifest {
         program: format!("landfish {}", env!("CARGO_PKG_VERSION")),
@@ -138,8 +140,23 @@ pub fn run(
     let dir = dir.into_inner().unwrap_or_else(|e| e.into_inner());
     let mut rows: Vec<Row> = done.into_iter().chain(fresh).flatten().collect();
     rows.sort_by_key(|r| r.cell);
-    write(dir.path(), &header, &rows)
+    write(dir.path(), &header, &rows)?;
+    write_provenance(dir.path(), vec![provenance])
 }
+
+/// `provenance.json`: what ran the sweep (one record a shard; a resumed
+/// shard's record is the last run's), beside `cells.*` and outside their
+/// byte-identity.
+fn write_provenance(dir: &Path, runs: Vec<serde_json::Value>) -> Result<(), CliError> {
+    let value = serde_json::json!({
+        "schema_version": crate::provenance::SCHEMA_VERSION,
+        "runs": runs,
+    });
+    crate::output::write_atomic(&dir.join(PROVENANCE), crate::json::pretty(value).as_bytes())
+}
+
+/// The provenance file of a sweep directory.
+const PROVENANCE: &str = "provenance.json";
 
 /// Runs `cells` in parallel (on the current rayon pool), handing each
 /// cell's rows to `done` as it finishes; the rows in the order of `cells`.
@@ -328,6 +345,19 @@ pub fn merge(shards: &[std::path::PathBuf], out: &Path) -> Result<(), CliError> 
         )));
     }
     let header = first_header.clone();
+    // Each shard's record, in shard order; a shard without one (written by
+    // an earlier version) contributes none.
+    let mut ordered: Vec<(usize, &Path)> = parts
+        .iter()
+        .filter_map(|(m, _, _, dir)| m.shard.map(|(i, _)| (i, *dir)))
+        .collect();
+    ordered.sort_by_key(|(i, _)| *i);
+    let provenance: Vec<serde_json::Value> = ordered
+        .iter()
+        .filter_map(|(_, dir)| std::fs::read(dir.join(PROVENANCE)).ok())
+        .filter_map(|bytes| serde_json::from_slice::<serde_json::Value>(&bytes).ok())
+        .flat_map(|v| v["runs"].as_array().cloned().unwrap_or_default())
+        .collect();
     let manifest = Manifest {
         program: first.program.clone(),
         identity: first.identity.clone(),
@@ -352,5 +382,6 @@ pub fn merge(shards: &[std::path::PathBuf], out: &Path) -> Result<(), CliError> 
     for rows_of_cell in rows.chunk_by(|a, b| a.cell == b.cell) {
         out_dir.record(rows_of_cell)?;
     }
-    write(out_dir.path(), &header, &rows)
+    write(out_dir.path(), &header, &rows)?;
+    write_provenance(out_dir.path(), provenance)
 }

@@ -9,6 +9,8 @@ fn compare_passes_its_gates_on_locked_and_prints_json() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
     assert_eq!(v["name"], "locked");
+    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["provenance"]["mujoco_library"], "3.17.0");
     for engine in ["analytic", "rapier", "rapier-impulse", "mujoco"] {
         let e = &v["engines"][engine];
         assert_eq!(e["gates_passed"], true, "{engine}: {e}");
@@ -81,7 +83,13 @@ fn power_finds_a_threshold_for_every_parameter() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
-    let params = v[0]["params"].as_array().expect("params");
+    assert_eq!(v["schema_version"], 1);
+    assert!(
+        v["provenance"]["landfish"].is_string(),
+        "{}",
+        v["provenance"]
+    );
+    let params = v["power"][0]["params"].as_array().expect("params");
     assert_eq!(params.len(), 6);
     for p in params {
         assert_eq!(p["undetectable"], false, "{p}");
@@ -129,7 +137,8 @@ fn converge_reports_fourth_order_for_rk4() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
-    let order = v[0]["fitted_order"].as_f64().unwrap();
+    assert_eq!(v["schema_version"], 1);
+    let order = v["studies"][0]["fitted_order"].as_f64().unwrap();
     // Measured 3.96–3.98 per halving on heading-k5 (analytic/tests/integrators.rs).
     assert!((3.6..4.4).contains(&order), "order {order}");
 }
@@ -247,6 +256,20 @@ fn report_covers_every_builtin_on_every_engine() {
     let metrics: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("metrics.json")).unwrap())
             .unwrap();
+    // What made it: the build, the libraries actually loaded, the machine.
+    assert_eq!(metrics["schema_version"], 1);
+    let p = &metrics["provenance"];
+    let commit = p["git_commit"].as_str().unwrap();
+    assert!(
+        commit.len() == 40 && commit.chars().all(|c| c.is_ascii_hexdigit()),
+        "built from a git checkout: {p}"
+    );
+    assert_eq!(p["mujoco_library"], "3.17.0", "{p}");
+    assert_eq!(p["rapier2d"], "0.36.1", "{p}");
+    assert!(
+        p["threads"].as_u64().is_some_and(|n| n >= 1) && p["time"].is_string(),
+        "{p}"
+    );
     let scenarios = metrics["scenarios"].as_array().unwrap();
     let names: Vec<&str> = scenarios
         .iter()
@@ -310,6 +333,10 @@ fn report_covers_every_builtin_on_every_engine() {
         "figures missing"
     );
     assert!(html.ends_with("</html>\n"), "index.html is not complete");
+    assert!(
+        html.contains("<p class=\"provenance\">Made by landfish "),
+        "provenance line"
+    );
     // An animation per scenario, SMIL only (no script was allowed above).
     assert_eq!(
         html.matches("class=\"animation\"").count(),

@@ -64,6 +64,14 @@ fn threads_and_shards_give_the_same_bytes_and_merge_refuses_bad_sets() {
     let one = files(&d.join("one"));
     assert_eq!(one, files(&d.join("two")), "1 thread vs 2");
     assert_eq!(one, files(&d.join("merged")), "merged shards vs whole");
+    // What ran each shard, beside the cells and outside their identity.
+    let runs = |dir: &str| -> usize {
+        let text = fs::read_to_string(d.join(dir).join("provenance.json")).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(v["schema_version"], 1);
+        v["runs"].as_array().unwrap().len()
+    };
+    assert_eq!((runs("one"), runs("s0"), runs("merged")), (1, 1, 2));
 
     let csv = String::from_utf8(one.0).unwrap();
     let rows: Vec<&str> = csv.lines().collect();
