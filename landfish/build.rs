@@ -30,6 +30,8 @@ fn main() {
     for path in [
         ".git/HEAD",
         ".git/index",
+        ".git/refs",
+        ".git/packed-refs",
         "Cargo.lock",
         "models",
         "analytic",

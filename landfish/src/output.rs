@@ -207,14 +207,16 @@ const TEMP_PREFIX: &str = ".landfish-";
 
 /// A temporary file in `dir`, readable by all like any file the user would
 /// create (tempfile's default is owner-only, which would follow the rename).
-/// Its name carries this process's PID (`.landfish-PID-XXXXXX`), so that a
-/// later write into the same directory can tell a file left by a killed
-/// process (SIGKILL cannot be caught) from one being written now, and
-/// remove the first ([`sweep_stale`]).
+/// Its name carries this host's name and this process's PID
+/// (`.landfish-HOST-PID-XXXXXX`), so that a later write into the same
+/// directory on the same host can tell a file left by a killed process
+/// (SIGKILL cannot be caught) from one being written now, and remove the
+/// first ([`sweep_stale`]). A PID means nothing on another host, so on a
+/// shared file system (a cluster's) other hosts' files are left alone.
 fn temp_file_in(dir: &Path) -> std::io::Result<NamedTempFile> {
     sweep_stale(dir);
     let mut builder = tempfile::Builder::new();
-    let prefix = format!("{TEMP_PREFIX}{}-", std::process::id());
+    let prefix = format!("{TEMP_PREFIX}{}-{}-", host(), std::process::id());
     builder.prefix(&prefix);
     #[cfg(unix)]
     {
@@ -225,22 +227,28 @@ fn temp_file_in(dir: &Path) -> std::io::Result<NamedTempFile> {
 }
 
 /// Removes this program's temporary files in `dir` whose writing process is
-/// gone. Only names of the exact form `.landfish-PID-XXXXXX` with a PID that
-/// no longer runs are touched; anything else is left alone.
+/// gone. Only names of the exact form `.landfish-HOST-PID-XXXXXX` with this
+/// host's name and a PID that no longer runs here are touched; anything
+/// else is left alone.
 fn sweep_stale(dir: &Path) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
     };
+    let here = host();
     for entry in entries.flatten() {
         let name = entry.file_name();
         let Some(pid) = name
             .to_str()
             .and_then(|n| n.strip_prefix(TEMP_PREFIX))
-            .and_then(|rest| rest.split_once('-'))
-            .filter(|(_, random)| {
-                random.len() == 6 && random.chars().all(|c| c.is_ascii_alphanumeric())
+            .and_then(|rest| {
+                // HOST may hold dashes: PID and the random part are the last two.
+                let mut parts = rest.rsplitn(3, '-');
+                let (random, pid, host) = (parts.next()?, parts.next()?, parts.next()?);
+                let random_ok =
+                    random.len() == 6 && random.chars().all(|c| c.is_ascii_alphanumeric());
+                (random_ok && host == here).then_some(pid)
             })
-            .and_then(|(pid, _)| pid.parse::<libc::pid_t>().ok())
+            .and_then(|pid| pid.parse::<libc::pid_t>().ok())
             .filter(|pid| *pid > 0)
         else {
             continue;
@@ -258,4 +266,24 @@ fn running(pid: libc::pid_t) -> bool {
     // checks only.
     let rc = unsafe { libc::kill(pid, 0) };
     rc == 0 || std::io::Error::last_os_error().raw_os_error() != Some(libc::ESRCH)
+}
+
+/// This host's name, with anything but letters, digits, `.` and `-` as `_`
+/// so that it is a safe part of a file name.
+fn host() -> String {
+    let mut buffer = [0u8; 256];
+    // SAFETY: gethostname writes at most `len` bytes into the buffer.
+    let rc = unsafe { libc::gethostname(buffer.as_mut_ptr().cast(), buffer.len()) };
+    let end = buffer.iter().position(|b| *b == 0).unwrap_or(buffer.len());
+    let name = if rc == 0 { &buffer[..end] } else { b"unknown" };
+    String::from_utf8_lossy(name)
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '.' | '-') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
 }

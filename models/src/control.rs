@@ -224,19 +224,27 @@ impl Control {
         }
     }
 
-    /// This controller with each stage that ends when settled ending
-    /// instead at the time (s) of `times` in its place: the switches a run
-    /// took, in stage order, so that a run that replays it switches at the
-    /// same instant. Stages without a time in `times` are kept as they are.
+    /// This controller as a whole run of it went: each stage that ended
+    /// when settled ends instead at the time (s) of `times` in its place
+    /// (the switches the run took, in stage order), and the stage in force
+    /// at the run's end is the last, so that a run that replays it (a
+    /// reference restarted mid-run) switches where this one did and nowhere
+    /// else.
     pub fn with_switch_times(&self, times: &[f64]) -> Control {
         match self {
             Control::TwoStep { stages } => Control::TwoStep {
                 stages: stages
                     .iter()
+                    .take(times.len() + 1)
                     .enumerate()
                     .map(|(i, s)| match (s.until, times.get(i)) {
                         (Some(Until::Settled), Some(&t)) => Stage {
                             until: Some(Until::At(t)),
+                            deadline: None,
+                            ..*s
+                        },
+                        (_, None) => Stage {
+                            until: None,
                             deadline: None,
                             ..*s
                         },
@@ -300,6 +308,8 @@ fn validate_stages(stages: &[Stage]) -> Result<(), ModelError> {
     }
     let mut previous_until = 0.0;
     let mut after_settled = false;
+    // A stage that ends when settled and has no deadline came before.
+    let mut open_ended = false;
     for (i, stage) in stages.iter().enumerate() {
         let field = |name: &str| format!("control.stages[{i}].{name}");
         finite(&field("k"), stage.k)?;
@@ -336,7 +346,15 @@ fn validate_stages(stages: &[Stage]) -> Result<(), ModelError> {
                 previous_until = until;
             }
             (Some(Until::Settled), false) => {
+                if open_ended && stage.deadline.is_some() {
+                    return Err(ModelError::invalid(
+                        field("deadline"),
+                        "a deadline after a stage that ends when settled with none: when this stage \
+                         starts is not known in advance, so its deadline could come before it",
+                    ));
+                }
                 after_settled = true;
+                open_ended |= stage.deadline.is_none();
                 if let Some(deadline) = stage.deadline {
                     finite(&field("deadline"), deadline)?;
                     if deadline <= previous_until {
@@ -413,5 +431,61 @@ mod tests {
         };
         assert_eq!(stages.len(), 1);
         assert_eq!(stages[0].k, 1.0);
+    }
+
+    fn stage(until: Option<Until>, deadline: Option<f64>) -> Stage {
+        Stage {
+            k: 1.0,
+            theta_d: 0.0,
+            until,
+            deadline,
+        }
+    }
+
+    #[test]
+    fn a_deadline_needs_a_known_start() {
+        let two = |first: Stage, second: Stage| Control::TwoStep {
+            stages: vec![first, second, stage(None, None)],
+        };
+        let open = stage(Some(Until::Settled), None);
+        let bounded = stage(Some(Until::Settled), Some(5.0));
+        let e = two(open, bounded).validate().unwrap_err().to_string();
+        assert!(
+            e.starts_with("control.stages[1].deadline: a deadline after"),
+            "{e}"
+        );
+        assert!(two(stage(Some(Until::Settled), Some(3.0)), bounded)
+            .validate()
+            .is_ok());
+        let e = two(open, stage(Some(Until::At(9.0)), None))
+            .validate()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("control.stages[1].until: a fixed time after"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_replayed_run_switches_where_it_did_and_nowhere_else() {
+        let control = Control::TwoStep {
+            stages: vec![
+                stage(Some(Until::Settled), Some(30.0)),
+                stage(Some(Until::Settled), None),
+                stage(None, None),
+            ],
+        };
+        // The run switched once, at 23.5 s, and the second stage never
+        // settled: replayed, the first ends at 23.5 s and the second runs on.
+        let Control::TwoStep { stages } = control.with_switch_times(&[23.5]) else {
+            panic!("two-step")
+        };
+        assert_eq!(stages.len(), 2);
+        assert_eq!(
+            (stages[0].until, stages[0].deadline),
+            (Some(Until::At(23.5)), None)
+        );
+        assert_eq!((stages[1].until, stages[1].deadline), (None, None));
     }
 }

@@ -317,8 +317,10 @@ impl Scenario {
         Ok(())
     }
 
-    /// This scenario as a run of it switched: each stage that ends when
-    /// settled ends at the step the run's `switches` say. What a measurement
+    /// This scenario as a whole run of it switched: each stage that ends
+    /// when settled ends at the step the run's `switches` say, and the
+    /// stage in force at the end runs on (see
+    /// [`Control::with_switch_times`]). What a measurement
     /// of the run (its torque segments, a reference restarted from its
     /// state) must use, since the run's heading, not the scenario, decided
     /// the switch.

@@ -64,7 +64,12 @@ impl SweepDir {
             .map(|e| e.file_name().to_string_lossy().into_owned())
             .collect();
         let marked = names.iter().any(|n| n == MARKER);
-        if !names.is_empty() && !marked {
+        // What a sweep killed before it wrote its marker leaves: its lock
+        // and the marker's temporary file. Not the user's.
+        let foreign = names
+            .iter()
+            .any(|n| n != LOCK && !n.starts_with(".landfish-"));
+        if foreign && !marked {
             return Err(bad(
                 "is neither empty nor a landfish sweep: refusing to write over it".into(),
             ));
@@ -82,14 +87,20 @@ impl SweepDir {
             ));
         }
         let mut done = Vec::new();
-        if marked && resume {
-            let text = fs::read(dir.join(MARKER)).map_err(|e| bad(e.to_string()))?;
-            let before: Manifest = serde_json::from_slice(&text)
-                .map_err(|e| bad(format!("{MARKER}: not a sweep manifest: {e}")))?;
-            if before != *manifest {
+        // A marker cut short (killed while it was written) is no sweep yet.
+        let before: Option<Manifest> = if marked {
+            fs::read(dir.join(MARKER))
+                .ok()
+                .and_then(|text| serde_json::from_slice(&text).ok())
+        } else {
+            None
+        };
+        let marked = before.is_some() || (marked && !resume);
+        if let (Some(before), true) = (before.as_ref(), resume) {
+            if *before != *manifest {
                 return Err(bad(format!(
                     "holds a different sweep ({}); --resume continues only the same spec, engines and shard",
-                    differs(&before, manifest)
+                    differs(before, manifest)
                 )));
             }
             done = read_journal(&dir.join(JOURNAL)).map_err(bad)?;

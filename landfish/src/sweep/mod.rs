@@ -113,6 +113,11 @@ pub fn run(
         shard: shard.map(|s| (s.index, s.count)),
     };
     let (dir, done) = SweepDir::open(out, &manifest, resume)?;
+    // This run's record goes in before any cell runs, beside those of the
+    // runs a resumed sweep continues, so that a killed run keeps its own.
+    let mut runs = provenance_runs(dir.path());
+    runs.push(provenance);
+    write_provenance(dir.path(), runs)?;
     let finished: std::collections::BTreeSet<usize> = done
         .iter()
         .filter_map(|rows| rows.first())
@@ -140,13 +145,22 @@ pub fn run(
     let dir = dir.into_inner().unwrap_or_else(|e| e.into_inner());
     let mut rows: Vec<Row> = done.into_iter().chain(fresh).flatten().collect();
     rows.sort_by_key(|r| r.cell);
-    write(dir.path(), &header, &rows)?;
-    write_provenance(dir.path(), vec![provenance])
+    write(dir.path(), &header, &rows)
 }
 
-/// `provenance.json`: what ran the sweep (one record a shard; a resumed
-/// shard's record is the last run's), beside `cells.*` and outside their
-/// byte-identity.
+/// The records in a sweep directory's `provenance.json` (none if it has
+/// none, as a directory written by an earlier version).
+fn provenance_runs(dir: &Path) -> Vec<serde_json::Value> {
+    std::fs::read(dir.join(PROVENANCE))
+        .ok()
+        .and_then(|bytes| serde_json::from_slice::<serde_json::Value>(&bytes).ok())
+        .and_then(|v| v["runs"].as_array().cloned())
+        .unwrap_or_default()
+}
+
+/// `provenance.json`: what ran the sweep, one record a run (a resumed
+/// shard has one for each run that worked on it), beside `cells.*` and
+/// outside their byte-identity.
 fn write_provenance(dir: &Path, runs: Vec<serde_json::Value>) -> Result<(), CliError> {
     let value = serde_json::json!({
         "schema_version": crate::provenance::SCHEMA_VERSION,
@@ -323,6 +337,12 @@ pub fn merge(shards: &[std::path::PathBuf], out: &Path) -> Result<(), CliError> 
                 first_dir.display()
             )));
         }
+        if i >= count {
+            return Err(CliError::Input(format!(
+                "{}: shard {i}/{n} is not a shard of {count}",
+                dir.display()
+            )));
+        }
         if let Some(other) = seen[i] {
             return Err(CliError::Input(format!(
                 "shard {i}/{count} given twice: {} and {}",
@@ -354,9 +374,7 @@ pub fn merge(shards: &[std::path::PathBuf], out: &Path) -> Result<(), CliError> 
     ordered.sort_by_key(|(i, _)| *i);
     let provenance: Vec<serde_json::Value> = ordered
         .iter()
-        .filter_map(|(_, dir)| std::fs::read(dir.join(PROVENANCE)).ok())
-        .filter_map(|bytes| serde_json::from_slice::<serde_json::Value>(&bytes).ok())
-        .flat_map(|v| v["runs"].as_array().cloned().unwrap_or_default())
+        .flat_map(|(_, dir)| provenance_runs(dir))
         .collect();
     let manifest = Manifest {
         program: first.program.clone(),

@@ -373,11 +373,26 @@ fn a_closed_standard_output_is_one_line_and_exit_1_not_lost_rows() {
 fn temporary_files_of_killed_runs_are_swept_by_the_next_write() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
+    let host = String::from_utf8(Command::new("hostname").output().unwrap().stdout).unwrap();
+    let host: String = host
+        .trim()
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '.' | '-') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
     // Above any pid_max Linux allows (2^22): a process that cannot exist.
-    let stale = d.join(".landfish-2147483646-a1B2c3");
-    let live = d.join(format!(".landfish-{}-d4E5f6", std::process::id()));
+    let stale = d.join(format!(".landfish-{host}-2147483646-a1B2c3"));
+    let live = d.join(format!(".landfish-{host}-{}-d4E5f6", std::process::id()));
+    // The same dead PID on another host of a shared file system: not ours
+    // to judge.
+    let elsewhere = d.join(".landfish-another-node-2147483646-a1B2c3");
     let other = d.join(".landfish-notes");
-    for p in [&stale, &live, &other] {
+    for p in [&stale, &live, &elsewhere, &other] {
         std::fs::write(p, "x").unwrap();
     }
     let out = d.join("run.csv");

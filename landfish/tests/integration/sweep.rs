@@ -195,6 +195,10 @@ fn a_killed_sweep_resumes_to_the_files_an_uninterrupted_one_writes() {
         "the finished cells are kept, not run again"
     );
     assert_eq!(lines(&journal), 12);
+    // Both runs that worked on it are on record, the killed one too.
+    let v: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(cut.join("provenance.json")).unwrap()).unwrap();
+    assert_eq!(v["runs"].as_array().unwrap().len(), 2, "{v}");
 
     // Resuming with other engines is another sweep: refused.
     let mut other = args(&cut.display().to_string());
@@ -299,6 +303,20 @@ fn bad_specs_and_targets_are_one_line_and_exit_2() {
         fs::read_to_string(d.join("mine/notes.txt")).unwrap(),
         "mine"
     );
+    // What a sweep killed before its marker leaves (its lock) is no user's
+    // file: the directory is taken.
+    let left = d.join("left");
+    fs::create_dir(&left).unwrap();
+    fs::write(left.join(".landfish-sweep.lock"), "").unwrap();
+    let o = sweep(&[
+        "--spec",
+        &good,
+        "--engines",
+        "rapier",
+        "--out",
+        left.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
     let list = sweep(&["--list"]);
     assert!(list.status.success());
     for name in ["gaits ", "two-step-design "] {
