@@ -369,11 +369,7 @@ fn switch_note(s: &Scenario, t: &Trajectory) -> String {
     t.switches
         .iter()
         .map(|w| {
-            let cause = match w.cause {
-                models::SwitchCause::Settled => "settled",
-                models::SwitchCause::Deadline => "deadline, not settled",
-                models::SwitchCause::Time => "until",
-            };
+            let cause = w.cause.describe();
             format!("switched at {:.3} s ({cause}); ", w.step as f64 * s.dt)
         })
         .collect()

@@ -41,6 +41,17 @@ pub enum SwitchCause {
     Deadline,
 }
 
+impl SwitchCause {
+    /// How messages name it.
+    pub fn describe(self) -> &'static str {
+        match self {
+            SwitchCause::Time => "its until",
+            SwitchCause::Settled => "settled",
+            SwitchCause::Deadline => "its deadline, not settled",
+        }
+    }
+}
+
 /// One switch a run took: the step the next stage starts at.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Switch {

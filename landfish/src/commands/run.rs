@@ -61,11 +61,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     }
     let decimals = (-scenario.dt.log10()).ceil().max(0.0) as usize;
     for (i, s) in switches.iter().enumerate() {
-        let cause = match s.cause {
-            models::SwitchCause::Time => "its until",
-            models::SwitchCause::Settled => "settled",
-            models::SwitchCause::Deadline => "its deadline, not settled",
-        };
+        let cause = s.cause.describe();
         eprintln!(
             "{}: stage {i} ended at t = {:.decimals$} s ({cause})",
             engine.name(),
