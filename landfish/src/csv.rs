@@ -15,22 +15,30 @@ use models::{Sample, Trajectory};
 pub const HEADER: &str =
     "t,x,y,theta,phi,alpha,j_lt,j_rw,x_dot,y_dot,theta_dot,lateral_slip,kinetic_energy,tau,hinge_error";
 
-/// The whole run as CSV text with a trailing newline.
-pub fn to_csv(trajectory: &Trajectory) -> String {
-    // About 15 columns of 24 characters per row.
-    let mut out = String::with_capacity(HEADER.len() + 360 * trajectory.samples.len());
-    out.push_str(HEADER);
-    out.push('\n');
-    for sample in &trajectory.samples {
-        write_row(&mut out, sample);
-    }
-    out
-}
+/// The columns' names, in order: [`HEADER`]'s fields, and the names the
+/// Python package's arrays go by.
+pub const COLUMNS: [&str; 15] = [
+    "t",
+    "x",
+    "y",
+    "theta",
+    "phi",
+    "alpha",
+    "j_lt",
+    "j_rw",
+    "x_dot",
+    "y_dot",
+    "theta_dot",
+    "lateral_slip",
+    "kinetic_energy",
+    "tau",
+    "hinge_error",
+];
 
-/// Appends one sample as a CSV row (with its newline) to `out`.
-pub fn write_row(out: &mut String, s: &Sample) {
+/// One sample's values in [`COLUMNS`] order; a missing `tau` is NaN.
+pub fn values(s: &Sample) -> [f64; 15] {
     let st = &s.state;
-    let values = [
+    [
         st.t,
         st.x,
         st.y,
@@ -46,7 +54,24 @@ pub fn write_row(out: &mut String, s: &Sample) {
         s.kinetic_energy,
         s.tau.unwrap_or(f64::NAN),
         s.hinge_error,
-    ];
+    ]
+}
+
+/// The whole run as CSV text with a trailing newline.
+pub fn to_csv(trajectory: &Trajectory) -> String {
+    // About 15 columns of 24 characters per row.
+    let mut out = String::with_capacity(HEADER.len() + 360 * trajectory.samples.len());
+    out.push_str(HEADER);
+    out.push('\n');
+    for sample in &trajectory.samples {
+        write_row(&mut out, sample);
+    }
+    out
+}
+
+/// Appends one sample as a CSV row (with its newline) to `out`.
+pub fn write_row(out: &mut String, s: &Sample) {
+    let values = values(s);
     for (i, v) in values.iter().enumerate() {
         if i > 0 {
             out.push(',');
@@ -58,4 +83,14 @@ pub fn write_row(out: &mut String, s: &Sample) {
         }
     }
     out.push('\n');
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_header_is_the_columns() {
+        assert_eq!(HEADER, COLUMNS.join(","));
+    }
 }

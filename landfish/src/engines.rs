@@ -139,10 +139,16 @@ fn mutation(flag: &str, name: &str, part: &str) -> Result<(Param, f64), CliError
 /// measured against itself, and states no accuracy to judge a mutant of it
 /// by.
 pub fn selected(list: Option<&str>) -> Result<Vec<EngineUnderTest>, CliError> {
+    selected_by("--engines", list)
+}
+
+/// [`selected`], with errors naming `flag` (the Python package's
+/// `engines=`).
+pub fn selected_by(flag: &str, list: Option<&str>) -> Result<Vec<EngineUnderTest>, CliError> {
     let chosen: Vec<Chosen> = match list {
         Some(list) => list
             .split(',')
-            .map(|name| by_name("--engines", name.trim()))
+            .map(|name| by_name(flag, name.trim()))
             .collect::<Result<_, _>>()?,
         None => ENGINES
             .iter()
@@ -161,7 +167,7 @@ pub fn selected(list: Option<&str>) -> Result<Vec<EngineUnderTest>, CliError> {
                 accuracy,
             }),
             Role::Reference => Err(CliError::Input(format!(
-                "--engines: `{}` is the reference every engine is measured against, \
+                "{flag}: `{}` is the reference every engine is measured against, \
                  and states no accuracy to judge it or a mutant of it by",
                 c.engine.name()
             ))),

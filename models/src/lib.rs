@@ -17,6 +17,8 @@
 //! - [`Sweep`]: a grid of scenarios over any of a scenario's keys (or a
 //!   gait's amplitude and frequency), and the built-in sweeps;
 //!   [`Settle`]: the one rule for when a closed loop has settled;
+//! - [`keys`]: dotted keys into a scenario's TOML, for sweeps' axes and
+//!   the Python package's edits;
 //! - [`Engine`] and [`run`]: the interface every engine implements and the
 //!   loop that samples it; [`Accuracy`]: what an engine states of its own
 //!   measured accuracy, for the comparison to judge it by.
@@ -28,6 +30,7 @@ pub mod control;
 pub mod engine;
 pub mod error;
 pub mod hinge;
+pub mod keys;
 pub mod momentum;
 pub mod params;
 pub mod scenario;

@@ -36,6 +36,7 @@ use toml::{Table, Value};
 
 use crate::control::Control;
 use crate::error::{readable, ModelError};
+use crate::keys;
 use crate::scenario::{builtin, Scenario};
 
 /// The most cells one sweep may have: a million cells of MuJoCo at 0.35 s
@@ -213,7 +214,7 @@ impl Sweep {
         let base = base_scenario(&spec.base).map_err(|reason| bad("base", reason))?;
         let mut base = Value::try_from(&base).expect("a scenario always serializes");
         for (key, value) in &spec.set {
-            set_key(&mut base, key, value.clone()).map_err(|reason| bad("set", reason))?;
+            keys::set(&mut base, key, value.clone()).map_err(|reason| bad("set", reason))?;
         }
         let axes: Vec<Axis> = spec
             .axes
@@ -326,34 +327,6 @@ fn base_scenario(base: &Value) -> Result<Scenario, String> {
     }
 }
 
-/// Sets the dotted `key` of `root` to `value`; the key must exist, and a
-/// number stays a float where the scenario has one (TOML's `2` is an
-/// integer, every scenario number a float).
-fn set_key(root: &mut Value, key: &str, value: Value) -> Result<(), String> {
-    let mut node = root;
-    for part in key.split('.') {
-        node = match node {
-            Value::Table(t) => t.get_mut(part),
-            Value::Array(a) => part.parse::<usize>().ok().and_then(|i| a.get_mut(i)),
-            _ => None,
-        }
-        .ok_or_else(|| format!("`{key}` is not a key of the scenario"))?;
-    }
-    *node = match (&*node, value) {
-        (Value::Float(_), Value::Integer(i)) => Value::Float(i as f64),
-        (Value::Float(_), v @ Value::Float(_)) => v,
-        (Value::String(_), v @ Value::String(_)) => v,
-        (old, v) => {
-            return Err(format!(
-                "`{key}` is a {} in the scenario; {v} is a {}",
-                old.type_str(),
-                v.type_str()
-            ))
-        }
-    };
-    Ok(())
-}
-
 fn axis(a: &AxisFile, gait: bool, base: &Value) -> Result<Axis, String> {
     if GAIT_KEYS.contains(&a.key.as_str()) {
         if !gait {
@@ -369,7 +342,7 @@ fn axis(a: &AxisFile, gait: bool, base: &Value) -> Result<Axis, String> {
             Some(v) => v.first().cloned().unwrap_or(Value::Float(0.0)),
             None => Value::Float(a.from.unwrap_or(0.0)),
         };
-        set_key(&mut probe, &a.key, sample).map_err(|r| format!("key: {r}"))?;
+        keys::set(&mut probe, &a.key, sample).map_err(|r| format!("key: {r}"))?;
     }
     let values = match (&a.values, a.from, a.to, a.steps) {
         (Some(values), None, None, None) => {
@@ -468,7 +441,7 @@ fn cell_scenario(
             ("phi_amplitude", Some(g)) => g.phi_amplitude = Some(number()?),
             ("omega", Some(g)) => g.omega = Some(number()?),
             (key, _) => {
-                set_key(&mut value, key, v.clone()).map_err(|r| ModelError::invalid(key, r))?
+                keys::set(&mut value, key, v.clone()).map_err(|r| ModelError::invalid(key, r))?
             }
         }
     }

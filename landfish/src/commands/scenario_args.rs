@@ -25,17 +25,29 @@ pub struct ScenarioArgs {
 impl ScenarioArgs {
     /// The scenario with the overrides applied, validated as a whole.
     pub fn load(&self) -> Result<Scenario, CliError> {
-        let mut scenario = Scenario::resolve(&self.scenario)?;
-        if let Some(dt) = self.dt {
-            scenario.dt = dt;
-        }
-        if let Some(duration) = self.duration {
-            scenario.duration = duration;
-        }
-        if let Some(sample) = self.sample {
-            scenario.sample = sample;
-        }
-        scenario.validate()?;
-        Ok(scenario)
+        let scenario = Scenario::resolve(&self.scenario)?;
+        with_overrides(scenario, self.dt, self.duration, self.sample)
     }
+}
+
+/// `scenario` with its step, duration and output interval overridden where
+/// given, validated as a whole: the CLI's `--dt`, `--duration`, `--sample`
+/// and the Python package's `dt=`, `duration=`, `sample=`.
+pub fn with_overrides(
+    mut scenario: Scenario,
+    dt: Option<f64>,
+    duration: Option<f64>,
+    sample: Option<f64>,
+) -> Result<Scenario, CliError> {
+    if let Some(dt) = dt {
+        scenario.dt = dt;
+    }
+    if let Some(duration) = duration {
+        scenario.duration = duration;
+    }
+    if let Some(sample) = sample {
+        scenario.sample = sample;
+    }
+    scenario.validate()?;
+    Ok(scenario)
 }

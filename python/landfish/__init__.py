@@ -1,0 +1,47 @@
+"""landfish: the paper's two-link vehicle with a no-slip wheel, modelled by its
+reduced equations (the reference), in rapier and in MuJoCo, and measured
+against the reference.
+
+    import landfish
+    sc = landfish.load("sine")          # a built-in, or a TOML file
+    sc.params.b = 1.2                   # edit any key of the scenario file
+    run = landfish.run(sc, engine="mujoco")
+    run.t, run.j_lt                     # NumPy arrays, one per column
+    metrics = landfish.compare(sc)      # the metrics and gates of metrics.json
+    xml = landfish.export_mjcf(sc)      # the MJCF MuJoCo runs
+
+Runs, comparisons and exports release the GIL. Errors raise InputError (bad
+input) or RunError (a run that could not finish), both LandfishError.
+"""
+
+from ._errors import InputError, LandfishError, RunError
+from ._landfish import (
+    Run,
+    Scenario,
+    Section,
+    __version__,
+    compare,
+    ctrl_trace,
+    engines,
+    export_mjcf,
+    load,
+    run,
+    scenarios,
+)
+
+__all__ = [
+    "InputError",
+    "LandfishError",
+    "Run",
+    "RunError",
+    "Scenario",
+    "Section",
+    "__version__",
+    "compare",
+    "ctrl_trace",
+    "engines",
+    "export_mjcf",
+    "load",
+    "run",
+    "scenarios",
+]

@@ -1,0 +1,224 @@
+//! The landfish harness as the Python module `landfish` (PyO3, built with
+//! maturin), for notebooks beside MuJoCo's own bindings. It is glue over the
+//! same crates the CLI uses, and computes nothing of its own: scenarios are
+//! `models`' (edited through their TOML keys), runs go through the CLI's
+//! engine registry, a comparison is `compare`'s and comes back as the JSON
+//! `landfish compare --json` prints, and the MJCF and ctrl trace are
+//! `mujoco_model`'s. Errors are the CLI's one-line messages, raised as
+//! `landfish.InputError` or `landfish.RunError`. Every run, comparison and
+//! export releases the GIL.
+//!
+//! Functions taking a scenario accept a `landfish.Scenario`, a
+//! built-in's name or a path to a TOML file.
+
+mod errors;
+mod result;
+mod scenario;
+
+use std::path::PathBuf;
+
+use ::compare::{comparison, CompareError, Settings};
+use models::{EngineError, Sample, Scenario};
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::prelude::*;
+
+use landfish::commands::scenario_args::with_overrides;
+use landfish::{engines, json, CliError};
+
+use crate::result::PyRun;
+use crate::scenario::{PyScenario, Section};
+
+/// Samples between two checks for Ctrl-C during a run: a few milliseconds
+/// of the slowest engine (about 0.2 ms a sample at the built-ins' 10 steps
+/// a sample), so an interrupt is felt at once and costs nothing.
+const SIGNAL_CHECK_SAMPLES: usize = 256;
+
+/// A scenario argument: a `Scenario`, a built-in's name or a TOML path.
+fn scenario_of(value: &Bound<'_, PyAny>) -> PyResult<Scenario> {
+    if let Ok(sc) = value.cast::<PyScenario>() {
+        return sc.borrow().scenario();
+    }
+    let path: PathBuf = value.extract().map_err(|_| {
+        errors::input(format!(
+            "scenario: a {} is not a landfish.Scenario, a built-in's name or a path",
+            value
+                .get_type()
+                .name()
+                .map(|n| n.to_string())
+                .unwrap_or_default()
+        ))
+    })?;
+    Scenario::resolve(&path.to_string_lossy()).map_err(|e| errors::input(e.to_string()))
+}
+
+/// The built-in scenarios' names: the paper's figures, then the c1 < 0 case.
+#[pyfunction(name = "scenarios")]
+fn builtin_scenarios() -> Vec<&'static str> {
+    models::builtin_names()
+}
+
+/// The engines' names, the reference (`analytic-adaptive`, DOP853) first.
+#[pyfunction(name = "engines")]
+fn engine_names() -> Vec<&'static str> {
+    engines::names()
+}
+
+/// A scenario by built-in name or TOML path, to edit and run.
+#[pyfunction]
+fn load(path_or_name: &Bound<'_, PyAny>) -> PyResult<PyScenario> {
+    scenario_of(path_or_name).map(|s| PyScenario::new(&s))
+}
+
+/// What stopped a run: the harness's error, or Ctrl-C.
+enum Stop {
+    Failed(CliError),
+    Interrupted(PyErr),
+}
+
+impl From<EngineError> for Stop {
+    fn from(e: EngineError) -> Self {
+        Stop::Failed(e.into())
+    }
+}
+
+/// Runs `scenario` on `engine` (a name from `engines()`, or a mutant
+/// `ENGINE+PARAM*FACTOR`); `dt`, `duration` and `sample` (s) override the
+/// scenario's. Returns a `Run` of NumPy arrays. The GIL is released while
+/// the engine runs; Ctrl-C stops it.
+#[pyfunction(name = "run")]
+#[pyo3(signature = (scenario, engine = "mujoco", dt = None, duration = None, sample = None))]
+fn run_scenario(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyAny>,
+    engine: &str,
+    dt: Option<f64>,
+    duration: Option<f64>,
+    sample: Option<f64>,
+) -> PyResult<PyRun> {
+    let scenario =
+        with_overrides(scenario_of(scenario)?, dt, duration, sample).map_err(errors::to_py)?;
+    let engine_name = engine.to_string();
+    let outcome = py.detach(|| -> Result<_, Stop> {
+        let engine = engines::by_name("engine", &engine_name)
+            .map_err(Stop::Failed)?
+            .engine;
+        let mut samples: Vec<Sample> = Vec::with_capacity(scenario.sample_count());
+        let switches = models::run_each(engine.as_ref(), &scenario, |s| {
+            samples.push(*s);
+            if samples.len().is_multiple_of(SIGNAL_CHECK_SAMPLES) {
+                Python::attach(|py| py.check_signals()).map_err(Stop::Interrupted)?;
+            }
+            Ok::<(), Stop>(())
+        })?;
+        Ok(models::Trajectory {
+            engine: engine.name().to_string(),
+            scenario: scenario.name.clone(),
+            samples,
+            switches,
+        })
+    });
+    match outcome {
+        Ok(trajectory) => PyRun::new(py, &trajectory, scenario.dt),
+        Err(Stop::Failed(e)) => Err(errors::to_py(e)),
+        Err(Stop::Interrupted(e)) => Err(e),
+    }
+}
+
+/// Measures `engines` (names, or None for every engine but the reference)
+/// against the reference on `scenario`: the same metrics and gates as
+/// `landfish compare --json` and the report's `metrics.json`, as a dict.
+/// `window` is the shadow window (s); `refine=False` skips the runs at
+/// dt/2 and dt/4 that separate model error from step error. A gate that
+/// fails is a result (`gates_passed` is False), not an exception.
+#[pyfunction(name = "compare")]
+#[pyo3(signature = (scenario, engines = None, window = None, refine = true))]
+fn compare_engines(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyAny>,
+    engines: Option<Vec<String>>,
+    window: Option<f64>,
+    refine: bool,
+) -> PyResult<Py<PyAny>> {
+    let scenario = scenario_of(scenario)?;
+    let settings = Settings {
+        window: window.unwrap_or(::compare::shadow::DEFAULT_WINDOW),
+        refine,
+    };
+    let text = py
+        .detach(|| -> Result<String, CliError> {
+            let list = engines.map(|names| names.join(","));
+            let under_test = engines::selected_by("engines", list.as_deref())?;
+            let result =
+                comparison::run(&scenario, &under_test, &settings).map_err(|e| match e {
+                    CompareError::Window(reason) => CliError::Input(format!("window: {reason}")),
+                    other => other.into(),
+                })?;
+            Ok(json::comparison(&result))
+        })
+        .map_err(errors::to_py)?;
+    let loads = py.import("json")?.getattr("loads")?;
+    Ok(loads.call1((text,))?.unbind())
+}
+
+fn target_of(target: &str) -> PyResult<mujoco_model::Target> {
+    match target {
+        "mujoco" => Ok(mujoco_model::Target::Mujoco),
+        "mjx" => Ok(mujoco_model::Target::Mjx),
+        other => Err(errors::input(format!(
+            "target: `{other}` is not `mujoco` or `mjx`"
+        ))),
+    }
+}
+
+/// The scenario's standalone MJCF for `target` (`mujoco`, the engine's own
+/// model, or `mjx`, without the noslip pass MJX lacks), as the text
+/// `landfish export-mjcf` writes.
+#[pyfunction]
+#[pyo3(signature = (scenario, target = "mujoco"))]
+fn export_mjcf(py: Python<'_>, scenario: &Bound<'_, PyAny>, target: &str) -> PyResult<String> {
+    let scenario = scenario_of(scenario)?;
+    let target = target_of(target)?;
+    py.detach(|| mujoco_model::export_mjcf_for(&scenario, target))
+        .map_err(|e| errors::input(e.to_string()))
+}
+
+/// The servos' ctrl (commanded φ, α) before each MuJoCo step of the
+/// scenario's run on the `target` file, an (n, 2) array: what a replay of
+/// `export_mjcf(scenario, target)` in another simulator writes to
+/// `data.ctrl` before each `mj_step`, so the controller runs once, here.
+/// In closed loop it is the command MuJoCo's own states gave.
+#[pyfunction]
+#[pyo3(signature = (scenario, target = "mujoco"))]
+fn ctrl_trace<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+    target: &str,
+) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+    let scenario = scenario_of(scenario)?;
+    let settings = target_of(target)?.settings();
+    let trace = py
+        .detach(|| mujoco_model::ctrl_trace(&scenario, &settings))
+        .map_err(|e| errors::to_py(e.into()))?;
+    let rows = trace.len();
+    let flat: Vec<f64> = trace.into_iter().flatten().collect();
+    PyArray1::from_vec(py, flat).reshape([rows, 2])
+}
+
+/// The landfish harness: the paper's two-link vehicle with a no-slip wheel,
+/// modelled analytically, in rapier and in MuJoCo, and measured against
+/// the reduced equations.
+#[pymodule]
+fn _landfish(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<PyScenario>()?;
+    m.add_class::<Section>()?;
+    m.add_class::<PyRun>()?;
+    m.add_function(wrap_pyfunction!(builtin_scenarios, m)?)?;
+    m.add_function(wrap_pyfunction!(engine_names, m)?)?;
+    m.add_function(wrap_pyfunction!(load, m)?)?;
+    m.add_function(wrap_pyfunction!(run_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(compare_engines, m)?)?;
+    m.add_function(wrap_pyfunction!(export_mjcf, m)?)?;
+    m.add_function(wrap_pyfunction!(ctrl_trace, m)?)?;
+    Ok(())
+}
