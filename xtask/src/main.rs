@@ -4,7 +4,8 @@
 //!   MuJoCo runtime when it is missing);
 //! - `test`: setup, then the checks CI runs, each timed: `cargo fmt
 //!   --check`, clippy with warnings denied, `cargo doc` with warnings
-//!   denied, and every test of the workspace;
+//!   denied, every test of the workspace, and the Python package's tests
+//!   (`python/` installed into `target/python-venv`, then pytest);
 //! - `report`: setup, then the main job, the cross-validation report with
 //!   every engine's detection power;
 //! - `measure NAME [ARGS]`: setup, then one of the lab measurements behind
@@ -21,7 +22,8 @@
 //!   missing: meant for CI and disposable machines; CI runs it);
 //! - `test-browser`: a report opened in headless chromium at 1280 px and
 //!   measured as rendered (installs Debian's chromium where missing; CI
-//!   runs it).
+//!   runs it);
+//! - `test-python`: `test`'s Python stage alone, for work on the package.
 
 mod apt;
 mod browser_check;
@@ -29,6 +31,7 @@ mod fuzz;
 mod mjx_check;
 mod mujoco_runtime;
 mod python_env;
+mod python_package;
 mod slurm_check;
 mod trajectory_check;
 
@@ -39,7 +42,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 
 const USAGE: &str =
-    "usage: cargo xtask <setup | test | report | measure NAME | fuzz [SECONDS] | test-trajectory | test-mjx | test-slurm | test-browser> \
+    "usage: cargo xtask <setup | test | report | measure NAME | fuzz [SECONDS] | test-trajectory | test-mjx | test-slurm | test-browser | test-python> \
                      [args passed on to the command]";
 
 fn main() -> ExitCode {
@@ -92,6 +95,7 @@ fn run() -> Result<()> {
         Some("test-trajectory") => timed_check(&root, "test-trajectory", trajectory_check::run),
         Some("test-slurm") => timed_check(&root, "test-slurm", slurm_check::run),
         Some("test-browser") => timed_check(&root, "test-browser", browser_check::run),
+        Some("test-python") => timed_check(&root, "test-python", python_package::run),
         Some(other) => bail!("unknown command `{other}`; {USAGE}"),
         None => bail!("{USAGE}"),
     }
@@ -152,6 +156,9 @@ fn test(root: &Path, extra: &[String]) -> Result<()> {
         if !stage(name, || cargo_with_env(root, args, extra, env)) {
             failed.push(name);
         }
+    }
+    if !stage("python", || python_package::run(root)) {
+        failed.push("python");
     }
     eprintln!(
         "xtask: all stages took {:.0} s",
