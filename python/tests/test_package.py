@@ -2,16 +2,31 @@
 the bit, the same comparison, the same MJCF; edits, errors and the GIL."""
 
 import json
+import pathlib
 import threading
 import time
 
+import jsonschema
 import numpy as np
 import pytest
+import referencing
 
 import landfish
 
 # Engines of every kind: the RK4 analytic model, rapier's multibody, MuJoCo.
 ENGINES = ["analytic", "rapier", "rapier-impulse", "mujoco"]
+
+
+SCHEMAS = pathlib.Path(__file__).resolve().parents[2] / "docs/schemas"
+
+
+def schema_registry():
+    """Every schema of docs/schemas, so that their references resolve."""
+    resources = []
+    for path in SCHEMAS.glob("*.schema.json"):
+        contents = json.loads(path.read_text())
+        resources.append((contents["$id"], referencing.Resource.from_contents(contents)))
+    return referencing.Registry().with_resources(resources)
 
 
 def read_csv(path):
@@ -126,6 +141,9 @@ def test_compare_gives_the_clis_metrics_and_gates(cli):
     assert got["schema_version"] == expected["schema_version"] == 1
     assert set(got["provenance"]) == set(expected["provenance"])
     assert without_run_facts(got) == without_run_facts(expected)
+    schema = SCHEMAS / "comparison.schema.json"
+    validator = jsonschema.Draft202012Validator(json.loads(schema.read_text()), registry=schema_registry())
+    validator.validate(got)
     gates = got["engines"]["mujoco"]["gates"]
     assert gates and all({"quantity", "value", "limit", "passed"} <= set(g) for g in gates)
     assert got["engines"]["mujoco"]["gates_passed"] == all(g["passed"] for g in gates)
