@@ -118,10 +118,20 @@ impl Trajectory {
 /// Runs `scenario` on `engine`, sampling every `scenario.sample` seconds and
 /// at the final time.
 pub fn run(engine: &dyn Engine, scenario: &Scenario) -> Result<Trajectory, EngineError> {
+    run_until(engine, scenario, |_| Ok::<(), EngineError>(()))
+}
+
+/// [`run`], asking `go_on` after each sample whether to continue: an error
+/// from it stops the run and is returned (a caller's interrupt).
+pub fn run_until<E: From<EngineError>>(
+    engine: &dyn Engine,
+    scenario: &Scenario,
+    mut go_on: impl FnMut(&Sample) -> Result<(), E>,
+) -> Result<Trajectory, E> {
     let mut samples = Vec::with_capacity(scenario.sample_count());
     let switches = run_each(engine, scenario, |s| {
         samples.push(*s);
-        Ok::<(), EngineError>(())
+        go_on(s)
     })?;
     Ok(Trajectory {
         engine: engine.name().to_string(),

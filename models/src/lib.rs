@@ -43,8 +43,8 @@ pub mod torque;
 pub use accuracy::{Accuracy, Convergence, Measured};
 pub use control::{Control, Law, Stage, Until};
 pub use engine::{
-    check_limits, run, run_each, Engine, EngineError, Sample, Simulation, Trajectory, HINGE_LIMIT,
-    SLIP_LIMIT,
+    check_limits, run, run_each, run_until, Engine, EngineError, Sample, Simulation, Trajectory,
+    HINGE_LIMIT, SLIP_LIMIT,
 };
 pub use error::ModelError;
 pub use hinge::{CommandStep, HingeCommand};

@@ -325,7 +325,7 @@ impl Scenario {
     /// state) must use, since the run's heading, not the scenario, decided
     /// the switch.
     pub fn replaying(&self, switches: &[crate::schedule::Switch]) -> Scenario {
-        let times: Vec<f64> = switches.iter().map(|s| s.step as f64 * self.dt).collect();
+        let times: Vec<f64> = switches.iter().map(|s| s.time(self.dt)).collect();
         Scenario {
             control: self.control.with_switch_times(&times),
             ..self.clone()

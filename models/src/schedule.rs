@@ -59,6 +59,13 @@ pub struct Switch {
     pub cause: SwitchCause,
 }
 
+impl Switch {
+    /// The switch's time (s) on a grid of step `dt` (s).
+    pub fn time(&self, dt: f64) -> f64 {
+        self.step as f64 * dt
+    }
+}
+
 /// The laws of a run and the steps at which they switch, as far as the
 /// run has got.
 #[derive(Debug, Clone, PartialEq)]

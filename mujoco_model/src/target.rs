@@ -23,6 +23,15 @@ pub enum Target {
 }
 
 impl Target {
+    /// The target called `name` (`mujoco` or `mjx`); the message otherwise.
+    pub fn from_name(name: &str) -> Result<Target, String> {
+        match name {
+            "mujoco" => Ok(Target::Mujoco),
+            "mjx" => Ok(Target::Mjx),
+            other => Err(format!("`{other}` is not `mujoco` or `mjx`")),
+        }
+    }
+
     /// The settings of a file for this target.
     pub fn settings(self) -> Settings {
         let mujoco = Settings::default();

@@ -36,15 +36,8 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
             args.out.display()
         )));
     }
-    let target = match args.target.as_str() {
-        "mujoco" => Target::Mujoco,
-        "mjx" => Target::Mjx,
-        other => {
-            return Err(CliError::Input(format!(
-                "--target: `{other}` is not `mujoco` or `mjx`"
-            )))
-        }
-    };
+    let target = Target::from_name(&args.target)
+        .map_err(|reason| CliError::Input(format!("--target: {reason}")))?;
     let out = AtomicFile::create(&args.out)?;
     let trace_out = args
         .ctrl_trace

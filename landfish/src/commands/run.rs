@@ -65,7 +65,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         eprintln!(
             "{}: stage {i} ended at t = {:.decimals$} s ({cause})",
             engine.name(),
-            s.step as f64 * scenario.dt
+            s.time(scenario.dt)
         );
     }
     Ok(())
