@@ -14,6 +14,11 @@ Runs, comparisons and exports release the GIL. Errors raise InputError (bad
 input) or RunError (a run that could not finish), both LandfishError.
 """
 
+# MuJoCo's own package first: it loads the libmujoco.so.3.17.0 of its wheel,
+# which the extension then shares by SONAME wherever pip put the two (a
+# --user install, another site-packages) and its runpath would not reach.
+import mujoco as _mujoco  # noqa: F401
+
 from ._errors import InputError, LandfishError, RunError
 from ._landfish import (
     Run,

@@ -16,9 +16,10 @@ mod result;
 mod scenario;
 
 use std::path::PathBuf;
+use std::time::{Duration, Instant};
 
 use ::compare::{comparison, CompareError, Settings};
-use models::{EngineError, Sample, Scenario};
+use models::{EngineError, Scenario};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 
@@ -28,15 +29,15 @@ use landfish::{engines, json, CliError};
 use crate::result::PyRun;
 use crate::scenario::{PyScenario, Section};
 
-/// Samples between two checks for Ctrl-C during a run: a few milliseconds
-/// of the slowest engine (about 0.2 ms a sample at the built-ins' 10 steps
-/// a sample), so an interrupt is felt at once and costs nothing.
-const SIGNAL_CHECK_SAMPLES: usize = 256;
+/// How often a run looks for Ctrl-C: reattaching to the interpreter can
+/// wait for another Python thread's switch interval (5 ms), so it is done
+/// by the clock, not per sample, and an interrupt is still felt at once.
+const SIGNAL_CHECK_INTERVAL: Duration = Duration::from_millis(50);
 
 /// A scenario argument: a `Scenario`, a built-in's name or a TOML path.
 fn scenario_of(value: &Bound<'_, PyAny>) -> PyResult<Scenario> {
     if let Ok(sc) = value.cast::<PyScenario>() {
-        return sc.borrow().scenario();
+        return sc.try_borrow()?.scenario();
     }
     let path: PathBuf = value.extract().map_err(|_| {
         errors::input(format!(
@@ -84,7 +85,8 @@ impl From<EngineError> for Stop {
 /// Runs `scenario` on `engine` (a name from `engines()`, or a mutant
 /// `ENGINE+PARAM*FACTOR`); `dt`, `duration` and `sample` (s) override the
 /// scenario's. Returns a `Run` of NumPy arrays. The GIL is released while
-/// the engine runs; Ctrl-C stops it.
+/// the engine runs; Ctrl-C stops it when it runs on the main thread (where
+/// Python delivers signals).
 #[pyfunction(name = "run")]
 #[pyo3(signature = (scenario, engine = "mujoco", dt = None, duration = None, sample = None))]
 fn run_scenario(
@@ -102,19 +104,13 @@ fn run_scenario(
         let engine = engines::by_name("engine", &engine_name)
             .map_err(Stop::Failed)?
             .engine;
-        let mut samples: Vec<Sample> = Vec::with_capacity(scenario.sample_count());
-        let switches = models::run_each(engine.as_ref(), &scenario, |s| {
-            samples.push(*s);
-            if samples.len().is_multiple_of(SIGNAL_CHECK_SAMPLES) {
+        let mut checked = Instant::now();
+        models::run_until(engine.as_ref(), &scenario, |_| {
+            if checked.elapsed() >= SIGNAL_CHECK_INTERVAL {
                 Python::attach(|py| py.check_signals()).map_err(Stop::Interrupted)?;
+                checked = Instant::now();
             }
-            Ok::<(), Stop>(())
-        })?;
-        Ok(models::Trajectory {
-            engine: engine.name().to_string(),
-            scenario: scenario.name.clone(),
-            samples,
-            switches,
+            Ok(())
         })
     });
     match outcome {
@@ -140,6 +136,18 @@ fn compare_engines(
     refine: bool,
 ) -> PyResult<Py<PyAny>> {
     let scenario = scenario_of(scenario)?;
+    if let Some(names) = &engines {
+        if names.is_empty() {
+            return Err(errors::input(
+                "engines: the list is empty (None compares every engine but the reference)",
+            ));
+        }
+        if let Some(name) = names.iter().find(|n| n.contains(',')) {
+            return Err(errors::input(format!(
+                "engines: `{name}` is not an engine's name; give a list of names"
+            )));
+        }
+    }
     let settings = Settings {
         window: window.unwrap_or(::compare::shadow::DEFAULT_WINDOW),
         refine,
@@ -161,13 +169,8 @@ fn compare_engines(
 }
 
 fn target_of(target: &str) -> PyResult<mujoco_model::Target> {
-    match target {
-        "mujoco" => Ok(mujoco_model::Target::Mujoco),
-        "mjx" => Ok(mujoco_model::Target::Mjx),
-        other => Err(errors::input(format!(
-            "target: `{other}` is not `mujoco` or `mjx`"
-        ))),
-    }
+    mujoco_model::Target::from_name(target)
+        .map_err(|reason| errors::input(format!("target: {reason}")))
 }
 
 /// The scenario's standalone MJCF for `target` (`mujoco`, the engine's own
@@ -207,7 +210,10 @@ fn ctrl_trace<'py>(
 /// The landfish harness: the paper's two-link vehicle with a no-slip wheel,
 /// modelled analytically, in rapier and in MuJoCo, and measured against
 /// the reduced equations.
-#[pymodule]
+// The classes borrow their state checked (`try_borrow`), but a scenario
+// shared between threads is edited under the GIL: the module does not
+// claim free-threaded support.
+#[pymodule(gil_used = true)]
 fn _landfish(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<PyScenario>()?;

@@ -57,9 +57,7 @@ impl PyRun {
                 .switches
                 .iter()
                 .enumerate()
-                .map(|(i, s): (usize, &Switch)| {
-                    (i, s.step as f64 * dt, s.cause.describe().to_string())
-                })
+                .map(|(i, s): (usize, &Switch)| (i, s.time(dt), s.cause.describe().to_string()))
                 .collect(),
         })
     }

@@ -10,7 +10,7 @@
 //! changed one at a time.
 
 use models::{keys, Scenario};
-use pyo3::exceptions::{PyAttributeError, PyIndexError, PyTypeError};
+use pyo3::exceptions::{PyAttributeError, PyIndexError, PyKeyError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use pyo3::IntoPyObjectExt;
@@ -45,11 +45,13 @@ impl PyScenario {
         Ok(scenario)
     }
 
-    fn get(slf: &Bound<'_, Self>, key: &str) -> PyResult<Py<PyAny>> {
+    /// The value at `key`: a scalar, or a [`Section`] view of a table or
+    /// array. A missing key is `missing`'s error (AttributeError for an
+    /// attribute, KeyError for an item).
+    fn get(slf: &Bound<'_, Self>, key: &str, missing: fn(String) -> PyErr) -> PyResult<Py<PyAny>> {
         let py = slf.py();
-        let this = slf.borrow();
-        let value = keys::get(&this.doc, key)
-            .ok_or_else(|| PyAttributeError::new_err(keys::not_a_key(key)))?;
+        let this = slf.try_borrow()?;
+        let value = keys::get(&this.doc, key).ok_or_else(|| missing(keys::not_a_key(key)))?;
         match value {
             Value::Table(_) | Value::Array(_) => Section {
                 owner: slf.clone().unbind(),
@@ -60,18 +62,24 @@ impl PyScenario {
         }
     }
 
-    fn set(&mut self, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    /// Sets `key` of the scenario `owner` to the Python `value`. The value
+    /// is converted before the scenario is borrowed for writing, since it
+    /// may be a view of the same scenario (`sc.params = sc.params`).
+    fn set(
+        owner: &Bound<'_, Self>,
+        key: &str,
+        value: &Bound<'_, PyAny>,
+        missing: fn(String) -> PyErr,
+    ) -> PyResult<()> {
         let new = from_py(value, key)?;
-        let mut doc = self.doc.clone();
-        let node = keys::get_mut(&mut doc, key)
-            .ok_or_else(|| PyAttributeError::new_err(keys::not_a_key(key)))?;
-        *node = match (&*node, new) {
-            // Python's 2 is an int; every scenario number is a float.
-            (Value::Float(_), Value::Integer(i)) => Value::Float(i as f64),
-            (_, new) => new,
-        };
-        read(&doc).map_err(|reason| errors::input(format!("{key}: {reason}")))?;
-        self.doc = doc;
+        let mut this = owner.try_borrow_mut()?;
+        let mut doc = this.doc.clone();
+        let node = keys::get_mut(&mut doc, key).ok_or_else(|| missing(keys::not_a_key(key)))?;
+        *node = new;
+        let scenario = read(&doc).map_err(|reason| errors::input(format!("{key}: {reason}")))?;
+        // Kept as the schema writes it: Python's 2 becomes the float 2.0
+        // wherever it stands, so equal scenarios compare equal.
+        this.doc = Value::try_from(&scenario).expect("a scenario always serializes");
         Ok(())
     }
 
@@ -132,20 +140,20 @@ impl PyScenario {
     }
 
     fn __getattr__(slf: &Bound<'_, Self>, name: &str) -> PyResult<Py<PyAny>> {
-        PyScenario::get(slf, name)
+        PyScenario::get(slf, name, PyAttributeError::new_err)
     }
 
-    fn __setattr__(&mut self, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
-        self.set(name, value)
+    fn __setattr__(slf: &Bound<'_, Self>, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        PyScenario::set(slf, name, value, PyAttributeError::new_err)
     }
 
     /// `sc["params.b"]`: a dotted key, as a sweep's axes name them.
     fn __getitem__(slf: &Bound<'_, Self>, key: &str) -> PyResult<Py<PyAny>> {
-        PyScenario::get(slf, key)
+        PyScenario::get(slf, key, PyKeyError::new_err)
     }
 
-    fn __setitem__(&mut self, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
-        self.set(key, value)
+    fn __setitem__(slf: &Bound<'_, Self>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        PyScenario::set(slf, key, value, PyKeyError::new_err)
     }
 
     fn __dir__(&self) -> Vec<String> {
@@ -161,7 +169,9 @@ impl PyScenario {
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
         other
             .cast::<PyScenario>()
-            .is_ok_and(|o| o.borrow().doc == self.doc)
+            .ok()
+            .and_then(|o| o.try_borrow().ok().map(|o| o.doc == self.doc))
+            .unwrap_or(false)
     }
 
     fn __repr__(&self) -> String {
@@ -185,13 +195,27 @@ impl Section {
         format!("{}.{name}", self.path)
     }
 
+    /// The node this section views, as a copy (None if it is gone).
+    fn node(&self, py: Python<'_>) -> PyResult<Option<Value>> {
+        let owner = self.owner.bind(py).try_borrow()?;
+        Ok(keys::get(&owner.doc, &self.path).cloned())
+    }
+
+    /// The dotted key of an item: a name in a table, an int (negative from
+    /// the end) in an array.
     fn item_key(&self, py: Python<'_>, index: &Bound<'_, PyAny>) -> PyResult<String> {
-        if let Ok(name) = index.extract::<String>() {
+        if let Some(Value::Table(_)) = self.node(py)? {
+            let name: String = index.extract().map_err(|_| {
+                PyTypeError::new_err(format!(
+                    "{}: a table's items are named by strings",
+                    self.path
+                ))
+            })?;
             return Ok(self.key(&name));
         }
-        let i: isize = index
-            .extract()
-            .map_err(|_| PyTypeError::new_err(format!("{}: an index is an int", self.path)))?;
+        let i: isize = index.extract().map_err(|_| {
+            PyTypeError::new_err(format!("{}: an array's index is an int", self.path))
+        })?;
         let len = self.__len__(py)? as isize;
         let at = if i < 0 { i + len } else { i };
         if !(0..len).contains(&at) {
@@ -207,16 +231,25 @@ impl Section {
 #[pymethods]
 impl Section {
     fn __getattr__(&self, py: Python<'_>, name: &str) -> PyResult<Py<PyAny>> {
-        PyScenario::get(self.owner.bind(py), &self.key(name))
+        PyScenario::get(
+            self.owner.bind(py),
+            &self.key(name),
+            PyAttributeError::new_err,
+        )
     }
 
     fn __setattr__(&self, py: Python<'_>, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
-        self.owner.borrow_mut(py).set(&self.key(name), value)
+        PyScenario::set(
+            self.owner.bind(py),
+            &self.key(name),
+            value,
+            PyAttributeError::new_err,
+        )
     }
 
     fn __getitem__(&self, py: Python<'_>, index: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
         let key = self.item_key(py, index)?;
-        PyScenario::get(self.owner.bind(py), &key)
+        PyScenario::get(self.owner.bind(py), &key, PyKeyError::new_err)
     }
 
     fn __setitem__(
@@ -226,33 +259,70 @@ impl Section {
         value: &Bound<'_, PyAny>,
     ) -> PyResult<()> {
         let key = self.item_key(py, index)?;
-        self.owner.borrow_mut(py).set(&key, value)
+        PyScenario::set(self.owner.bind(py), &key, value, PyKeyError::new_err)
     }
 
     fn __len__(&self, py: Python<'_>) -> PyResult<usize> {
-        let owner = self.owner.borrow(py);
-        Ok(match keys::get(&owner.doc, &self.path) {
+        Ok(match self.node(py)? {
             Some(Value::Array(a)) => a.len(),
             Some(Value::Table(t)) => t.len(),
             _ => 0,
         })
     }
 
-    fn __dir__(&self, py: Python<'_>) -> Vec<String> {
-        self.owner.borrow(py).children(&self.path)
+    /// A table's keys, as a dict's; an array's items.
+    fn __iter__(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let items: Vec<Py<PyAny>> = match self.node(py)? {
+            Some(Value::Table(t)) => t
+                .keys()
+                .map(|k| k.into_py_any(py))
+                .collect::<PyResult<_>>()?,
+            Some(Value::Array(a)) => (0..a.len())
+                .map(|i| {
+                    let key = self.key(&i.to_string());
+                    PyScenario::get(self.owner.bind(py), &key, PyKeyError::new_err)
+                })
+                .collect::<PyResult<_>>()?,
+            _ => Vec::new(),
+        };
+        Ok(PyList::new(py, items)?.try_iter()?.into_any().unbind())
+    }
+
+    /// A key of a table; an item of an array.
+    fn __contains__(&self, py: Python<'_>, item: &Bound<'_, PyAny>) -> PyResult<bool> {
+        match self.node(py)? {
+            Some(Value::Table(t)) => Ok(item.extract::<String>().is_ok_and(|k| t.contains_key(&k))),
+            Some(array @ Value::Array(_)) => to_py(py, &array)?.bind(py).contains(item),
+            _ => Ok(false),
+        }
+    }
+
+    /// A table's keys.
+    fn keys(&self, py: Python<'_>) -> PyResult<Vec<String>> {
+        Ok(self.owner.bind(py).try_borrow()?.children(&self.path))
+    }
+
+    fn __dir__(&self, py: Python<'_>) -> PyResult<Vec<String>> {
+        let mut names = self.keys(py)?;
+        names.extend(["keys", "to_python"].iter().map(|s| s.to_string()));
+        Ok(names)
     }
 
     /// The section as a plain dict or list (a copy).
     fn to_python(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        let owner = self.owner.borrow(py);
-        let value = keys::get(&owner.doc, &self.path)
+        let value = self
+            .node(py)?
             .ok_or_else(|| PyAttributeError::new_err(keys::not_a_key(&self.path)))?;
-        to_py(py, value)
+        to_py(py, &value)
     }
 
-    fn __repr__(&self, py: Python<'_>) -> String {
-        let text = self.owner.borrow(py).toml_of(&self.path);
-        format!("<landfish.Section {}>\n{}", self.path, text.trim_end())
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let text = self.owner.bind(py).try_borrow()?.toml_of(&self.path);
+        Ok(format!(
+            "<landfish.Section {}>\n{}",
+            self.path,
+            text.trim_end()
+        ))
     }
 }
 
@@ -330,10 +400,8 @@ fn from_py(value: &Bound<'_, PyAny>, key: &str) -> PyResult<Value> {
         return Ok(Value::Float(f));
     }
     if let Ok(section) = value.cast::<Section>() {
-        return section
-            .borrow()
-            .to_python(value.py())
-            .and_then(|v| from_py(v.bind(value.py()), key));
+        let plain = section.try_borrow()?.to_python(value.py())?;
+        return from_py(plain.bind(value.py()), key);
     }
     Err(errors::input(format!(
         "{key}: a {} is not a scenario value (a number, string, bool, dict or list)",

@@ -2,31 +2,16 @@
 the bit, the same comparison, the same MJCF; edits, errors and the GIL."""
 
 import json
-import pathlib
 import threading
 import time
 
-import jsonschema
 import numpy as np
 import pytest
-import referencing
 
 import landfish
 
 # Engines of every kind: the RK4 analytic model, rapier's multibody, MuJoCo.
 ENGINES = ["analytic", "rapier", "rapier-impulse", "mujoco"]
-
-
-SCHEMAS = pathlib.Path(__file__).resolve().parents[2] / "docs/schemas"
-
-
-def schema_registry():
-    """Every schema of docs/schemas, so that their references resolve."""
-    resources = []
-    for path in SCHEMAS.glob("*.schema.json"):
-        contents = json.loads(path.read_text())
-        resources.append((contents["$id"], referencing.Resource.from_contents(contents)))
-    return referencing.Registry().with_resources(resources)
 
 
 def read_csv(path):
@@ -73,6 +58,7 @@ def test_an_edit_is_the_same_as_the_edited_file(cli, tmp_path):
     sc.duration = 2.0
     path = tmp_path / "edited.toml"
     path.write_text(sc.to_toml())
+    assert "m_h = 3.0" in path.read_text() and "omega = 2.0" in path.read_text()
     out = tmp_path / "run.csv"
     cli("run", "--engine", "rapier", "--scenario", path, "--out", out)
     expected = read_csv(out)
@@ -94,7 +80,7 @@ def test_runs_are_the_clis_runs_to_the_bit(cli, tmp_path, engine):
     for column in run.columns:
         # The CSV carries 17 significant digits: every f64 reads back exactly.
         np.testing.assert_array_equal(run[column], expected[column], err_msg=column)
-        assert getattr(run, column) is not None
+        assert getattr(run, column) is run[column]
     with pytest.raises(ValueError):
         run.j_lt[0] = 1.0  # results are read-only
 
@@ -130,7 +116,7 @@ def without_run_facts(value):
     return value
 
 
-def test_compare_gives_the_clis_metrics_and_gates(cli):
+def test_compare_gives_the_clis_metrics_and_gates(cli, schema_validator):
     args = ["--scenario", "heading-k5", "--duration", "10", "--engines", "rapier,mujoco", "--json"]
     done = cli("compare", *args, check=False)
     assert done.returncode in (0, 3), done.stderr
@@ -141,9 +127,7 @@ def test_compare_gives_the_clis_metrics_and_gates(cli):
     assert got["schema_version"] == expected["schema_version"] == 1
     assert set(got["provenance"]) == set(expected["provenance"])
     assert without_run_facts(got) == without_run_facts(expected)
-    schema = SCHEMAS / "comparison.schema.json"
-    validator = jsonschema.Draft202012Validator(json.loads(schema.read_text()), registry=schema_registry())
-    validator.validate(got)
+    schema_validator("comparison.schema.json").validate(got)
     gates = got["engines"]["mujoco"]["gates"]
     assert gates and all({"quantity", "value", "limit", "passed"} <= set(g) for g in gates)
     assert got["engines"]["mujoco"]["gates_passed"] == all(g["passed"] for g in gates)
@@ -207,13 +191,14 @@ def test_runs_release_the_gil():
     try:
         time.sleep(0.05)
         start = time.perf_counter()
-        landfish.run("sine", engine="rapier", duration=20.0)
+        # Runs until half a second has passed, however fast the machine.
+        while time.perf_counter() - start < 0.5:
+            landfish.run("sine", engine="rapier", duration=5.0)
         end = time.perf_counter()
     finally:
         stop.set()
         thread.join()
     during = [t for t in counts if start < t < end]
-    assert end - start > 0.2, "the run is too short to tell"
     # With the GIL held, nothing is counted between start and end.
     assert len(during) > 10, f"{len(during)} counts in {end - start:.2f} s of run"
 
@@ -230,7 +215,9 @@ def test_runs_release_the_gil():
         (lambda: landfish.compare("sine", engines=["analytic-adaptive"]), landfish.InputError, "engines: `analytic-adaptive` is the reference"),
         (lambda: landfish.compare("sine", engines=["analytic"], window=0.0123), landfish.InputError, "window:"),
         (lambda: landfish.export_mjcf("sine", target="bullet"), landfish.InputError, "target: `bullet`"),
-        (lambda: landfish.Scenario.from_toml("name = 1"), landfish.InputError, "scenario"),
+        (lambda: landfish.Scenario.from_toml("name = 1"), landfish.InputError, "line 1: invalid type: integer `1`, expected a string"),
+        (lambda: landfish.compare("sine", engines=[]), landfish.InputError, "engines: the list is empty"),
+        (lambda: landfish.compare("sine", engines=["analytic,rapier"]), landfish.InputError, "engines: `analytic,rapier` is not an engine's name"),
     ],
 )
 def test_bad_input_raises_one_line_naming_it(call, kind, message):
@@ -278,10 +265,35 @@ def test_ctrl_c_stops_a_run():
         stderr=subprocess.PIPE,
         text=True,
     )
-    assert child.stdout.readline() == "go\n"
-    time.sleep(0.5)
-    sent = time.perf_counter()
-    child.send_signal(signal.SIGINT)
-    _, err = child.communicate(timeout=30)
-    assert time.perf_counter() - sent < 2.0
-    assert child.returncode != 0 and "KeyboardInterrupt" in err, err
+    try:
+        assert child.stdout.readline() == "go\n"
+        time.sleep(0.5)
+        sent = time.perf_counter()
+        child.send_signal(signal.SIGINT)
+        _, err = child.communicate(timeout=30)
+        assert time.perf_counter() - sent < 2.0
+        assert child.returncode != 0 and "KeyboardInterrupt" in err, err
+    finally:
+        child.kill()
+        child.wait()
+
+
+def test_sections_are_views_that_iterate_and_copy():
+    sc = landfish.load("two-step")
+    assert list(sc.params) == sc.params.keys() and "b" in sc.params and "q" not in sc.params
+    assert [stage.k for stage in sc.control.stages] == [10.0, 1.0]
+    with pytest.raises(TypeError):
+        sc.params[0]
+    with pytest.raises(KeyError):
+        sc.params["q"]
+    with pytest.raises(KeyError):
+        sc["params.q"]
+    # A view of the same scenario assigned into it: read first, then written.
+    sc.params = sc.params
+    sc.control.stages[0] = sc.control.stages[1]
+    assert sc.control.stages[0].k == 1.0 and sc.control.stages[0].theta_d == 0.0
+    # Ints inside a dict are the schema's floats: equal scenarios are equal.
+    a, b = landfish.load("sine"), landfish.load("sine")
+    a.params = {"m_t": 1, "m_h": 2, "i_t": 1, "i_h": 1, "a": 1, "b": 1}
+    assert a == b
+    assert sc.params.to_python() == {"a": 1.0, "b": 1.0, "i_h": 1.0, "i_t": 1.0, "m_h": 2.0, "m_t": 1.0}

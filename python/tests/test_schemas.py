@@ -11,13 +11,11 @@ string for a number, schema_version 2) must fail. Needs only the binary
 
 import copy
 import json
-import pathlib
 
 import jsonschema
 import pytest
-import referencing
+from conftest import SCHEMAS, load_schemas
 
-SCHEMAS = pathlib.Path(__file__).resolve().parents[2] / "docs/schemas"
 ID_BASE = "https://landfish.invalid/schemas/"
 
 # The exit codes of `landfish compare`: every gate passed, a gate failed.
@@ -41,10 +39,6 @@ values = [1, 2]
 """
 
 
-def load_schemas() -> dict:
-    return {p.name: json.loads(p.read_text(encoding="utf-8")) for p in sorted(SCHEMAS.glob("*.schema.json"))}
-
-
 @pytest.fixture(scope="module")
 def schemas() -> dict:
     found = load_schemas()
@@ -53,17 +47,9 @@ def schemas() -> dict:
 
 
 @pytest.fixture(scope="module")
-def validator(schemas):
+def validator(schema_validator):
     """validator(file name) -> a Draft 2020-12 validator resolving refs among all schemas."""
-    from jsonschema import Draft202012Validator
-    from referencing import Registry, Resource
-
-    registry = Registry().with_resources((s["$id"], Resource.from_contents(s)) for s in schemas.values())
-
-    def make(name: str):
-        return Draft202012Validator(schemas[name], registry=registry, format_checker=Draft202012Validator.FORMAT_CHECKER)
-
-    return make
+    return schema_validator
 
 
 def assert_valid(v, instance, what: str):

@@ -48,6 +48,15 @@ pub fn run(root: &Path) -> Result<()> {
     if !status.success() {
         bail!("`pip install ./python` failed ({status})");
     }
+    // Installed without its dependencies (the pinned ones are there): check
+    // that they satisfy what pyproject.toml asks of them.
+    let status = Command::new(&python)
+        .args(["-m", "pip", "check", "--disable-pip-version-check"])
+        .status()
+        .context("cannot start pip")?;
+    if !status.success() {
+        bail!("`pip check` failed ({status}): python/pyproject.toml's dependencies are not met by the pinned packages");
+    }
     // The venv's pytest, not `python -m pytest`: that would put the working
     // directory on sys.path, and python/landfish (without its compiled
     // extension) could shadow the installed package.
