@@ -253,6 +253,18 @@ def test_a_diverging_run_raises_run_error():
     assert isinstance(caught.value, RuntimeError) and "\n" not in str(caught.value)
 
 
+# A child started from a background job inherits SIGINT ignored, and Python
+# then installs no handler of its own: install the one a terminal or a
+# notebook has.
+CTRL_C_CHILD = """
+import signal
+signal.signal(signal.SIGINT, signal.default_int_handler)
+import landfish
+print("go", flush=True)
+landfish.run("sine", engine="rapier", duration=2000.0)
+"""
+
+
 def test_ctrl_c_stops_a_run():
     """A run of minutes is stopped by SIGINT as Python code would be."""
     import signal
@@ -260,7 +272,7 @@ def test_ctrl_c_stops_a_run():
     import sys
 
     child = subprocess.Popen(
-        [sys.executable, "-c", "import landfish, sys; print('go', flush=True); landfish.run('sine', engine='rapier', duration=2000.0)"],
+        [sys.executable, "-c", CTRL_C_CHILD],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
