@@ -7,7 +7,8 @@
 //!   denied, every test of the workspace, and the Python package's tests
 //!   (`python/` installed into `target/python-venv`, then pytest);
 //! - `report`: setup, then the main job, the cross-validation report with
-//!   every engine's detection power;
+//!   every engine's detection power and the MJX export replayed in MJX
+//!   beside MuJoCo (`--no-mjx` leaves that out);
 //! - `measure NAME [ARGS]`: setup, then one of the lab measurements behind
 //!   the documented numbers (`landfish measure`, run as a subprocess so
 //!   that xtask itself compiles no engine);
@@ -63,22 +64,7 @@ fn run() -> Result<()> {
     match command.as_deref() {
         Some("setup") => setup(&root),
         Some("test") => test(&root, &rest),
-        Some("report") => {
-            setup(&root)?;
-            cargo(
-                &root,
-                &[
-                    "run",
-                    "--release",
-                    "--bin",
-                    "landfish",
-                    "--",
-                    "report",
-                    "--power",
-                ],
-                &rest,
-            )
-        }
+        Some("report") => report(&root, rest),
         Some("measure") => {
             if rest.is_empty() {
                 bail!("measure: name a measurement; `cargo xtask measure help` lists them");
@@ -99,6 +85,39 @@ fn run() -> Result<()> {
         Some(other) => bail!("unknown command `{other}`; {USAGE}"),
         None => bail!("{USAGE}"),
     }
+}
+
+/// The main job: the report with every engine's detection power and, beside
+/// MuJoCo on `locked` and `sine`, the `mjx` export replayed in MJX
+/// (`--no-mjx` leaves it out; so do trajectories of the user's own, since
+/// one `--like`/`--tolerance` judges them all).
+fn report(root: &Path, rest: Vec<String>) -> Result<()> {
+    setup(root)?;
+    let no_mjx = rest.iter().any(|a| a == "--no-mjx");
+    let mut args: Vec<String> = rest.into_iter().filter(|a| a != "--no-mjx").collect();
+    let judges_own = args.iter().any(|a| {
+        ["--trajectory", "--like", "--tolerance"]
+            .iter()
+            .any(|flag| a == flag || a.starts_with(&format!("{flag}=")))
+    });
+    if judges_own {
+        eprintln!("xtask: trajectories of your own are given: the MJX rows are left out");
+    } else if !no_mjx {
+        args.extend(mjx_check::report_args(root)?);
+    }
+    cargo(
+        root,
+        &[
+            "run",
+            "--release",
+            "--bin",
+            "landfish",
+            "--",
+            "report",
+            "--power",
+        ],
+        &args,
+    )
 }
 
 /// Setup, then one of the checks CI runs after `test`, with its time.
