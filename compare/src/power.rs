@@ -3,14 +3,18 @@
 //! to be before the comparison says so.
 //!
 //! For each parameter and sign the engine's mutant ([`crate::mutant`]) is
-//! judged at a probe error of 2 %, and the gate statistics, smooth in the
-//! factor, predict the threshold: with the largest value/limit ratio m(δ)
-//! of the gates that can fail, a statistic that grows linearly in δ crosses
-//! 1 at δ/m(δ). The prediction is then tested, 10 % above it, and refined
-//! until a failing error is found (at most [`ROUNDS`] evaluations), within
-//! [1e-4, 0.5]. The threshold reported is the smallest relative error seen
-//! to fail (an upper bound on the true threshold) beside the largest seen
-//! to pass below it.
+//! judged first at the smallest error searched, [`SMALLEST`]: most
+//! parameters of most scenarios fail there already (249 of the 336 searches
+//! of the built-ins), and one evaluation settles them. Otherwise it is
+//! judged at a probe error of [`PROBE`], and the gate statistics, smooth in
+//! the factor, predict the threshold: with m(δ) the largest value/limit
+//! ratio of the gates that can fail, a statistic that grows linearly in δ
+//! crosses 1 at δ/m(δ). The prediction is tested 10 % above it, and refined
+//! until the bracket is within 25 % (at most [`ROUNDS`] evaluations after
+//! the probe), within [`SMALLEST`, `LARGEST`].
+//! The threshold reported is the smallest relative error seen to fail (an
+//! upper bound on the true threshold) beside the largest seen to pass below
+//! it.
 //!
 //! A parameter the scenario has no sensitivity to (the reference does not
 //! move when it is scaled by 1.5) is undetectable, and said so. With a
@@ -29,7 +33,7 @@ use crate::gates::Quantity;
 use crate::mutant::{Mutant, Param};
 use crate::reference;
 
-/// The first relative error tried.
+/// The relative error tried after [`SMALLEST`] passes.
 pub const PROBE: f64 = 0.02;
 /// The range searched.
 pub const SMALLEST: f64 = 1e-4;
@@ -171,14 +175,21 @@ fn search(
         };
         Ok(margin(&context.judge(&mutant, settings)?))
     };
+    bisect(judge)
+}
+
+/// The search of one parameter and sign, `judge` giving m(δ) and the gate.
+fn bisect(
+    mut judge: impl FnMut(f64) -> Result<(f64, Option<Quantity>), CompareError>,
+) -> Result<Search, CompareError> {
     let mut found = Search {
         fails_at: None,
         passes_at: None,
         gate: None,
         evaluations: 0,
     };
-    let mut delta = PROBE;
-    for _ in 0..=ROUNDS {
+    let mut delta = SMALLEST;
+    for _ in 0..=ROUNDS + 1 {
         let (m, gate) = judge(delta)?;
         found.evaluations += 1;
         if m > 1.0 {
@@ -189,14 +200,6 @@ fn search(
         } else if found.passes_at.is_none_or(|p| delta > p) {
             found.passes_at = Some(delta);
         }
-        // Predict where m crosses 1, assuming m ∝ δ, and test 10 % above
-        // it; stop once the bracket is within 25 % or at the range's ends.
-        let predicted = if m > 0.0 && m.is_finite() {
-            delta / m
-        } else {
-            delta * 4.0
-        };
-        let next = (predicted * 1.1).clamp(SMALLEST, LARGEST);
         let bracketed = match (found.passes_at, found.fails_at) {
             (Some(p), Some(f)) => f <= 1.25 * p,
             (None, Some(f)) => f <= SMALLEST,
@@ -205,15 +208,47 @@ fn search(
         if bracketed {
             break;
         }
-        // Never test again above a known failure or below a known pass.
-        delta = match (found.passes_at, found.fails_at) {
-            (Some(p), Some(f)) if !(next > p && next < f) => (p * f).sqrt(),
-            (None, Some(f)) if next >= f => (f / 2.0).max(SMALLEST),
-            (Some(p), None) if next <= p => (p * 2.0).min(LARGEST),
-            _ => next,
+        delta = if found.evaluations == 1 {
+            PROBE
+        } else {
+            next_delta(delta, m, found.passes_at, found.fails_at)
         };
     }
     Ok(found)
+}
+
+/// The next error to judge after `delta` gave `m`: 10 % above where m
+/// crosses 1 if m ∝ δ (or 10 % below, if above is known to fail), never
+/// above a known failure or below a known pass.
+///
+/// Proportionality ignores the engine's own error at δ = 0, and a
+/// straight line through two evaluations does not fit better: with the
+/// error at 2 % far beyond linear growth (rapier on heading-k10, where m
+/// at 2 % is tens), that line predicted thresholds just above the last pass
+/// and the search crept up to its end without a failure below 2 %, where
+/// this rule found 2.7e-4 to 5.5e-4.
+fn next_delta(delta: f64, m: f64, passes_at: Option<f64>, fails_at: Option<f64>) -> f64 {
+    let predicted = if m > 0.0 && m.is_finite() {
+        delta / m
+    } else {
+        delta * 4.0
+    };
+    let next = (predicted * 1.1).clamp(SMALLEST, LARGEST);
+    match (passes_at, fails_at) {
+        // Where 10 % above is the failure already seen, 10 % below, to pass
+        // close to it.
+        (Some(p), Some(f)) if !(next > p && next < f) => {
+            let below = predicted / 1.1;
+            if below > p && below < f {
+                below
+            } else {
+                (p * f).sqrt()
+            }
+        }
+        (None, Some(f)) if next >= f => (f / 2.0).max(SMALLEST),
+        (Some(p), None) if next <= p => (p * 2.0).min(LARGEST),
+        _ => next,
+    }
 }
 
 fn scaled_reference(
@@ -257,4 +292,60 @@ fn not_separable(scenario: &Scenario, param: Param) -> Result<Option<&'static st
         ],
     )?;
     Ok((max_momentum_heading_error(&traded, &base) <= NO_SENSITIVITY).then(|| other.name()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The search on a gate statistic m(δ) = offset + slope·δ, whose
+    /// threshold is known exactly.
+    fn on_line(offset: f64, slope: f64) -> (Search, f64) {
+        let threshold = (1.0 - offset) / slope;
+        let found = bisect(|d| Ok((offset + slope * d, None))).unwrap();
+        (found, threshold)
+    }
+
+    #[test]
+    fn a_proportional_statistic_is_bracketed_within_a_quarter() {
+        for threshold in [3e-4, 2e-3, 1.4e-2, 0.07, 0.3] {
+            let (found, exact) = on_line(0.0, 1.0 / threshold);
+            let (p, f) = (found.passes_at.unwrap(), found.fails_at.unwrap());
+            assert!(p < exact && exact < f, "{threshold}: {found:?}");
+            assert!(f <= 1.25 * p, "{threshold}: {found:?}");
+            assert!(found.evaluations <= ROUNDS + 2, "{found:?}");
+        }
+    }
+
+    #[test]
+    fn an_offset_statistic_is_bracketed_on_the_right_side() {
+        // The engine's own error at δ = 0 up to 90 % of a limit: whatever
+        // the bracket's width, the failure is above the threshold and the
+        // pass below it, so the reported threshold is an upper bound.
+        for offset in [0.3, 0.9] {
+            for threshold in [3e-4, 2e-3, 1.4e-2, 0.07, 0.3] {
+                let (found, exact) = on_line(offset, (1.0 - offset) / threshold);
+                assert!(
+                    found.passes_at.unwrap() < exact,
+                    "{offset} {threshold}: {found:?}"
+                );
+                assert!(found.fails_at.is_none_or(|f| f > exact), "{found:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_failure_at_the_floor_takes_one_evaluation() {
+        let (found, _) = on_line(0.5, 1e5);
+        assert_eq!(found.fails_at, Some(SMALLEST));
+        assert_eq!(found.passes_at, None);
+        assert_eq!(found.evaluations, 1);
+    }
+
+    #[test]
+    fn no_failure_up_to_the_largest_error_is_reported_as_none() {
+        let (found, _) = on_line(0.1, 0.5);
+        assert_eq!(found.fails_at, None);
+        assert_eq!(found.passes_at, Some(LARGEST));
+    }
 }
