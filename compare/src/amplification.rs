@@ -5,11 +5,12 @@
 //! growth of a change in any initial value, for studies of where A comes
 //! from.
 
-use models::{Initial, Scenario, Trajectory};
+use models::{Initial, Recorded, Scenario};
 
 use crate::difference::{Differences, PerQuantity};
 use crate::error::CompareError;
 use crate::reference;
+use crate::store::Storage;
 
 /// The change of θ0 (rad) whose growth is measured. Measured on the
 /// built-ins with the default parameters, the growth is linear from 1e-8 to
@@ -65,7 +66,7 @@ impl Direction {
 /// scenario is not valid (a locked head must keep α = 0).
 pub fn growth(
     scenario: &Scenario,
-    reference: &Trajectory,
+    reference: &dyn Recorded,
     direction: Direction,
     delta: f64,
 ) -> Result<Option<PerQuantity>, CompareError> {
@@ -74,8 +75,9 @@ pub fn growth(
     if perturbed.validate().is_err() {
         return Ok(None);
     }
-    let run = reference::run(&perturbed)?;
+    let run = reference::record(&perturbed, Storage::Auto)?;
     let max = Differences::of(&run, reference).summary().max;
+    run.check()?;
     Ok(Some(PerQuantity {
         j_lt: max.j_lt / delta,
         j_rw: max.j_rw / delta,
@@ -90,7 +92,7 @@ pub fn growth(
 /// change of θ0 ([`THETA0_PERTURBATION`]). Dimensionless for θ; per radian
 /// for the momenta. `reference` is the reference run of `scenario` itself,
 /// which the caller already has; only the perturbed run is made here.
-pub fn amplification(scenario: &Scenario, reference: &Trajectory) -> Result<f64, CompareError> {
+pub fn amplification(scenario: &Scenario, reference: &dyn Recorded) -> Result<f64, CompareError> {
     let g = growth(scenario, reference, Direction::Theta, THETA0_PERTURBATION)?
         .expect("a change of θ0 keeps a valid scenario valid");
     Ok(g.momentum_heading())

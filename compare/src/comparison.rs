@@ -3,7 +3,7 @@
 
 use std::time::Duration;
 
-use models::{Accuracy, Engine, Sample, Scenario, Trajectory};
+use models::{Accuracy, Engine, Recorded, Sample, Scenario, Trajectory};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -17,6 +17,7 @@ use crate::metrics::{self, EngineMetrics};
 use crate::reference;
 use crate::scales::{motion_rate, path_length};
 use crate::shadow::{self, Shadow};
+use crate::store::{self, Kept, Storage};
 
 /// An engine to be measured, with the accuracy it states of itself.
 pub struct EngineUnderTest {
@@ -38,6 +39,7 @@ pub struct EngineOutcome {
     /// Every gate passed, and the run finished.
     pub gates_passed: bool,
     pub failure: Option<String>,
+    /// The run, where it was kept in memory ([`Storage`]).
     #[serde(skip)]
     pub trajectory: Option<Trajectory>,
     /// Every shadow window, for plots; the summary is in the metrics.
@@ -53,6 +55,8 @@ pub struct Settings {
     /// Also run each engine that states its convergence at dt/2 and dt/4,
     /// for the model-error gates (7× the engine's run time).
     pub refine: bool,
+    /// Where the runs are kept while they are measured.
+    pub storage: Storage,
 }
 
 impl Default for Settings {
@@ -60,6 +64,7 @@ impl Default for Settings {
         Settings {
             window: crate::shadow::DEFAULT_WINDOW,
             refine: true,
+            storage: Storage::Auto,
         }
     }
 }
@@ -68,7 +73,7 @@ impl Default for Settings {
 #[derive(Debug, Clone)]
 pub struct Comparison {
     pub scenario: Scenario,
-    pub reference: Trajectory,
+    pub reference: Kept,
     /// The closed loop's measured amplification of a change of θ0.
     pub amplification: Option<f64>,
     pub engines: Vec<EngineOutcome>,
@@ -86,22 +91,23 @@ impl Comparison {
 #[derive(Debug, Clone)]
 pub struct Context {
     pub scenario: Scenario,
-    pub reference: Trajectory,
+    pub reference: Kept,
     pub amplification: Option<f64>,
     pub facts: ReferenceFacts,
 }
 
 impl Context {
-    /// Runs the reference (and, in closed loop, its perturbed twin). A
-    /// failed reference is an error, since nothing can be measured without
-    /// it.
-    pub fn new(scenario: &Scenario) -> Result<Context, CompareError> {
-        let reference = reference::run(scenario)?;
+    /// Runs the reference (and, in closed loop, its perturbed twin), kept
+    /// as `storage` says. A failed reference is an error, since nothing can
+    /// be measured without it.
+    pub fn new(scenario: &Scenario, storage: Storage) -> Result<Context, CompareError> {
+        let reference = reference::record(scenario, storage)?;
         let amplification = match Kind::of(scenario) {
             Kind::ClosedLoop => Some(amplification(scenario, &reference)?),
             Kind::OpenLoop => None,
         };
         let facts = facts(scenario, &reference);
+        reference.check()?;
         Ok(Context {
             scenario: scenario.clone(),
             reference,
@@ -156,12 +162,13 @@ impl Context {
         m.steps_per_second = 0.0;
         let shadow = shadow::shadow(&self.scenario, &trajectory, settings.window)?;
         m.shadow = Some((&shadow).into());
+        self.reference.check()?;
         Ok(judged(
             name,
             accuracy,
             &self.scenario,
             Judged {
-                trajectory,
+                trajectory: Some(trajectory),
                 metrics: m,
                 shadow,
                 refinement: None,
@@ -179,7 +186,7 @@ pub fn run(
     engines: &[EngineUnderTest],
     settings: &Settings,
 ) -> Result<Comparison, CompareError> {
-    let context = Context::new(scenario)?;
+    let context = Context::new(scenario, settings.storage)?;
     let outcomes = engines
         .par_iter()
         .map(|e| context.judge(e, settings))
@@ -195,13 +202,13 @@ pub fn run(
 fn outcome(
     under_test: &EngineUnderTest,
     scenario: &Scenario,
-    reference: &Trajectory,
+    reference: &Kept,
     amplification: Option<f64>,
     facts: &ReferenceFacts,
     settings: &Settings,
 ) -> Result<EngineOutcome, CompareError> {
     let engine = under_test.engine.as_ref();
-    let run = metrics::timed_run(engine, scenario);
+    let run = metrics::timed_run(engine, scenario, settings.storage)?;
     let trajectory = match run.result {
         Ok(trajectory) => trajectory,
         Err(e) => return Ok(failed(engine, e.to_string())),
@@ -226,12 +233,14 @@ fn outcome(
         }
         _ => None,
     };
+    trajectory.check()?;
+    reference.check()?;
     Ok(judged(
         engine.name(),
         &under_test.accuracy,
         scenario,
         Judged {
-            trajectory,
+            trajectory: trajectory.into_trajectory(),
             metrics: m,
             shadow,
             refinement,
@@ -243,7 +252,8 @@ fn outcome(
 
 /// A run measured, before its gates.
 struct Judged {
-    trajectory: Trajectory,
+    /// The run, where it is in memory.
+    trajectory: Option<Trajectory>,
     metrics: EngineMetrics,
     shadow: Shadow,
     refinement: Option<Refinement>,
@@ -271,7 +281,7 @@ fn judged(
         refinement: run.refinement,
         gates,
         failure: None,
-        trajectory: Some(run.trajectory),
+        trajectory: run.trajectory,
         shadow: Some(run.shadow),
     }
 }
@@ -294,22 +304,25 @@ fn failed(engine: &dyn Engine, failure: String) -> EngineOutcome {
 fn refine(
     engine: &dyn Engine,
     scenario: &Scenario,
-    base: &Trajectory,
-    reference: &Trajectory,
+    base: &dyn Recorded,
+    reference: &dyn Recorded,
     base_shadow: &Shadow,
     order: u32,
     settings: &Settings,
 ) -> Result<Result<Refinement, models::EngineError>, CompareError> {
     let half = extrapolation::at(scenario, scenario.dt / 2.0)?;
     let quarter = extrapolation::at(scenario, scenario.dt / 4.0)?;
-    let (h, q) = match (models::run(engine, &half), models::run(engine, &quarter)) {
+    let (h, q) = match (
+        store::record(engine, &half, settings.storage)?,
+        store::record(engine, &quarter, settings.storage)?,
+    ) {
         (Ok(h), Ok(q)) => (h, q),
         (Err(e), _) | (_, Err(e)) => return Ok(Err(e)),
     };
     let shadow_h = shadow::shadow(&half, &h, settings.window)?;
     let shadow_q = shadow::shadow(&quarter, &q, settings.window)?;
     let named =
-        |run: &Trajectory| metrics::outcomes(scenario, run).map_or_else(Vec::new, |o| o.named());
+        |run: &dyn Recorded| metrics::outcomes(scenario, run).map_or_else(Vec::new, |o| o.named());
     let (r, o1, o2, o4) = (named(reference), named(base), named(&h), named(&q));
     let outcomes = r
         .iter()
@@ -322,8 +335,11 @@ fn refine(
             })
         })
         .collect();
+    let trajectory = extrapolation::model_error([base, &h, &q], reference, order);
+    h.check()?;
+    q.check()?;
     Ok(Ok(Refinement {
-        trajectory: extrapolation::model_error([base, &h, &q], reference, order),
+        trajectory,
         shadow: Scalar::new([base_shadow.max, shadow_h.max, shadow_q.max], order),
         outcomes,
     }))
@@ -332,16 +348,15 @@ fn refine(
 /// Whether the reference ends settled on the final θ_d
 /// ([`models::Settle::DEFAULT`]),
 /// the range its momenta and heading sweep, how far and how fast it moves.
-pub fn facts(scenario: &Scenario, reference: &Trajectory) -> ReferenceFacts {
+pub fn facts(scenario: &Scenario, reference: &dyn Recorded) -> ReferenceFacts {
     let settles = scenario
         .control
         .final_theta_d()
-        .is_some_and(|d| models::Settle::DEFAULT.settled_at_end(&reference.samples, d));
+        .is_some_and(|d| models::Settle::DEFAULT.settled_at_end(reference.samples(), d));
     let range = |f: fn(&Sample) -> f64| {
         let (lo, hi) = reference
-            .samples
-            .iter()
-            .map(f)
+            .samples()
+            .map(|s| f(&s))
             .fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)));
         hi - lo
     };
@@ -353,8 +368,7 @@ pub fn facts(scenario: &Scenario, reference: &Trajectory) -> ReferenceFacts {
         range,
         path_length: path_length(reference),
         motion_rate: reference
-            .samples
-            .iter()
+            .samples()
             .map(|s| motion_rate(&scenario.params, &s.state))
             .fold(0.0, f64::max),
     }

@@ -10,6 +10,7 @@ use crate::error::CompareError;
 use crate::metrics::timed_run;
 use crate::reference;
 use crate::shadow;
+use crate::store::Storage;
 
 /// The dts of a convergence study unless the user gives others (s).
 pub const DEFAULT_DTS: [f64; 5] = [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4];
@@ -90,16 +91,18 @@ pub fn study(engine: &dyn Engine, scenario: &Scenario, dts: &[f64]) -> Result<St
         s.validate()?;
         Ok(s)
     };
-    let reference = reference::run(&at(dts[0])?)?;
+    let reference = reference::record(&at(dts[0])?, Storage::Auto)?;
     let window = (shadow::DEFAULT_WINDOW / sample).round().max(1.0) * sample;
     let mut points: Vec<Point> = Vec::new();
     for &dt in dts {
         let s = at(dt)?;
-        let run = timed_run(engine, &s);
+        let run = timed_run(engine, &s, Storage::Auto)?;
         let point = match run.result {
             Ok(trajectory) => {
                 let error = max_momentum_heading_error(&trajectory, &reference);
                 let shadow = shadow::shadow(&s, &trajectory, window)?.max;
+                trajectory.check()?;
+                reference.check()?;
                 let previous = points.last();
                 Point {
                     dt,

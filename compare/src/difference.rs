@@ -6,7 +6,7 @@
 //! sample as they stream in ([`Differences`]), so that a comparison need
 //! not hold both runs.
 
-use models::{Sample, Trajectory};
+use models::{Recorded, Sample};
 use serde::Serialize;
 
 /// One value per compared quantity.
@@ -118,22 +118,22 @@ impl Differences {
     ///
     /// # Panics
     /// If they do not have the same sample times.
-    pub fn of(run: &Trajectory, reference: &Trajectory) -> Differences {
+    pub fn of(run: &dyn Recorded, reference: &dyn Recorded) -> Differences {
         assert_eq!(
-            run.samples.len(),
-            reference.samples.len(),
+            run.len(),
+            reference.len(),
             "runs of one scenario share sample times"
         );
         let mut d = Differences::default();
-        for (a, b) in run.samples.iter().zip(&reference.samples) {
-            d.push(a, b);
+        for (a, b) in run.samples().zip(reference.samples()) {
+            d.push(&a, &b);
         }
         d
     }
 }
 
 /// Largest |ΔJ_LT|, |ΔJ_RW|, |Δθ| between two runs sampled alike.
-pub fn max_momentum_heading_error(run: &Trajectory, reference: &Trajectory) -> f64 {
+pub fn max_momentum_heading_error(run: &dyn Recorded, reference: &dyn Recorded) -> f64 {
     Differences::of(run, reference).momentum_heading()
 }
 

@@ -14,6 +14,9 @@ pub enum CompareError {
     /// A shadow window that is not a whole number of samples.
     #[error("{0}")]
     Window(String),
+    /// A run could not be kept on disk or read back ([`crate::store`]).
+    #[error("{0}")]
+    Storage(String),
     /// The reference run failed: nothing can be measured without it.
     #[error("{scenario}: the reference run failed: {source}")]
     Reference {

@@ -18,7 +18,7 @@
 //! and its uncertainty max |q*(dt) − q*(dt/2)|, the change of the
 //! extrapolation itself when the steps are halved.
 
-use models::{Sample, Scenario, Trajectory};
+use models::{Recorded, Sample, Scenario};
 use serde::Serialize;
 
 use crate::difference::Differences;
@@ -47,32 +47,16 @@ pub struct ModelError {
     pub uncertainty: f64,
 }
 
-/// Largest |ΔJ_LT|, |ΔJ_RW|, |Δθ| between two sample sequences taken at the
-/// same times.
-fn distance(a: &[Sample], b: &[Sample]) -> f64 {
-    let mut d = Differences::default();
-    for (x, y) in a.iter().zip(b) {
-        d.push(x, y);
-    }
-    d.momentum_heading()
-}
-
-/// Samples of `fine` extrapolated with `coarse` (step twice as long) at
+/// A sample of `fine` extrapolated with `coarse` (step twice as long) at
 /// order p: q* = q_f + (q_f − q_c)/(2^p − 1), for J_LT, J_RW and θ (the
 /// other fields are `fine`'s).
-fn extrapolate(coarse: &[Sample], fine: &[Sample], order: u32) -> Vec<Sample> {
+fn extrapolate(coarse: &Sample, fine: &Sample, order: u32) -> Sample {
     let k = 1.0 / (2f64.powi(order as i32) - 1.0);
-    coarse
-        .iter()
-        .zip(fine)
-        .map(|(c, f)| {
-            let mut s = *f;
-            s.momenta.j_lt += k * (f.momenta.j_lt - c.momenta.j_lt);
-            s.momenta.j_rw += k * (f.momenta.j_rw - c.momenta.j_rw);
-            s.state.theta += k * (f.state.theta - c.state.theta);
-            s
-        })
-        .collect()
+    let mut s = *fine;
+    s.momenta.j_lt += k * (fine.momenta.j_lt - coarse.momenta.j_lt);
+    s.momenta.j_rw += k * (fine.momenta.j_rw - coarse.momenta.j_rw);
+    s.state.theta += k * (fine.state.theta - coarse.state.theta);
+    s
 }
 
 /// A scalar measured at dt, dt/2 and dt/4, extrapolated to dt → 0.
@@ -113,19 +97,39 @@ fn steady(ratio: f64, order: u32) -> bool {
 
 /// The trajectory extrapolation of runs at dt, dt/2 and dt/4 of one engine,
 /// compared with the reference.
-pub fn model_error(runs: [&Trajectory; 3], reference: &Trajectory, order: u32) -> ModelError {
-    let [q1, q2, q4] = runs.map(|r| r.samples.as_slice());
-    let ratio = distance(q1, q2) / distance(q2, q4);
+///
+/// One pass over the four runs, sampled alike: each distance is the largest
+/// |ΔJ_LT|, |ΔJ_RW|, |Δθ| between two of them (or their extrapolations) at
+/// common sample times.
+pub fn model_error(runs: [&dyn Recorded; 3], reference: &dyn Recorded, order: u32) -> ModelError {
+    let [q1, q2, q4] = runs;
+    let mut d12 = Differences::default();
+    let mut d24 = Differences::default();
+    let mut step = Differences::default();
+    let mut model = Differences::default();
+    let mut moved = Differences::default();
+    let rows = q1
+        .samples()
+        .zip(q2.samples())
+        .zip(q4.samples())
+        .zip(reference.samples());
+    for (((a, b), c), r) in rows {
+        d12.push(&a, &b);
+        d24.push(&b, &c);
+        step.push(&a, &r);
+        let star = extrapolate(&a, &b, order);
+        model.push(&star, &r);
+        moved.push(&star, &extrapolate(&b, &c, order));
+    }
+    let ratio = d12.momentum_heading() / d24.momentum_heading();
     let asymptotic = steady(ratio, order);
-    let star = extrapolate(q1, q2, order);
-    let star_fine = extrapolate(q2, q4, order);
     ModelError {
         order,
         ratio,
         asymptotic,
-        step_error: distance(q1, &reference.samples),
-        model_error: asymptotic.then(|| distance(&star, &reference.samples)),
-        uncertainty: distance(&star, &star_fine),
+        step_error: step.momentum_heading(),
+        model_error: asymptotic.then(|| model.momentum_heading()),
+        uncertainty: moved.momentum_heading(),
     }
 }
 

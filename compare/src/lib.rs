@@ -19,6 +19,9 @@
 //! - [`scales`]: the rates and lengths limits are stated in, so that they
 //!   carry over between scenarios;
 //! - [`comparison`]: one scenario on several engines, measured and judged;
+//!   [`store`]: where it keeps the runs, in memory or, for long runs, in a
+//!   temporary file read back in passes, so that memory does not grow with
+//!   a run's length;
 //! - [`shadow`]: shadow windows, the reference restarted from the engine's
 //!   own state every W seconds, so that closed-loop errors are amplified
 //!   only over W;
@@ -54,7 +57,9 @@ pub mod reference;
 pub mod scales;
 pub mod series;
 pub mod shadow;
+pub mod store;
 pub mod torque;
 
 pub use comparison::{Comparison, EngineUnderTest, Settings};
 pub use error::CompareError;
+pub use store::Storage;

@@ -3,12 +3,14 @@
 
 use std::time::{Duration, Instant};
 
-use models::{Control, Engine, EngineError, Scenario, Trajectory};
+use models::{Control, Engine, EngineError, Recorded, Scenario};
 use serde::Serialize;
 
 use crate::difference::{Differences, PerQuantity};
+use crate::error::CompareError;
 use crate::series::max_abs_in;
 use crate::shadow::Shadow;
+use crate::store::{self, Kept, Storage};
 use crate::torque::{torque_check, work_energy, TorqueCheck, WorkEnergy};
 
 /// Max and RMS of a quantity over a run.
@@ -127,32 +129,38 @@ impl From<&Shadow> for ShadowSummary {
 
 /// A run with its wall time.
 pub struct TimedRun {
-    pub result: Result<Trajectory, EngineError>,
+    pub result: Result<Kept, EngineError>,
+    /// Includes writing the run to disk where `storage` puts it there: a
+    /// sample's 120 bytes, buffered, against an engine step's microseconds.
     pub wall_time: Duration,
 }
 
-/// Runs `scenario` on `engine`, timing it.
-pub fn timed_run(engine: &dyn Engine, scenario: &Scenario) -> TimedRun {
+/// Runs `scenario` on `engine`, timing it, and keeps the run as `storage`
+/// says.
+pub fn timed_run(
+    engine: &dyn Engine,
+    scenario: &Scenario,
+    storage: Storage,
+) -> Result<TimedRun, CompareError> {
     let start = Instant::now();
-    let result = models::run(engine, scenario);
-    TimedRun {
+    let result = store::record(engine, scenario, storage)?;
+    Ok(TimedRun {
         result,
         wall_time: start.elapsed(),
-    }
+    })
 }
 
 /// Compares `run` with `reference`, sampled at the same times.
 pub fn measure(
     scenario: &Scenario,
-    run: &Trajectory,
-    reference: &Trajectory,
+    run: &dyn Recorded,
+    reference: &dyn Recorded,
     wall_time: Duration,
 ) -> EngineMetrics {
     let differences = Differences::of(run, reference).summary();
-    let e0 = run.samples[0].kinetic_energy;
+    let e0 = run.first().kinetic_energy;
     let energy_drift = matches!(scenario.control, Control::Locked).then(|| {
-        run.samples
-            .iter()
+        run.samples()
             .map(|s| (s.kinetic_energy - e0).abs() / e0)
             .fold(0.0, f64::max)
     });
@@ -161,17 +169,16 @@ pub fn measure(
         max_abs_error: differences.max,
         rms_error: differences.rms,
         final_error: differences.last,
-        lateral_slip: max_rms(run.samples.iter().map(|s| s.lateral_slip)),
+        lateral_slip: max_rms(run.samples().map(|s| s.lateral_slip)),
         slip_scale: scenario.dt
             * run
-                .samples
-                .iter()
+                .samples()
                 .map(|s| {
                     s.state.forward_speed().abs() * (s.state.theta_dot.abs() + s.state.alpha.abs())
                 })
                 .fold(0.0, f64::max),
         energy_drift,
-        hinge_error: max_rms(run.samples.iter().map(|s| s.hinge_error)),
+        hinge_error: max_rms(run.samples().map(|s| s.hinge_error)),
         outcomes: outcomes(scenario, run),
         torque: torque_check(scenario, run),
         work_energy: work_energy(scenario, run),
@@ -182,14 +189,14 @@ pub fn measure(
 }
 
 /// The outcomes of a closed-loop run; `None` in open loop.
-pub fn outcomes(scenario: &Scenario, run: &Trajectory) -> Option<Outcomes> {
+pub fn outcomes(scenario: &Scenario, run: &dyn Recorded) -> Option<Outcomes> {
     let theta_d = scenario.control.final_theta_d()?;
     let last = run.last();
     let end = last.state.t;
     Some(Outcomes {
         final_heading: last.state.theta,
         final_j_lt: last.momenta.j_lt,
-        settling_time: models::Settle::DEFAULT.settling_time(&run.samples, theta_d),
+        settling_time: models::Settle::DEFAULT.settling_time(run.samples(), theta_d),
         final_hinge_rate: last.state.alpha.abs(),
         late_j_rw_amplitude: max_abs_in(run, 0.75 * end, end, |s| s.momenta.j_rw),
     })

@@ -5,6 +5,7 @@
 use models::{Scenario, Trajectory};
 
 use crate::error::CompareError;
+use crate::store::{self, Kept, Storage};
 
 /// The reference engine.
 pub fn engine() -> analytic::AdaptiveEngine {
@@ -14,6 +15,14 @@ pub fn engine() -> analytic::AdaptiveEngine {
 /// The reference engine's name.
 pub fn name() -> &'static str {
     analytic::AdaptiveEngine::NAME
+}
+
+/// The reference run of `scenario`, kept as `storage` says.
+pub fn record(scenario: &Scenario, storage: Storage) -> Result<Kept, CompareError> {
+    store::record(&engine(), scenario, storage)?.map_err(|source| CompareError::Reference {
+        scenario: scenario.name.clone(),
+        source,
+    })
 }
 
 /// The reference run of `scenario`.

@@ -3,7 +3,7 @@
 //! landfish moves, so limits are stated in units of dt × a rate, and
 //! positions relative to the distance travelled.
 
-use models::{Params, State, Trajectory};
+use models::{Params, Recorded, State};
 
 /// How fast the landfish's geometry changes at `state` (1/s): |θ̇| + |α| +
 /// |v|/a, the links' turning rates and the wheel's contact point's travel
@@ -14,9 +14,15 @@ pub fn motion_rate(params: &Params, state: &State) -> f64 {
 }
 
 /// The distance T travels over `run` (m), summed between samples.
-pub fn path_length(run: &Trajectory) -> f64 {
-    run.samples
-        .windows(2)
-        .map(|w| (w[1].state.x - w[0].state.x).hypot(w[1].state.y - w[0].state.y))
-        .sum()
+pub fn path_length(run: &dyn Recorded) -> f64 {
+    let mut samples = run.samples();
+    let Some(mut previous) = samples.next() else {
+        return 0.0;
+    };
+    let mut length = 0.0;
+    for s in samples {
+        length += (s.state.x - previous.state.x).hypot(s.state.y - previous.state.y);
+        previous = s;
+    }
+    length
 }

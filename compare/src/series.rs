@@ -1,20 +1,24 @@
 //! Small statistics over a trajectory's samples, used by the claims and the
 //! metrics.
 
-use models::{Sample, Trajectory};
+use models::{Recorded, Sample, Trajectory};
 
 /// The samples with `from ≤ t ≤ to` (s).
-pub fn window(trajectory: &Trajectory, from: f64, to: f64) -> impl Iterator<Item = &Sample> {
+pub fn window(trajectory: &dyn Recorded, from: f64, to: f64) -> impl Iterator<Item = Sample> + '_ {
     trajectory
-        .samples
-        .iter()
+        .samples()
         .filter(move |s| s.state.t >= from && s.state.t <= to)
 }
 
 /// Largest |f| over the samples with `from ≤ t ≤ to`.
-pub fn max_abs_in(trajectory: &Trajectory, from: f64, to: f64, f: impl Fn(&Sample) -> f64) -> f64 {
+pub fn max_abs_in(
+    trajectory: &dyn Recorded,
+    from: f64,
+    to: f64,
+    f: impl Fn(&Sample) -> f64,
+) -> f64 {
     window(trajectory, from, to)
-        .map(|s| f(s).abs())
+        .map(|s| f(&s).abs())
         .fold(0.0, f64::max)
 }
 

@@ -15,7 +15,7 @@
 //! with the engine's momenta; the engine's lateral slip at each window start
 //! is recorded ([`Shadow::dropped_slip`]).
 
-use models::{Initial, Scenario, Trajectory};
+use models::{Initial, Recorded, Sample, Scenario};
 use serde::Serialize;
 
 use crate::difference::{PerQuantity, Summary};
@@ -57,23 +57,33 @@ pub struct Shadow {
 
 /// The shadow windows of `run`, an engine's run of `scenario`, with windows
 /// of `window` seconds: a whole number of the scenario's samples.
-pub fn shadow(scenario: &Scenario, run: &Trajectory, window: f64) -> Result<Shadow, CompareError> {
+pub fn shadow(
+    scenario: &Scenario,
+    run: &dyn Recorded,
+    window: f64,
+) -> Result<Shadow, CompareError> {
     let per_window = samples_per_window(scenario, window)?;
     // Restarted references switch where the run switched: a stage that ends
     // when settled must not start its settling clock afresh in each window.
-    let scenario = &scenario.replaying(&run.switches);
-    let samples = &run.samples;
+    let scenario = &scenario.replaying(run.switches());
+    let mut samples = run.samples();
     let mut windows = Vec::new();
     let mut dropped_slip = 0.0f64;
-    let mut start = 0;
-    while start + 1 < samples.len() {
-        let end = (start + per_window).min(samples.len() - 1);
-        let s0 = &samples[start];
+    // One window's samples at a time, its first the last one's end.
+    let mut inside: Vec<Sample> = Vec::with_capacity(per_window + 1);
+    inside.extend(samples.next());
+    loop {
+        inside.extend(samples.by_ref().take(per_window + 1 - inside.len()));
+        if inside.len() < 2 {
+            break;
+        }
+        let s0 = &inside[0];
+        let end = inside[inside.len() - 1];
         dropped_slip = dropped_slip.max(s0.lateral_slip.abs());
         let t0 = s0.state.t;
         let restarted = Scenario {
             name: format!("{} from {t0} s", scenario.name),
-            duration: samples[end].state.t - t0,
+            duration: end.state.t - t0,
             initial: Initial {
                 x: s0.state.x,
                 y: s0.state.y,
@@ -92,19 +102,20 @@ pub fn shadow(scenario: &Scenario, run: &Trajectory, window: f64) -> Result<Shad
         let shadow_run = reference::run(&restarted)?;
         let mut max = PerQuantity::default();
         let mut alpha = 0.0f64;
-        for (a, b) in samples[start..=end].iter().zip(&shadow_run.samples) {
+        for (a, b) in inside.iter().zip(&shadow_run.samples) {
             let d = PerQuantity::between(a, b);
             max = Summary::fold_max(max, d);
             alpha = alpha.max((a.state.alpha - b.state.alpha).abs());
         }
         windows.push(Window {
             start: t0,
-            end: samples[end].state.t,
+            end: end.state.t,
             error: max.momentum_heading(),
             max,
             alpha,
         });
-        start = end;
+        inside.clear();
+        inside.push(end);
     }
     let (t_max, max) = windows
         .iter()

@@ -8,7 +8,7 @@
 //! energy balance, and fails here because the paper's landfish would need
 //! another torque and hold another energy.
 
-use models::{sample_torque, Scenario, Trajectory};
+use models::{sample_torque, Recorded, Scenario};
 
 use crate::scales::motion_rate;
 use serde::Serialize;
@@ -111,10 +111,10 @@ fn command_jumps(scenario: &Scenario) -> Vec<f64> {
 
 /// The torque check of `run` on `scenario`; `None` where the run reports
 /// no torque.
-pub fn torque_check(scenario: &Scenario, run: &Trajectory) -> Option<TorqueCheck> {
+pub fn torque_check(scenario: &Scenario, run: &dyn Recorded) -> Option<TorqueCheck> {
     // The run's own switches: a stage that ends when settled ended where
     // this run's heading settled.
-    let replayed = scenario.replaying(&run.switches);
+    let replayed = scenario.replaying(run.switches());
     let schedule = replayed.schedule();
     let jumps = command_jumps(&replayed);
     // A run no longer than the settling is judged whole.
@@ -132,7 +132,7 @@ pub fn torque_check(scenario: &Scenario, run: &Trajectory) -> Option<TorqueCheck
     };
     let mut previous: Option<(f64, f64)> = None;
     let mut any = false;
-    for s in &run.samples {
+    for s in run.samples() {
         let needed = sample_torque(&scenario.params, &schedule, scenario.dt, &s.state);
         check.max_torque = check.max_torque.max(needed.abs());
         check.max_rate = check.max_rate.max(motion_rate(&scenario.params, &s.state));
@@ -175,15 +175,16 @@ pub fn torque_check(scenario: &Scenario, run: &Trajectory) -> Option<TorqueCheck
 /// far below any engine's: measured ≤ 5e-13 of max T on the reference at
 /// 1 ms samples, 8.5e-6 per step at 0.01 s (the trapezoid rule alone left
 /// 1.8e-5 of max T on `sine`).
-pub fn work_energy(scenario: &Scenario, run: &Trajectory) -> Option<WorkEnergy> {
+pub fn work_energy(scenario: &Scenario, run: &dyn Recorded) -> Option<WorkEnergy> {
     struct Point {
         t: f64,
         energy: f64,
         power: f64,
     }
+    // What the balance needs of each sample (24 bytes, against a sample's
+    // 128), kept because Simpson's pairs are laid out between switches.
     let points: Vec<Point> = run
-        .samples
-        .iter()
+        .samples()
         .filter_map(|s| {
             s.tau.map(|tau| Point {
                 t: s.state.t,
@@ -210,7 +211,7 @@ pub fn work_energy(scenario: &Scenario, run: &Trajectory) -> Option<WorkEnergy> 
     // on the step grid, the built-ins put them on the sample grid).
     // The run's own switches: a stage that ends when settled ended where
     // this run's heading settled.
-    let replayed = scenario.replaying(&run.switches);
+    let replayed = scenario.replaying(run.switches());
     let jumps = command_jumps(&replayed);
     let tolerance = 1e-9 * scenario.sample;
     let mut segments: Vec<(usize, usize, bool)> = Vec::new();

@@ -47,7 +47,9 @@ impl From<CompareError> for CliError {
             CompareError::Scenario(e) => e.into(),
             CompareError::Steps(reason) => CliError::Input(format!("--dts: {reason}")),
             CompareError::Window(reason) => CliError::Input(format!("--window: {reason}")),
-            e @ CompareError::Reference { .. } => CliError::Run(e.to_string()),
+            e @ (CompareError::Reference { .. } | CompareError::Storage(_)) => {
+                CliError::Run(e.to_string())
+            }
         }
     }
 }

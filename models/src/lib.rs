@@ -20,7 +20,8 @@
 //! - [`keys`]: dotted keys into a scenario's TOML, for sweeps' axes and
 //!   the Python package's edits;
 //! - [`Engine`] and [`run`]: the interface every engine implements and the
-//!   loop that samples it; [`Accuracy`]: what an engine states of its own
+//!   loop that samples it; [`Recorded`]: a finished run's samples wherever
+//!   they are kept; [`Accuracy`]: what an engine states of its own
 //!   measured accuracy, for the comparison to judge it by.
 //!
 //! Engines depend on this crate and on nothing of each other.
@@ -33,6 +34,7 @@ pub mod hinge;
 pub mod keys;
 pub mod momentum;
 pub mod params;
+pub mod recorded;
 pub mod scenario;
 pub mod schedule;
 pub mod settle;
@@ -50,6 +52,7 @@ pub use error::ModelError;
 pub use hinge::{CommandStep, HingeCommand};
 pub use momentum::{Momenta, TailVelocity};
 pub use params::Params;
+pub use recorded::Recorded;
 pub use scenario::{builtin, builtin_names, Initial, Scenario};
 pub use schedule::{Schedule, Switch, SwitchCause};
 pub use settle::{Settle, SettleClock};

@@ -6,6 +6,8 @@
 //! needed: the heading crosses θ_d fast (|θ̇| up to 1 rad/s on the heading
 //! built-ins) and turns back slowly far from it, and neither alone is rest.
 
+use std::borrow::Borrow;
+
 use crate::engine::Sample;
 use crate::state::State;
 
@@ -50,25 +52,39 @@ impl Settle {
     /// The settling time (s) of a run's samples (in time order): the first
     /// instant at which the rule has held for `hold` seconds at every
     /// sample since it began to hold, or `None` if it never does.
-    pub fn settling_time(&self, samples: &[Sample], theta_d: f64) -> Option<f64> {
+    pub fn settling_time<S: Borrow<Sample>>(
+        &self,
+        samples: impl IntoIterator<Item = S>,
+        theta_d: f64,
+    ) -> Option<f64> {
         let mut clock = SettleClock::new(*self, theta_d);
-        samples.iter().find_map(|s| clock.observe(&s.state))
+        samples
+            .into_iter()
+            .find_map(|s| clock.observe(&s.borrow().state))
     }
 
     /// Whether the rule holds at every sample of the last `hold` seconds of
-    /// a run (samples in time order, the last the end).
-    pub fn settled_at_end(&self, samples: &[Sample], theta_d: f64) -> bool {
-        let (Some(first), Some(end)) = (samples.first(), samples.last()) else {
+    /// a run (samples in time order, the last the end), read in one pass.
+    pub fn settled_at_end<S: Borrow<Sample>>(
+        &self,
+        samples: impl IntoIterator<Item = S>,
+        theta_d: f64,
+    ) -> bool {
+        let mut span: Option<(f64, f64)> = None;
+        // The time of the last sample at which the rule did not hold.
+        let mut last_miss: Option<f64> = None;
+        for s in samples {
+            let s = s.borrow();
+            let first = span.map_or(s.state.t, |(first, _)| first);
+            span = Some((first, s.state.t));
+            if !self.holds(&s.state, theta_d) {
+                last_miss = Some(s.state.t);
+            }
+        }
+        let Some((first, end)) = span else {
             return false;
         };
-        if end.state.t - first.state.t < self.hold {
-            return false;
-        }
-        samples
-            .iter()
-            .rev()
-            .take_while(|s| s.state.t >= end.state.t - self.hold)
-            .all(|s| self.holds(&s.state, theta_d))
+        end - first >= self.hold && last_miss.is_none_or(|t| t < end - self.hold)
     }
 }
 

@@ -151,6 +151,7 @@ fn compare_engines(
     let settings = Settings {
         window: window.unwrap_or(::compare::shadow::DEFAULT_WINDOW),
         refine,
+        storage: ::compare::Storage::Auto,
     };
     let text = py
         .detach(|| -> Result<String, CliError> {

@@ -100,6 +100,7 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
     let settings = Settings {
         window: args.window,
         refine: !args.no_refine,
+        storage: compare::Storage::Auto,
     };
     let mut result = comparison::run(&scenario, &engines, &settings)?;
     if let Some((trajectory, accuracy)) = external {

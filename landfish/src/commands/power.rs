@@ -35,7 +35,7 @@ pub fn run(args: &PowerArgs) -> Result<(), CliError> {
     };
     // Validate every name (and refuse the reference) before any work.
     let selected = engines::selected(Some(&names.join(",")))?;
-    let context = Context::new(&scenario)?;
+    let context = Context::new(&scenario, compare::Storage::Auto)?;
     let mut results = Vec::new();
     for (name, under_test) in names.iter().zip(&selected) {
         let build = || {

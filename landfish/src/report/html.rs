@@ -52,7 +52,7 @@ pub fn figures(results: &Results) -> Result<Vec<(String, String)>, String> {
         ));
         out.push((
             format!("{name}-error"),
-            plots::error_against_time(&c.reference, &runs[1..])?,
+            plots::error_against_time(super::reference_of(c), &runs[1..])?,
         ));
         let shadows: Vec<(&str, &compare::shadow::Shadow)> = c
             .engines
@@ -89,7 +89,7 @@ pub fn figures(results: &Results) -> Result<Vec<(String, String)>, String> {
 
 /// The reference first, then every engine's finished run.
 fn runs_of(c: &Comparison) -> Vec<&Trajectory> {
-    let mut runs = vec![&c.reference];
+    let mut runs = vec![super::reference_of(c)];
     runs.extend(c.engines.iter().filter_map(|e| e.trajectory.as_ref()));
     runs
 }

@@ -117,7 +117,7 @@ fn run_power(
     let per_scenario = scenarios
         .par_iter()
         .map(|s| {
-            let context = Context::new(s)?;
+            let context = Context::new(s, compare::Storage::Auto)?;
             names
                 .par_iter()
                 .map(|name| {
@@ -157,7 +157,12 @@ fn run_comparisons(
     scenarios
         .par_iter()
         .map(|s| {
-            let c = comparison::run(s, engines, &compare::Settings::default());
+            // In memory: the report plots the runs and writes them out.
+            let settings = compare::Settings {
+                storage: compare::Storage::Memory,
+                ..compare::Settings::default()
+            };
+            let c = comparison::run(s, engines, &settings);
             progress.inc((engines.len() + 2) as u64);
             Ok(c?)
         })
@@ -203,6 +208,14 @@ fn run_studies(
         .collect()
 }
 
+/// The reference run of a report's comparison, which keeps its runs in
+/// memory ([`compare::Storage::Memory`]).
+pub(super) fn reference_of(c: &compare::Comparison) -> &models::Trajectory {
+    c.reference
+        .trajectory()
+        .expect("the report's comparisons keep their runs in memory")
+}
+
 /// Writes the report into `dir`, a staging directory of [`target::Target`].
 pub fn write(dir: &Path, results: &Results) -> Result<(), CliError> {
     for c in &results.comparisons {
@@ -210,7 +223,7 @@ pub fn write(dir: &Path, results: &Results) -> Result<(), CliError> {
         create_dir(&runs_dir)?;
         write_atomic(
             &runs_dir.join(format!("{}.csv", compare::reference::name())),
-            csv::to_csv(&c.reference).as_bytes(),
+            csv::to_csv(reference_of(c)).as_bytes(),
         )?;
         for e in &c.engines {
             if let Some(t) = &e.trajectory {

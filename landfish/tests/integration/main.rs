@@ -6,6 +6,7 @@ mod commands;
 mod common;
 mod determinism;
 mod edges;
+mod memory;
 mod mujoco_closed_loop;
 mod outputs;
 mod position;
