@@ -17,6 +17,9 @@ use crate::reduced::{pack, unpack, Reduced, ReducedSystem};
 /// The bound, 1e-9, is what the reference's own 1e-12 tolerance leaves room
 /// for over a run's thousands of steps; RK4 itself sits five orders below.
 pub const RK4_ACCURACY: Accuracy = Accuracy {
+    // Absolute: RK4's error is at rounding level (≤ 5e-14 open loop), not a
+    // first-order engine's per-step defect.
+    agreement_relative: None,
     agreement: Measured::new(
         1e-9,
         "RK4 at dt = 1e-3: ≤ 5e-14 measured on the open-loop built-ins",

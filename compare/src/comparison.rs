@@ -345,6 +345,25 @@ fn refine(
     }))
 }
 
+/// The total variations of J_LT, J_RW and θ over `run`: Σ |Δq| between
+/// samples.
+fn variation(run: &dyn Recorded) -> [f64; 3] {
+    let q = |s: &Sample| [s.momenta.j_lt, s.momenta.j_rw, s.state.theta];
+    let mut samples = run.samples();
+    let Some(first) = samples.next() else {
+        return [0.0; 3];
+    };
+    let (mut previous, mut total) = (q(&first), [0.0; 3]);
+    for s in samples {
+        let now = q(&s);
+        for i in 0..3 {
+            total[i] += (now[i] - previous[i]).abs();
+        }
+        previous = now;
+    }
+    total
+}
+
 /// Whether the reference ends settled on the final θ_d
 /// ([`models::Settle::DEFAULT`]),
 /// the range its momenta and heading sweep, how far and how fast it moves.
@@ -360,12 +379,16 @@ pub fn facts(scenario: &Scenario, reference: &dyn Recorded) -> ReferenceFacts {
             .fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)));
         hi - lo
     };
-    let range = range(|s| s.momenta.j_lt)
-        .max(range(|s| s.momenta.j_rw))
-        .max(range(|s| s.state.theta));
+    let ranges = [
+        range(|s| s.momenta.j_lt),
+        range(|s| s.momenta.j_rw),
+        range(|s| s.state.theta),
+    ];
     ReferenceFacts {
         settles,
-        range,
+        range: ranges.into_iter().fold(0.0, f64::max),
+        ranges,
+        variation: variation(reference),
         path_length: path_length(reference),
         motion_rate: reference
             .samples()

@@ -4,7 +4,11 @@
 //! Every limit comes from the engine's own stated measurement (declared
 //! once in the engine's crate) or from [`models::Settle`]'s band. The
 //! policy is the same for every engine:
-//! - open loop, the agreement limit is the engine's measured bound;
+//! - open loop, the agreement limit is the engine's measured bound, in
+//!   units that carry over between scenarios where the engine states one
+//!   ([`Quantity::MomentumHeadingRelative`]: each quantity's error over
+//!   dt·Ω times how far it travels), else absolute (a trajectory judged by
+//!   one tolerance);
 //! - closed loop, it is that bound scaled by the scenario's measured
 //!   amplification A ([`crate::amplification`]): an engine whose open-loop
 //!   error is ε differs from the reference by up to about A·ε once the
@@ -79,6 +83,11 @@ impl Kind {
 pub enum Quantity {
     /// Largest of max |ΔJ_LT|, |ΔJ_RW|, |Δθ| against the reference.
     MomentumHeadingError,
+    /// Largest over q = J_LT, J_RW, θ of max |Δq| / (dt·Ω·V_q): V_q the
+    /// reference's total variation of q, Ω its largest
+    /// [`crate::scales::motion_rate`]; the agreement in units of a
+    /// first-order engine's per-step defect, summed over q's travel.
+    MomentumHeadingRelative,
     /// Largest of max |Δx|, |Δy| over L·dt·Ω, L the reference's path
     /// length and Ω its largest [`crate::scales::motion_rate`]: position
     /// relative to the distance travelled, per step (open loop).
@@ -116,6 +125,7 @@ impl Quantity {
     pub fn label(&self) -> &'static str {
         match self {
             Quantity::MomentumHeadingError => "max |ΔJ_LT|, |ΔJ_RW|, |Δθ|",
+            Quantity::MomentumHeadingRelative => "max |Δq| / (dt·Ω·V_q), q = J_LT, J_RW, θ",
             Quantity::PositionError => "max |Δx|, |Δy| / (L·dt·max(|θ̇|+|α|+|v|/a))",
             Quantity::LateralSlipRelative => "max |slip| / (dt·max|v|(|θ̇|+|α|))",
             Quantity::FinalHeadingError => "final |θ − θ_d|",
@@ -187,6 +197,10 @@ pub fn gates_for(accuracy: &Accuracy) -> Vec<Gate> {
     let model = accuracy.convergence.map(|c| c.model_error);
     [
         gate(Quantity::MomentumHeadingError, Some(accuracy.agreement)),
+        gate(
+            Quantity::MomentumHeadingRelative,
+            accuracy.agreement_relative,
+        ),
         gate(Quantity::PositionError, accuracy.position),
         gate(Quantity::ModelError, model),
         gate(Quantity::ShadowModelError, model),
@@ -234,6 +248,10 @@ pub struct ReferenceFacts {
     pub settles: bool,
     /// The largest of the ranges (max − min) of J_LT, J_RW and θ.
     pub range: f64,
+    /// The ranges of J_LT, J_RW and θ, one by one.
+    pub ranges: [f64; 3],
+    /// The total variations of J_LT, J_RW and θ (Σ |Δq| between samples).
+    pub variation: [f64; 3],
     /// The distance T travels (m).
     pub path_length: f64,
     /// The largest [`crate::scales::motion_rate`] over the run (1/s).
@@ -273,9 +291,21 @@ pub struct Evidence<'a> {
 
 /// Whether a gate applies to this run: energy only with a locked head, the
 /// final heading only in closed loops whose reference settles, the
-/// convergence gates only where the refinement runs were made.
-fn applies(g: &Gate, scenario: &Scenario, e: &Evidence) -> bool {
+/// convergence gates only where the refinement runs were made; the
+/// agreement in open loop in units that carry over where the engine states
+/// them, else (and in closed loop always) absolute × A.
+///
+/// Why not the relative agreement × A in closed loop: it is so loose that
+/// no closed-loop gate could fail. Measured on rapier and rapier-impulse,
+/// correct engines sit at 1e-5 to 1.4e-3 of that limit on the closed-loop
+/// built-ins and 8 random heading scenarios, and every one of those limits
+/// exceeds the range its quantities sweep; the absolute target × A can
+/// fail on heading-k5 and the random heading runs in the paper's regime.
+fn applies(g: &Gate, scenario: &Scenario, e: &Evidence, relative_agreement: bool) -> bool {
+    let open = Kind::of(scenario) == Kind::OpenLoop;
     match g.quantity {
+        Quantity::MomentumHeadingRelative => open,
+        Quantity::MomentumHeadingError => !(open && relative_agreement),
         Quantity::EnergyDrift => e.metrics.energy_drift.is_some(),
         Quantity::PositionError => Kind::of(scenario) == Kind::OpenLoop,
         Quantity::TorqueError => e.metrics.torque.is_some(),
@@ -294,9 +324,10 @@ fn applies(g: &Gate, scenario: &Scenario, e: &Evidence) -> bool {
 /// Applies the gates of an engine of `accuracy` to the evidence of its run
 /// of `scenario`.
 pub fn evaluate(accuracy: &Accuracy, scenario: &Scenario, e: &Evidence) -> Vec<GateResult> {
+    let relative = accuracy.agreement_relative.is_some();
     gates_for(accuracy)
         .iter()
-        .filter(|g| applies(g, scenario, e))
+        .filter(|g| applies(g, scenario, e, relative))
         .map(|g| judge(g, scenario, e))
         .collect()
 }
@@ -319,6 +350,32 @@ fn judge(g: &Gate, scenario: &Scenario, e: &Evidence) -> GateResult {
             e.metrics.max_abs_error.momentum_heading(),
             amplified(g.bound.limit, &mut basis),
         ),
+        Quantity::MomentumHeadingRelative => {
+            let q = &e.metrics.max_abs_error;
+            let errors = [q.j_lt, q.j_rw, q.theta];
+            let scales = relative_scales(scenario, e.reference);
+            let value = errors
+                .iter()
+                .zip(&scales)
+                .map(|(d, s)| d / s.max(f64::MIN_POSITIVE))
+                .fold(0.0, f64::max);
+            let limit = amplified(g.bound.limit, &mut basis);
+            basis.push_str(&format!(
+                "; max |ΔJ_LT|, |ΔJ_RW|, |Δθ| {:.2e}, {:.2e}, {:.2e} against dt·Ω·V {:.2e}, {:.2e}, {:.2e}",
+                errors[0], errors[1], errors[2], scales[0], scales[1], scales[2]
+            ));
+            // It can fail only where some quantity's own limit lies inside
+            // the range that quantity sweeps.
+            let ranges = e.reference.ranges;
+            if !scales.iter().zip(&ranges).any(|(s, r)| limit * s < *r) {
+                can_fail = false;
+                basis.push_str(&format!(
+                    "; the limit exceeds the range each quantity sweeps ({:.2e}, {:.2e}, {:.2e}), so it cannot fail here",
+                    ranges[0], ranges[1], ranges[2]
+                ));
+            }
+            (value, limit)
+        }
         Quantity::PositionError => {
             let q = &e.metrics.max_abs_error;
             let scale = e.reference.path_length * scenario.dt * e.reference.motion_rate;
@@ -451,6 +508,14 @@ fn judge(g: &Gate, scenario: &Scenario, e: &Evidence) -> GateResult {
         basis,
         can_fail,
     }
+}
+
+/// dt·Ω·V_q for q = J_LT, J_RW, θ: what a first-order engine's error in q
+/// grows to, per unit of the relative agreement bound.
+fn relative_scales(scenario: &Scenario, reference: &ReferenceFacts) -> [f64; 3] {
+    reference
+        .variation
+        .map(|v| scenario.dt * reference.motion_rate * v)
 }
 
 fn not_asymptotic(ratio: f64, order: u32) -> String {

@@ -10,6 +10,9 @@ use models::{Accuracy, Engine};
 use crate::error::CliError;
 
 /// What an engine is to the comparison.
+// The accuracy is about 230 bytes beside an empty variant; a role lives once per
+// engine in the static registry, where a box cannot be built.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Role {
     /// What every other engine is measured against.

@@ -19,6 +19,8 @@ use crate::error::CliError;
 
 /// What a trajectory is judged by: an engine's stated accuracy, or one
 /// tolerance on the agreement.
+// One per command line: the 230-byte accuracy beside an f64 costs nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy)]
 pub enum Judge {
     Like(Accuracy),

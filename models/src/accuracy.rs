@@ -23,9 +23,17 @@ impl Measured {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Accuracy {
     /// Largest max |ΔJ_LT| (kg·m/s), |ΔJ_RW| (kg·m²/s), |Δθ| (rad) against
-    /// the reference in open loop. Required: every compared engine has an
-    /// agreement gate.
+    /// the reference in open loop, at the built-ins' dt and scales: the
+    /// project's open-loop target. The agreement gate of an engine that
+    /// states nothing else (a user's trajectory judged by one tolerance).
     pub agreement: Measured,
+    /// The agreement in units that carry over between scenarios: the
+    /// largest over q = J_LT, J_RW, θ of max |Δq| / (dt·Ω·V_q), V_q the
+    /// total variation of q on the reference (Σ |Δq| between samples) and Ω
+    /// its largest |θ̇| + |α| + |v|/a (1/s): a first-order engine's error
+    /// per step, summed over how far q travels. Where stated it is the
+    /// agreement gate, instead of `agreement`.
+    pub agreement_relative: Option<Measured>,
     /// Largest of max |Δx|, |Δy| in open loop, over L·dt·Ω: L the
     /// reference's path length (m), Ω its largest |θ̇| + |α| + |v|/a (1/s).
     /// `None` (here and in `torque`, `work_energy`) where nothing is
@@ -60,6 +68,7 @@ impl Accuracy {
     pub const fn agreement_only(agreement: Measured) -> Accuracy {
         Accuracy {
             agreement,
+            agreement_relative: None,
             position: None,
             slip_relative: None,
             energy_drift: None,

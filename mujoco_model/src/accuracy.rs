@@ -41,6 +41,14 @@ use models::{Accuracy, Convergence, Measured};
 ///   MuJoCo's model is not exactly the reduced equations at that level.
 ///   The bound, 1e-4, is 2.4 × the largest.
 pub const ACCURACY: Accuracy = Accuracy {
+    // In units that carry over (max |Δq| / (dt·Ω·V_q), see
+    // `Accuracy::agreement_relative`): measured 0.043–0.15 on the open-loop
+    // built-ins and up to 0.29 on 8 random locked and sine scenarios (rapier's
+    // worst 0.30); 1 stands 3.4× above it.
+    agreement_relative: Some(Measured::new(
+        1.0,
+        "per-step defect dt·Ω·V, summed over each quantity's travel: MuJoCo measured ≤ 0.29",
+    )),
     agreement: Measured::new(
         1e-3,
         "open-loop target at dt = 1e-3; MuJoCo measured ≤ 1.2e-4",

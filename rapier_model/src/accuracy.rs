@@ -13,6 +13,18 @@ const AGREEMENT: Measured = Measured::new(
     "open-loop target at dt = 1e-3; rapier measured ≤ 2.8e-4",
 );
 
+/// Open-loop agreement in units that carry over, max |Δq| / (dt·Ω·V_q)
+/// over J_LT, J_RW, θ (see [`Accuracy::agreement_relative`]): measured
+/// 0.080–0.24 (rapier) and 0.045–0.26 (rapier-impulse) on the open-loop
+/// built-ins, and up to 0.27 and 0.30 on 8 random locked and sine
+/// scenarios whose absolute errors span 2.6e-6 to 8.1e-3 (a sine gait 2.4×
+/// faster than the paper's: 8× the absolute target). 1 stands 3.4× above
+/// the largest.
+const AGREEMENT_RELATIVE: Measured = Measured::new(
+    1.0,
+    "per-step defect dt·Ω·V, summed over each quantity's travel: both rapier engines measured ≤ 0.30",
+);
+
 /// Position in open loop, max |Δx|, |Δy| over L·dt·max(|θ̇| + |α| +
 /// |v|/a) (L the reference's path length): measured ≤ 0.27 (rapier,
 /// locked-c1-negative) and ≤ 0.06 (rapier-impulse) on the built-ins, up to
@@ -73,6 +85,7 @@ const WORK: Measured = Measured::new(3.0, "one step's lag of τ behind α: measu
 /// measured ≤ 2.8e-14 (two-step, 60 s).
 pub const MULTIBODY_ACCURACY: Accuracy = Accuracy {
     agreement: AGREEMENT,
+    agreement_relative: Some(AGREEMENT_RELATIVE),
     position: Some(POSITION),
     slip_relative: Some(SLIP),
     energy_drift: Some(ENERGY),
@@ -87,6 +100,7 @@ pub const MULTIBODY_ACCURACY: Accuracy = Accuracy {
 /// (heading-k10), 4e-9 (locked).
 pub const IMPULSE_ACCURACY: Accuracy = Accuracy {
     agreement: AGREEMENT,
+    agreement_relative: Some(AGREEMENT_RELATIVE),
     position: Some(POSITION),
     slip_relative: Some(SLIP),
     energy_drift: Some(ENERGY),

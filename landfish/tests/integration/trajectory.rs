@@ -56,9 +56,10 @@ fn a_correct_trajectory_agrees_and_a_wrong_one_does_not() {
         .iter()
         .map(|g| g["quantity"].as_str().unwrap())
         .collect();
-    // The CLI's CSV has tau and hinge_error, so those gates apply too.
+    // The CLI's CSV has tau and hinge_error, so those gates apply too; the
+    // agreement is MuJoCo's, in units that carry over (open loop).
     for q in [
-        "momentum_heading_error",
+        "momentum_heading_relative",
         "torque_error",
         "work_energy_residual",
         "hinge_error",

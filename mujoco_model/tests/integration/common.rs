@@ -49,12 +49,18 @@ pub struct Judged {
 }
 
 impl Judged {
-    /// The gate on max |ΔJ_LT|, |ΔJ_RW|, |Δθ|: limit ACCURACY.agreement
-    /// open loop, × A closed loop.
+    /// The agreement gate: open loop max |Δq| / (dt·Ω·V_q) against
+    /// ACCURACY.agreement_relative, closed loop max |ΔJ_LT|, |ΔJ_RW|, |Δθ|
+    /// against ACCURACY.agreement × A.
     pub fn agreement(&self) -> &GateResult {
         self.gates
             .iter()
-            .find(|g| g.quantity == Quantity::MomentumHeadingError)
+            .find(|g| g.quantity == Quantity::MomentumHeadingRelative)
+            .or_else(|| {
+                self.gates
+                    .iter()
+                    .find(|g| g.quantity == Quantity::MomentumHeadingError)
+            })
             .expect("every engine has an agreement gate")
     }
 }

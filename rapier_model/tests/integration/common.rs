@@ -158,8 +158,10 @@ pub fn agreement_of(judgement: &Judgement) -> Vec<Agreement> {
         .runs
         .iter()
         .map(|run| {
+            // Open loop in units that carry over, closed loop absolute × A.
             let gate = run
-                .gate(Quantity::MomentumHeadingError)
+                .gate(Quantity::MomentumHeadingRelative)
+                .or_else(|| run.gate(Quantity::MomentumHeadingError))
                 .expect("every engine has an agreement gate");
             let a = Agreement {
                 scenario: judgement.scenario.name.clone(),

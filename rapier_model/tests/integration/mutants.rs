@@ -90,11 +90,13 @@ fn two_percent_mutants_fail_on_every_builtin() {
 
 /// On random scenarios of every control kind (locked, sine, heading,
 /// two-step) every gate that judges the model passes at the defaults and
-/// fails for every 2 % mutant. The pointwise agreement gate is
-/// left out of the first half: its limit is an absolute number measured on
-/// the built-ins (× A in closed loop) and does not carry over. Measured with
-/// a correct model: random-open-21-1, a sine gait faster than the paper's,
-/// at 2.15e-3 (rapier) and 1.96e-3 (rapier-impulse) against 1e-3;
+/// fails for every 2 % mutant. The open-loop agreement is judged in units
+/// that carry over (max |Δq| / (dt·Ω·V_q)): random-open-21-1, a sine gait
+/// faster than the paper's, whose absolute errors of 2.15e-3 (rapier) and
+/// 1.96e-3 (rapier-impulse) were beyond the absolute target of 1e-3, is at
+/// 0.18 and 0.17 of that limit, and its 2 % mutants at 2.1 to 4.3 of it.
+/// The closed-loop agreement gate (the absolute target × A) is left out of
+/// the first half: it does not carry over; measured with a correct model,
 /// random-closed-22-0 over 10 s at 1.25 × its amplified limit (A = 38).
 #[test]
 fn on_random_scenarios_the_defaults_pass_and_the_mutants_fail() {
