@@ -354,11 +354,12 @@ fn judge(g: &Gate, scenario: &Scenario, e: &Evidence) -> GateResult {
             let q = &e.metrics.max_abs_error;
             let errors = [q.j_lt, q.j_rw, q.theta];
             let scales = relative_scales(scenario, e.reference);
+            // NaN propagates: `f64::max` would drop it.
             let value = errors
                 .iter()
                 .zip(&scales)
                 .map(|(d, s)| d / s.max(f64::MIN_POSITIVE))
-                .fold(0.0, f64::max);
+                .fold(0.0, |m, v| if v.is_nan() || v > m { v } else { m });
             let limit = amplified(g.bound.limit, &mut basis);
             basis.push_str(&format!(
                 "; max |ΔJ_LT|, |ΔJ_RW|, |Δθ| {:.2e}, {:.2e}, {:.2e} against dt·Ω·V {:.2e}, {:.2e}, {:.2e}",
@@ -511,12 +512,23 @@ fn judge(g: &Gate, scenario: &Scenario, e: &Evidence) -> GateResult {
 }
 
 /// dt·Ω·V_q for q = J_LT, J_RW, θ: what a first-order engine's error in q
-/// grows to, per unit of the relative agreement bound.
+/// grows to, per unit of the relative agreement bound; each at least
+/// [`STILL_QUANTITY`] × the largest of the three.
 fn relative_scales(scenario: &Scenario, reference: &ReferenceFacts) -> [f64; 3] {
-    reference
+    let scales = reference
         .variation
-        .map(|v| scenario.dt * reference.motion_rate * v)
+        .map(|v| scenario.dt * reference.motion_rate * v);
+    let largest = scales.into_iter().fold(0.0, f64::max);
+    scales.map(|s| s.max(STILL_QUANTITY * largest))
 }
+
+/// The smallest scale of one quantity in the relative agreement, as a
+/// fraction of the largest of J_LT's, J_RW's and θ's: a quantity the
+/// reference leaves (nearly) still, as θ on a straight run, would otherwise
+/// be judged against a vanishing scale, and rounding would fail it. Below
+/// every ratio measured (the smallest, 0.07, on a random locked run), so it
+/// changes no measured value.
+const STILL_QUANTITY: f64 = 1e-2;
 
 fn not_asymptotic(ratio: f64, order: u32) -> String {
     format!(
@@ -531,6 +543,26 @@ mod tests {
     use models::Convergence;
 
     const EXACT: Accuracy = Accuracy::agreement_only(Measured::new(1e-9, "test"));
+
+    #[test]
+    fn a_quantity_the_reference_leaves_still_keeps_a_scale() {
+        // θ constant on a straight run: its scale is a hundredth of the
+        // largest, not zero, so rounding in θ cannot fail the gate.
+        let facts = ReferenceFacts {
+            settles: false,
+            range: 1.0,
+            ranges: [1.0, 0.5, 0.0],
+            variation: [2.0, 1.0, 0.0],
+            path_length: 1.0,
+            motion_rate: 0.5,
+        };
+        let scenario = models::builtin("locked").unwrap();
+        let s = relative_scales(&scenario, &facts);
+        let dt = scenario.dt;
+        assert_eq!(s[0], dt * 0.5 * 2.0);
+        assert_eq!(s[1], dt * 0.5 * 1.0);
+        assert_eq!(s[2], STILL_QUANTITY * s[0]);
+    }
 
     #[test]
     fn every_engine_gets_agreement_and_settling_gates() {

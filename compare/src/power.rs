@@ -32,6 +32,7 @@ use crate::error::CompareError;
 use crate::gates::Quantity;
 use crate::mutant::{Mutant, Param};
 use crate::reference;
+use crate::store::{self, Kept, Storage};
 
 /// The relative error tried after [`SMALLEST`] passes.
 pub const PROBE: f64 = 0.02;
@@ -97,7 +98,7 @@ pub fn power(
     let params = Param::ALL
         .par_iter()
         .map(|&param| {
-            if !sensitive(scenario, param)? {
+            if !sensitive(scenario, &context.reference, param)? {
                 done();
                 return Ok(ParamPower {
                     param: param.name(),
@@ -124,7 +125,7 @@ pub fn power(
                 undetectable: false,
                 up: Some(up),
                 down: Some(down),
-                not_separable_from: not_separable(scenario, param)?,
+                not_separable_from: not_separable(scenario, &context.reference, param)?,
             })
         })
         .collect::<Result<Vec<_>, CompareError>>()?;
@@ -251,28 +252,39 @@ fn next_delta(delta: f64, m: f64, passes_at: Option<f64>, fails_at: Option<f64>)
     }
 }
 
-fn scaled_reference(
+/// How far the reference with `changes` made moves from `base`, the
+/// reference itself (max |ΔJ|, |Δθ|).
+fn moved_by(
     scenario: &Scenario,
+    base: &Kept,
     changes: &[(Param, f64)],
-) -> Result<models::Trajectory, CompareError> {
+) -> Result<f64, CompareError> {
     let mutant = Mutant::new(Box::new(reference::engine()), changes.to_vec(), None);
-    models::run(&mutant, scenario).map_err(|source| CompareError::Reference {
-        scenario: scenario.name.clone(),
-        source,
-    })
+    let moved = store::record(&mutant, scenario, Storage::Auto)?.map_err(|source| {
+        CompareError::Reference {
+            scenario: scenario.name.clone(),
+            source,
+        }
+    })?;
+    let distance = max_momentum_heading_error(&moved, base);
+    moved.check()?;
+    base.check()?;
+    Ok(distance)
 }
 
 /// Whether the reference moves when `param` is scaled by 1.5.
-fn sensitive(scenario: &Scenario, param: Param) -> Result<bool, CompareError> {
-    let base = reference::run(scenario)?;
-    let moved = scaled_reference(scenario, &[(param, 1.5)])?;
-    Ok(max_momentum_heading_error(&moved, &base) > NO_SENSITIVITY)
+fn sensitive(scenario: &Scenario, base: &Kept, param: Param) -> Result<bool, CompareError> {
+    Ok(moved_by(scenario, base, &[(param, 1.5)])? > NO_SENSITIVITY)
 }
 
 /// For i_t and i_h: whether raising this one and lowering the other by the
 /// same inertia leaves the reference where it is (their sum is all that
 /// acts), naming the other.
-fn not_separable(scenario: &Scenario, param: Param) -> Result<Option<&'static str>, CompareError> {
+fn not_separable(
+    scenario: &Scenario,
+    base: &Kept,
+    param: Param,
+) -> Result<Option<&'static str>, CompareError> {
     let (other, p) = match param {
         Param::IT => (Param::IH, &scenario.params),
         Param::IH => (Param::IT, &scenario.params),
@@ -283,15 +295,15 @@ fn not_separable(scenario: &Scenario, param: Param) -> Result<Option<&'static st
         _ => (p.i_h, p.i_t),
     };
     let shift = 0.1 * this_value.min(other_value);
-    let base = reference::run(scenario)?;
-    let traded = scaled_reference(
+    let traded = moved_by(
         scenario,
+        base,
         &[
             (param, 1.0 + shift / this_value),
             (other, 1.0 - shift / other_value),
         ],
     )?;
-    Ok((max_momentum_heading_error(&traded, &base) <= NO_SENSITIVITY).then(|| other.name()))
+    Ok((traded <= NO_SENSITIVITY).then(|| other.name()))
 }
 
 #[cfg(test)]
