@@ -15,7 +15,7 @@ use std::io::{self, BufWriter, Write};
 use std::os::unix::fs::FileExt;
 use std::sync::{Arc, Mutex};
 
-use models::{Engine, EngineError, Momenta, Recorded, Sample, Scenario, State, Switch, Trajectory};
+use models::{Engine, EngineError, Recorded, Sample, Scenario, Switch, Trajectory};
 
 use crate::error::CompareError;
 
@@ -36,10 +36,9 @@ pub enum Storage {
 /// under 1 GB; every built-in is far shorter (at most 6,001 samples).
 pub const MEMORY_SAMPLES: usize = 200_000;
 
-/// The fields of a sample on disk, each an f64: the state's 9, the two
-/// momenta, lateral slip, kinetic energy, τ (NaN where there is none: a run
-/// never holds a non-finite τ, [`models::check_limits`]) and hinge error.
-const FIELDS: usize = 15;
+/// The fields of a sample on disk, each an f64, in
+/// [`Sample::FIELDS`] order (τ NaN where there is none).
+const FIELDS: usize = Sample::FIELDS.len();
 /// Bytes a sample takes on disk.
 pub const SAMPLE_BYTES: usize = FIELDS * 8;
 /// Samples read per pass of the file (480 kB).
@@ -205,59 +204,18 @@ impl Iterator for Reader<'_> {
 }
 
 fn encode(s: &Sample, out: &mut impl Write) -> io::Result<()> {
-    let st = &s.state;
-    let fields: [f64; FIELDS] = [
-        st.t,
-        st.x,
-        st.y,
-        st.theta,
-        st.phi,
-        st.alpha,
-        st.x_dot,
-        st.y_dot,
-        st.theta_dot,
-        s.momenta.j_lt,
-        s.momenta.j_rw,
-        s.lateral_slip,
-        s.kinetic_energy,
-        s.tau.unwrap_or(f64::NAN),
-        s.hinge_error,
-    ];
-    for f in fields {
+    for f in s.values() {
         out.write_all(&f.to_le_bytes())?;
     }
     Ok(())
 }
 
 fn decode(bytes: &[u8]) -> Sample {
-    let f = |i: usize| {
-        f64::from_le_bytes(
-            bytes[8 * i..8 * i + 8]
-                .try_into()
-                .expect("a field is 8 bytes"),
-        )
-    };
-    Sample {
-        state: State {
-            t: f(0),
-            x: f(1),
-            y: f(2),
-            theta: f(3),
-            phi: f(4),
-            alpha: f(5),
-            x_dot: f(6),
-            y_dot: f(7),
-            theta_dot: f(8),
-        },
-        momenta: Momenta {
-            j_lt: f(9),
-            j_rw: f(10),
-        },
-        lateral_slip: f(11),
-        kinetic_energy: f(12),
-        tau: Some(f(13)).filter(|tau| !tau.is_nan()),
-        hinge_error: f(14),
+    let mut v = [0.0; FIELDS];
+    for (f, b) in v.iter_mut().zip(bytes.chunks_exact(8)) {
+        *f = f64::from_le_bytes(b.try_into().expect("a field is 8 bytes"));
     }
+    Sample::from_values(v)
 }
 
 /// Why recording a run stopped.

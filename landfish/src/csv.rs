@@ -16,45 +16,12 @@ pub const HEADER: &str =
     "t,x,y,theta,phi,alpha,j_lt,j_rw,x_dot,y_dot,theta_dot,lateral_slip,kinetic_energy,tau,hinge_error";
 
 /// The columns' names, in order: [`HEADER`]'s fields, and the names the
-/// Python package's arrays go by.
-pub const COLUMNS: [&str; 15] = [
-    "t",
-    "x",
-    "y",
-    "theta",
-    "phi",
-    "alpha",
-    "j_lt",
-    "j_rw",
-    "x_dot",
-    "y_dot",
-    "theta_dot",
-    "lateral_slip",
-    "kinetic_energy",
-    "tau",
-    "hinge_error",
-];
+/// Python package's arrays go by ([`Sample::FIELDS`]).
+pub const COLUMNS: [&str; 15] = Sample::FIELDS;
 
 /// One sample's values in [`COLUMNS`] order; a missing `tau` is NaN.
 pub fn values(s: &Sample) -> [f64; 15] {
-    let st = &s.state;
-    [
-        st.t,
-        st.x,
-        st.y,
-        st.theta,
-        st.phi,
-        st.alpha,
-        s.momenta.j_lt,
-        s.momenta.j_rw,
-        st.x_dot,
-        st.y_dot,
-        st.theta_dot,
-        s.lateral_slip,
-        s.kinetic_energy,
-        s.tau.unwrap_or(f64::NAN),
-        s.hinge_error,
-    ]
+    s.values()
 }
 
 /// The whole run as CSV text with a trailing newline.
