@@ -360,7 +360,8 @@ fn judge(g: &Gate, scenario: &Scenario, e: &Evidence) -> GateResult {
                 .zip(&scales)
                 .map(|(d, s)| d / s.max(f64::MIN_POSITIVE))
                 .fold(0.0, |m, v| if v.is_nan() || v > m { v } else { m });
-            let limit = amplified(g.bound.limit, &mut basis);
+            // Open loop only ([`applies`]): no amplification.
+            let limit = g.bound.limit;
             basis.push_str(&format!(
                 "; max |ΔJ_LT|, |ΔJ_RW|, |Δθ| {:.2e}, {:.2e}, {:.2e} against dt·Ω·V {:.2e}, {:.2e}, {:.2e}",
                 errors[0], errors[1], errors[2], scales[0], scales[1], scales[2]
