@@ -11,14 +11,18 @@
 //! Functions taking a scenario accept a `landfish.Scenario`, a
 //! built-in's name or a path to a TOML file.
 
+mod cancel;
 mod errors;
 mod result;
 mod scenario;
 
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{self, RecvTimeoutError};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use ::compare::{comparison, CompareError, Settings};
+use ::compare::{comparison, CompareError, EngineUnderTest, Settings};
 use models::{EngineError, Scenario};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
@@ -125,7 +129,9 @@ fn run_scenario(
 /// `landfish compare --json` and the report's `metrics.json`, as a dict.
 /// `window` is the shadow window (s); `refine=False` skips the runs at
 /// dt/2 and dt/4 that separate model error from step error. A gate that
-/// fails is a result (`gates_passed` is False), not an exception.
+/// fails is a result (`gates_passed` is False), not an exception. The GIL
+/// is released; Ctrl-C on the main thread stops the engines' runs at their
+/// next sample and raises KeyboardInterrupt.
 #[pyfunction(name = "compare")]
 #[pyo3(signature = (scenario, engines = None, window = None, refine = true))]
 fn compare_engines(
@@ -153,18 +159,53 @@ fn compare_engines(
         refine,
         storage: ::compare::Storage::Auto,
     };
-    let text = py
-        .detach(|| -> Result<String, CliError> {
-            let list = engines.map(|names| names.join(","));
-            let under_test = engines::selected_by("engines", list.as_deref())?;
-            let result =
-                comparison::run(&scenario, &under_test, &settings).map_err(|e| match e {
-                    CompareError::Window(reason) => CliError::Input(format!("window: {reason}")),
-                    other => other.into(),
-                })?;
-            Ok(json::comparison(&result))
+    let list = engines.map(|names| names.join(","));
+    let cancel = Arc::new(AtomicBool::new(false));
+    let under_test: Vec<EngineUnderTest> = engines::selected_by("engines", list.as_deref())
+        .map_err(errors::to_py)?
+        .into_iter()
+        .map(|e| EngineUnderTest {
+            engine: Box::new(cancel::Cancellable::new(e.engine, Arc::clone(&cancel))),
+            accuracy: e.accuracy,
         })
-        .map_err(errors::to_py)?;
+        .collect();
+    // The comparison runs on a thread of its own; this one watches for
+    // Ctrl-C meanwhile, which Python delivers to the main thread only.
+    let outcome = py.detach(|| {
+        std::thread::scope(|scope| {
+            let (done, finished) = mpsc::channel();
+            let worker = scope.spawn(move || {
+                let result = comparison::run(&scenario, &under_test, &settings);
+                // The receiver waits until this is sent.
+                let _ = done.send(());
+                result
+            });
+            let mut interrupt = None;
+            while let Err(RecvTimeoutError::Timeout) = finished.recv_timeout(SIGNAL_CHECK_INTERVAL)
+            {
+                if interrupt.is_none() {
+                    if let Err(e) = Python::attach(|py| py.check_signals()) {
+                        cancel.store(true, Ordering::Relaxed);
+                        interrupt = Some(e);
+                    }
+                }
+            }
+            let result = worker
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            (result, interrupt)
+        })
+    });
+    let result = match outcome {
+        (_, Some(interrupt)) => return Err(interrupt),
+        (result, None) => result.map_err(|e| {
+            errors::to_py(match e {
+                CompareError::Window(reason) => CliError::Input(format!("window: {reason}")),
+                other => other.into(),
+            })
+        })?,
+    };
+    let text = json::comparison(&result);
     let loads = py.import("json")?.getattr("loads")?;
     Ok(loads.call1((text,))?.unbind())
 }

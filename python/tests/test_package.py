@@ -290,6 +290,43 @@ def test_ctrl_c_stops_a_run():
         child.wait()
 
 
+CTRL_C_COMPARE_CHILD = """
+import signal
+signal.signal(signal.SIGINT, signal.default_int_handler)
+import landfish
+sc = landfish.load("sine")
+sc.duration = 2000.0
+print("go", flush=True)
+landfish.compare(sc, engines=["rapier", "mujoco"])
+"""
+
+
+def test_ctrl_c_stops_a_comparison():
+    """A comparison of minutes (two engines, 2000 s with dt/2 and dt/4, on
+    rayon's threads) is stopped by SIGINT as Python code would be."""
+    import signal
+    import subprocess
+    import sys
+
+    child = subprocess.Popen(
+        [sys.executable, "-c", CTRL_C_COMPARE_CHILD],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert child.stdout.readline() == "go\n"
+        time.sleep(1.0)
+        sent = time.perf_counter()
+        child.send_signal(signal.SIGINT)
+        _, err = child.communicate(timeout=60)
+        assert time.perf_counter() - sent < 5.0, err
+        assert child.returncode != 0 and "KeyboardInterrupt" in err, err
+    finally:
+        child.kill()
+        child.wait()
+
+
 def test_sections_are_views_that_iterate_and_copy():
     sc = landfish.load("two-step")
     assert list(sc.params) == sc.params.keys() and "b" in sc.params and "q" not in sc.params
