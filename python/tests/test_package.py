@@ -265,29 +265,36 @@ landfish.run("sine", engine="rapier", duration=2000.0)
 """
 
 
-def test_ctrl_c_stops_a_run():
-    """A run of minutes is stopped by SIGINT as Python code would be."""
+def interrupted_within(script, settle, bound):
+    """Runs `script` in a child Python, sends it SIGINT `settle` seconds
+    after it prints "go", and asserts it ends with KeyboardInterrupt within
+    `bound` seconds of the signal."""
     import signal
     import subprocess
     import sys
 
     child = subprocess.Popen(
-        [sys.executable, "-c", CTRL_C_CHILD],
+        [sys.executable, "-c", script],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
     )
     try:
         assert child.stdout.readline() == "go\n"
-        time.sleep(0.5)
+        time.sleep(settle)
         sent = time.perf_counter()
         child.send_signal(signal.SIGINT)
-        _, err = child.communicate(timeout=30)
-        assert time.perf_counter() - sent < 2.0
+        _, err = child.communicate(timeout=60)
+        assert time.perf_counter() - sent < bound, err
         assert child.returncode != 0 and "KeyboardInterrupt" in err, err
     finally:
         child.kill()
         child.wait()
+
+
+def test_ctrl_c_stops_a_run():
+    """A run of minutes is stopped by SIGINT as Python code would be."""
+    interrupted_within(CTRL_C_CHILD, 0.5, 2.0)
 
 
 CTRL_C_COMPARE_CHILD = """
@@ -303,28 +310,9 @@ landfish.compare(sc, engines=["rapier", "mujoco"])
 
 def test_ctrl_c_stops_a_comparison():
     """A comparison of minutes (two engines, 2000 s with dt/2 and dt/4, on
-    rayon's threads) is stopped by SIGINT as Python code would be."""
-    import signal
-    import subprocess
-    import sys
-
-    child = subprocess.Popen(
-        [sys.executable, "-c", CTRL_C_COMPARE_CHILD],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        assert child.stdout.readline() == "go\n"
-        time.sleep(1.0)
-        sent = time.perf_counter()
-        child.send_signal(signal.SIGINT)
-        _, err = child.communicate(timeout=60)
-        assert time.perf_counter() - sent < 5.0, err
-        assert child.returncode != 0 and "KeyboardInterrupt" in err, err
-    finally:
-        child.kill()
-        child.wait()
+    rayon's threads) is stopped by SIGINT as Python code would be; a
+    reference run under way (about 1 s) finishes first."""
+    interrupted_within(CTRL_C_COMPARE_CHILD, 1.0, 5.0)
 
 
 def test_sections_are_views_that_iterate_and_copy():
