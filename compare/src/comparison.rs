@@ -15,7 +15,7 @@ use crate::gates::{
 };
 use crate::metrics::{self, EngineMetrics};
 use crate::reference;
-use crate::scales::{motion_rate, path_length};
+use crate::scales::{motion_rate, path_length, variation};
 use crate::shadow::{self, Shadow};
 use crate::store::{self, Kept, Storage};
 
@@ -343,25 +343,6 @@ fn refine(
         shadow: Scalar::new([base_shadow.max, shadow_h.max, shadow_q.max], order),
         outcomes,
     }))
-}
-
-/// The total variations of J_LT, J_RW and θ over `run`: Σ |Δq| between
-/// samples.
-fn variation(run: &dyn Recorded) -> [f64; 3] {
-    let q = |s: &Sample| [s.momenta.j_lt, s.momenta.j_rw, s.state.theta];
-    let mut samples = run.samples();
-    let Some(first) = samples.next() else {
-        return [0.0; 3];
-    };
-    let (mut previous, mut total) = (q(&first), [0.0; 3]);
-    for s in samples {
-        let now = q(&s);
-        for i in 0..3 {
-            total[i] += (now[i] - previous[i]).abs();
-        }
-        previous = now;
-    }
-    total
 }
 
 /// Whether the reference ends settled on the final θ_d

@@ -3,7 +3,7 @@
 //! landfish moves, so limits are stated in units of dt × a rate, and
 //! positions relative to the distance travelled.
 
-use models::{Params, Recorded, State};
+use models::{Params, Recorded, Sample, State};
 
 /// How fast the landfish's geometry changes at `state` (1/s): |θ̇| + |α| +
 /// |v|/a, the links' turning rates and the wheel's contact point's travel
@@ -25,4 +25,24 @@ pub fn path_length(run: &dyn Recorded) -> f64 {
         previous = s;
     }
     length
+}
+
+/// The total variations of J_LT, J_RW and θ over `run` (Σ |Δq| between
+/// samples): how far each travels, the agreement's counterpart of the path
+/// length.
+pub fn variation(run: &dyn Recorded) -> [f64; 3] {
+    let q = |s: &Sample| [s.momenta.j_lt, s.momenta.j_rw, s.state.theta];
+    let mut samples = run.samples();
+    let Some(first) = samples.next() else {
+        return [0.0; 3];
+    };
+    let (mut previous, mut total) = (q(&first), [0.0; 3]);
+    for s in samples {
+        let now = q(&s);
+        for i in 0..3 {
+            total[i] += (now[i] - previous[i]).abs();
+        }
+        previous = now;
+    }
+    total
 }
