@@ -17,7 +17,7 @@ use crate::metrics::{self, EngineMetrics};
 use crate::reference;
 use crate::scales::{motion_rate, path_length, variation};
 use crate::shadow::{self, Shadow};
-use crate::store::{self, Kept, Storage};
+use crate::store::{Kept, Storage};
 
 /// An engine to be measured, with the accuracy it states of itself.
 pub struct EngineUnderTest {
@@ -45,6 +45,19 @@ pub struct EngineOutcome {
     /// Every shadow window, for plots; the summary is in the metrics.
     #[serde(skip)]
     pub shadow: Option<Shadow>,
+    /// The runs at dt/2 and dt/4, where they were kept in memory, for a
+    /// convergence study to take instead of making them again.
+    #[serde(skip)]
+    pub finer: Vec<FinerRun>,
+}
+
+/// One of an engine's runs at a finer step than the scenario's.
+#[derive(Debug, Clone)]
+pub struct FinerRun {
+    /// The scenario at that step.
+    pub scenario: Scenario,
+    pub trajectory: Trajectory,
+    pub wall_time: Duration,
 }
 
 /// How a comparison is made.
@@ -216,7 +229,7 @@ fn outcome(
     let mut m = metrics::measure(scenario, &trajectory, reference, run.wall_time);
     let shadow = shadow::shadow(scenario, &trajectory, settings.window)?;
     m.shadow = Some((&shadow).into());
-    let refinement = match (settings.refine, under_test.accuracy.convergence) {
+    let (refinement, finer) = match (settings.refine, under_test.accuracy.convergence) {
         (true, Some(c)) => {
             match refine(
                 engine,
@@ -227,15 +240,15 @@ fn outcome(
                 c.order,
                 settings,
             )? {
-                Ok(r) => Some(r),
+                Ok((r, finer)) => (Some(r), finer),
                 Err(e) => return Ok(failed(engine, format!("at a finer step: {e}"))),
             }
         }
-        _ => None,
+        _ => (None, Vec::new()),
     };
     trajectory.check()?;
     reference.check()?;
-    Ok(judged(
+    let mut outcome = judged(
         engine.name(),
         &under_test.accuracy,
         scenario,
@@ -247,7 +260,9 @@ fn outcome(
         },
         amplification,
         facts,
-    ))
+    );
+    outcome.finer = finer;
+    Ok(outcome)
 }
 
 /// A run measured, before its gates.
@@ -283,6 +298,7 @@ fn judged(
         failure: None,
         trajectory: run.trajectory,
         shadow: Some(run.shadow),
+        finer: Vec::new(),
     }
 }
 
@@ -296,11 +312,13 @@ fn failed(engine: &dyn Engine, failure: String) -> EngineOutcome {
         failure: Some(failure),
         trajectory: None,
         shadow: None,
+        finer: Vec::new(),
     }
 }
 
 /// Runs the engine at dt/2 and dt/4 beside its run at dt, for the model
-/// error of its trajectory and of its shadow windows.
+/// error of its trajectory and of its shadow windows; the two runs are
+/// returned too where they are in memory.
 fn refine(
     engine: &dyn Engine,
     scenario: &Scenario,
@@ -309,13 +327,15 @@ fn refine(
     base_shadow: &Shadow,
     order: u32,
     settings: &Settings,
-) -> Result<Result<Refinement, models::EngineError>, CompareError> {
+) -> Result<Result<(Refinement, Vec<FinerRun>), models::EngineError>, CompareError> {
     let half = extrapolation::at(scenario, scenario.dt / 2.0)?;
     let quarter = extrapolation::at(scenario, scenario.dt / 4.0)?;
-    let (h, q) = match (
-        store::record(engine, &half, settings.storage)?,
-        store::record(engine, &quarter, settings.storage)?,
-    ) {
+    let (h_run, q_run) = rayon::join(
+        || metrics::timed_run(engine, &half, settings.storage),
+        || metrics::timed_run(engine, &quarter, settings.storage),
+    );
+    let (h_run, q_run) = (h_run?, q_run?);
+    let (h, q) = match (h_run.result, q_run.result) {
         (Ok(h), Ok(q)) => (h, q),
         (Err(e), _) | (_, Err(e)) => return Ok(Err(e)),
     };
@@ -338,11 +358,24 @@ fn refine(
     let trajectory = extrapolation::model_error([base, &h, &q], reference, order);
     h.check()?;
     q.check()?;
-    Ok(Ok(Refinement {
-        trajectory,
-        shadow: Scalar::new([base_shadow.max, shadow_h.max, shadow_q.max], order),
-        outcomes,
-    }))
+    let finer = [(half, h, h_run.wall_time), (quarter, q, q_run.wall_time)]
+        .into_iter()
+        .filter_map(|(scenario, kept, wall_time)| {
+            Some(FinerRun {
+                scenario,
+                trajectory: kept.into_trajectory()?,
+                wall_time,
+            })
+        })
+        .collect();
+    Ok(Ok((
+        Refinement {
+            trajectory,
+            shadow: Scalar::new([base_shadow.max, shadow_h.max, shadow_q.max], order),
+            outcomes,
+        },
+        finer,
+    )))
 }
 
 /// Whether the reference ends settled on the final θ_d

@@ -2,18 +2,23 @@
 //! reference at common sample times, with the observed order of accuracy
 //! and the dt below which an engine stops converging.
 
-use models::{Engine, Scenario};
+use std::time::Duration;
+
+use models::{Engine, Scenario, Trajectory};
 use serde::Serialize;
 
 use crate::difference::max_momentum_heading_error;
 use crate::error::CompareError;
-use crate::metrics::timed_run;
+use crate::metrics::{timed_run, TimedRun};
 use crate::reference;
 use crate::shadow;
-use crate::store::Storage;
+use crate::store::{Kept, Storage};
 
-/// The dts of a convergence study unless the user gives others (s).
-pub const DEFAULT_DTS: [f64; 5] = [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4];
+/// The dts of a convergence study unless the user gives others (s). Each
+/// divides the built-ins' sample interval of 0.01 s, so a study samples
+/// where a comparison does, and can take a comparison's runs at dt, dt/2
+/// and dt/4 ([`Known`]) instead of making them again.
+pub const DEFAULT_DTS: [f64; 5] = [5e-3, 2e-3, 1e-3, 5e-4, 2.5e-4];
 /// An engine "stops converging" where halving dt shrinks its error by less
 /// than this factor (order below 0.5); first order gives 2, RK4 16.
 pub const STALL_RATIO: f64 = std::f64::consts::SQRT_2;
@@ -49,8 +54,8 @@ pub struct Study {
 }
 
 /// A sample interval that is a whole number of steps of every dt and at
-/// least `wanted` (s), or an error naming a dt that is not a whole number
-/// of nanoseconds.
+/// least `wanted` (s) — `wanted` itself where it is one already — or an
+/// error naming a dt that is not a whole number of nanoseconds.
 pub fn common_sample(dts: &[f64], wanted: f64) -> Result<f64, CompareError> {
     const UNIT: f64 = 1e-9;
     let mut lcm: u64 = 1;
@@ -64,6 +69,13 @@ pub fn common_sample(dts: &[f64], wanted: f64) -> Result<f64, CompareError> {
         let units = units as u64;
         lcm = lcm / gcd(lcm, units) * units;
     }
+    let wanted_units = (wanted / UNIT).round();
+    if wanted_units >= 1.0
+        && ((wanted_units * UNIT - wanted) / wanted).abs() <= 1e-9
+        && (wanted_units as u64).is_multiple_of(lcm)
+    {
+        return Ok(wanted);
+    }
     let step = lcm as f64 * UNIT;
     Ok((wanted / step).ceil().max(1.0) * step)
 }
@@ -76,8 +88,27 @@ fn gcd(a: u64, b: u64) -> u64 {
     }
 }
 
+/// A run made already (by a comparison), offered to a study: used where
+/// its scenario is exactly the one the study would run at that dt.
+pub struct Known<'a> {
+    pub scenario: &'a Scenario,
+    pub trajectory: &'a Trajectory,
+    /// The run's wall time, for the study's cost per simulated second.
+    pub wall_time: Duration,
+}
+
 /// Runs `engine` at every dt of `dts` (largest first) on `scenario`.
 pub fn study(engine: &dyn Engine, scenario: &Scenario, dts: &[f64]) -> Result<Study, CompareError> {
+    study_reusing(engine, scenario, dts, &[])
+}
+
+/// [`study`], taking from `known` every run it would otherwise make again.
+pub fn study_reusing(
+    engine: &dyn Engine,
+    scenario: &Scenario,
+    dts: &[f64],
+    known: &[Known],
+) -> Result<Study, CompareError> {
     if dts.len() < 2 {
         return Err(CompareError::Steps(
             "give at least two steps to see convergence".to_string(),
@@ -96,7 +127,13 @@ pub fn study(engine: &dyn Engine, scenario: &Scenario, dts: &[f64]) -> Result<St
     let mut points: Vec<Point> = Vec::new();
     for &dt in dts {
         let s = at(dt)?;
-        let run = timed_run(engine, &s, Storage::Auto)?;
+        let run = match known.iter().find(|k| *k.scenario == s) {
+            Some(k) => TimedRun {
+                result: Ok(Kept::Memory(k.trajectory.clone())),
+                wall_time: k.wall_time,
+            },
+            None => timed_run(engine, &s, Storage::Auto)?,
+        };
         let point = match run.result {
             Ok(trajectory) => {
                 let error = max_momentum_heading_error(&trajectory, &reference);
@@ -179,10 +216,49 @@ mod tests {
 
     #[test]
     fn common_sample_is_a_multiple_of_every_dt() {
-        let s = common_sample(&DEFAULT_DTS, 0.01).unwrap();
+        // The built-ins' own sample, exactly: a study shares their runs.
+        assert_eq!(common_sample(&DEFAULT_DTS, 0.01).unwrap(), 0.01);
+        assert_eq!(common_sample(&[1e-3], 0.01).unwrap(), 0.01);
+        let s = common_sample(&[4e-3, 2e-3, 1e-3], 0.01).unwrap();
         assert!((s - 0.012).abs() < 1e-15, "{s}");
-        assert!(common_sample(&[1e-3], 0.01).unwrap() - 0.01 < 1e-15);
+        let s = common_sample(&[3e-3], 0.01).unwrap();
+        assert!((s - 0.012).abs() < 1e-15, "{s}");
         assert!(common_sample(&[1e-3, 1.5e-12], 0.01).is_err());
+    }
+
+    #[test]
+    fn a_study_takes_a_known_run_only_of_its_own_scenario() {
+        let mut scenario = models::builtin("sine").unwrap();
+        scenario.duration = 1.0;
+        let dts = [2e-3, 1e-3];
+        let engine = analytic::Rk4Engine;
+        let fresh = study(&engine, &scenario, &dts).unwrap();
+        // A run that is not the engine's own (the reference's), offered as
+        // the run at 1e-3: taken where its scenario is the study's, so the
+        // error there changes; ignored where it is sampled otherwise.
+        let at_1e3 = Scenario {
+            dt: 1e-3,
+            ..scenario.clone()
+        };
+        let other = reference::run(&at_1e3).unwrap();
+        let offered = |s: &Scenario| {
+            let known = [Known {
+                scenario: s,
+                trajectory: &other,
+                wall_time: Duration::ZERO,
+            }];
+            study_reusing(&engine, &scenario, &dts, &known).unwrap()
+        };
+        let taken = offered(&at_1e3);
+        assert_eq!(taken.points[0].error, fresh.points[0].error);
+        assert_ne!(taken.points[1].error, fresh.points[1].error);
+        assert_eq!(taken.points[1].cost, Some(0.0));
+        let resampled = Scenario {
+            sample: 0.02,
+            ..at_1e3.clone()
+        };
+        let ignored = offered(&resampled);
+        assert_eq!(ignored.points[1].error, fresh.points[1].error);
     }
 
     fn point(dt: f64, error: f64) -> Point {

@@ -9,7 +9,7 @@ use crate::commands::{self, compare, converge, export, measure, power, report, r
 /// Cross-validation of the landfish's reduced model against rapier and MuJoCo.
 #[derive(Debug, Parser)]
 #[command(name = "landfish", version, about)]
-struct Cli {
+pub(crate) struct Cli {
     #[command(subcommand)]
     command: Command,
 }

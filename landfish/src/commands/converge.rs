@@ -15,8 +15,9 @@ pub struct ConvergeArgs {
     /// Comma-separated engines (default: every engine but the reference).
     #[arg(long)]
     pub engines: Option<String>,
-    /// Comma-separated steps to try (s).
-    #[arg(long, default_value = "4e-3,2e-3,1e-3,5e-4,2.5e-4")]
+    /// Comma-separated steps to try (s) [default: 5e-3,2e-3,1e-3,5e-4,2.5e-4,
+    /// each dividing the built-ins' sample of 0.01 s].
+    #[arg(long)]
     pub dts: Option<String>,
     /// Print JSON instead of a table.
     #[arg(long)]
@@ -106,4 +107,28 @@ pub fn text(name: &str, studies: &[Study]) -> String {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    #[test]
+    fn the_help_states_the_default_dts() {
+        let command = crate::cli::Cli::command();
+        let converge = command
+            .find_subcommand("converge")
+            .expect("converge is a command");
+        let help = converge
+            .get_arguments()
+            .find(|a| a.get_id() == "dts")
+            .and_then(|a| a.get_help())
+            .expect("--dts has help")
+            .to_string();
+        let listed: Vec<String> = compare::convergence::DEFAULT_DTS
+            .iter()
+            .map(|dt| format!("{dt:e}"))
+            .collect();
+        assert!(help.contains(&listed.join(",")), "{help}");
+    }
 }

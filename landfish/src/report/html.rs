@@ -475,8 +475,15 @@ fn convergence_section(
     studies: &[(String, Vec<Study>)],
     figures: &[(String, String)],
 ) {
-    h.push_str("<h2>Convergence and speed–accuracy</h2>\n<p>Each engine at dt = 4e-3 … 2.5e-4 s against the reference. \
-                The order is fitted over the points that still converge; an engine \"stops converging\" where halving dt \
+    let dts = compare::convergence::DEFAULT_DTS;
+    let _ = write!(
+        h,
+        "<h2>Convergence and speed–accuracy</h2>\n<p>Each engine at dt = {:e} … {:e} s against the reference \
+         (its runs at the scenario's dt, dt/2 and dt/4 are its comparison's). ",
+        dts[0],
+        dts[dts.len() - 1]
+    );
+    h.push_str("The order is fitted over the points that still converge; an engine \"stops converging\" where halving dt \
                 shrinks its error by less than √2. Cost is wall time per simulated second on the machine above.</p>\n");
     for (name, list) in studies {
         let _ = write!(h, "<h3>{}</h3>\n<table><tr><th>engine</th><th>fitted order</th><th>stops converging below</th>", escape(name));

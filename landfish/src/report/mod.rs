@@ -76,18 +76,20 @@ pub fn collect(
         reference: &reference,
         others: compared.iter().map(|e| e.engine.as_ref()).collect(),
     };
-    let ((((comparisons, claims), studies), sweeps), power) = rayon::join(
+    // A claim made on a built-in's own scenario is judged on that
+    // scenario's comparison runs, and a convergence study takes the
+    // comparisons' runs at dt, dt/2 and dt/4: those wait for the
+    // comparisons, everything else runs beside them.
+    let (shared_claims, own_claims): (Vec<_>, Vec<_>) = claims::claim_runs()
+        .into_iter()
+        .partition(|(_, s)| scenarios.contains(s));
+    let (((comparisons, own_runs), sweeps), power) = rayon::join(
         || {
             rayon::join(
                 || {
                     rayon::join(
-                        || {
-                            rayon::join(
-                                || run_comparisons(&scenarios, compared, progress),
-                                || run_claims(&judged, progress),
-                            )
-                        },
-                        || run_studies(compared, progress),
+                        || run_comparisons(&scenarios, compared, progress),
+                        || run_claims(&judged, &own_claims, progress),
                     )
                 },
                 || sweeps::run(&sweep_engines, &|| progress.inc(1)),
@@ -98,8 +100,13 @@ pub fn collect(
             None => Ok(Vec::new()),
         },
     );
+    let comparisons = comparisons?;
+    let (claims, studies) = rayon::join(
+        || judge_claims(&judged, own_runs, &shared_claims, &comparisons, progress),
+        || run_studies(compared, &comparisons, progress),
+    );
     Ok(Results {
-        comparisons: comparisons?,
+        comparisons,
         claims,
         studies: studies?,
         power: power?,
@@ -169,36 +176,91 @@ fn run_comparisons(
         .collect()
 }
 
-fn run_claims(engines: &[&dyn Engine], progress: &ProgressBar) -> Vec<(String, Vec<Verdict>)> {
+/// One engine's claim runs, by the claim's key.
+type ClaimRuns = BTreeMap<String, (Scenario, Trajectory)>;
+
+/// The claim runs of `scenarios` on every engine (a run that fails is
+/// left out: the claims it serves do not hold).
+fn run_claims(
+    engines: &[&dyn Engine],
+    scenarios: &[(&'static str, Scenario)],
+    progress: &ProgressBar,
+) -> Vec<ClaimRuns> {
     engines
         .par_iter()
         .map(|engine| {
-            let runs: BTreeMap<String, (Scenario, Trajectory)> = claims::claim_runs()
-                .into_par_iter()
+            scenarios
+                .par_iter()
                 .filter_map(|(key, scenario)| {
-                    let run = models::run(*engine, &scenario);
+                    let run = models::run(*engine, scenario);
                     progress.inc(1);
-                    run.ok().map(|t| (key.to_string(), (scenario, t)))
+                    run.ok().map(|t| (key.to_string(), (scenario.clone(), t)))
                 })
-                .collect();
+                .collect()
+        })
+        .collect()
+}
+
+/// Every engine's verdicts on the claims: its runs of `own` (in the order of
+/// `engines`) with, for each claim of `shared`, the run of that built-in's
+/// comparison (made again where the comparison has none).
+fn judge_claims(
+    engines: &[&dyn Engine],
+    own: Vec<ClaimRuns>,
+    shared: &[(&'static str, Scenario)],
+    comparisons: &[Comparison],
+    progress: &ProgressBar,
+) -> Vec<(String, Vec<Verdict>)> {
+    let reference = compare::reference::name();
+    engines
+        .par_iter()
+        .zip(own)
+        .map(|(engine, mut runs)| {
+            for (key, scenario) in shared {
+                let compared = comparisons.iter().find(|c| c.scenario == *scenario);
+                let kept = compared.and_then(|c| {
+                    if engine.name() == reference {
+                        Some(reference_of(c).clone())
+                    } else {
+                        c.engines
+                            .iter()
+                            .find(|e| e.engine == engine.name())
+                            .and_then(|e| e.trajectory.clone())
+                    }
+                });
+                let run = kept.or_else(|| models::run(*engine, scenario).ok());
+                progress.inc(1);
+                if let Some(t) = run {
+                    runs.insert(key.to_string(), (scenario.clone(), t));
+                }
+            }
             (engine.name().to_string(), claims::judge(&runs))
         })
         .collect()
 }
 
+/// The convergence studies, each taking its engine's runs at dt, dt/2 and
+/// dt/4 from that scenario's comparison.
 fn run_studies(
     engines: &[EngineUnderTest],
+    comparisons: &[Comparison],
     progress: &ProgressBar,
 ) -> Result<Vec<(String, Vec<Study>)>, CliError> {
     CONVERGENCE_SCENARIOS
         .par_iter()
         .map(|name| {
             let scenario = models::builtin(name).expect("convergence scenarios are built-ins");
+            let compared = comparisons.iter().find(|c| c.scenario == scenario);
             let studies = engines
                 .par_iter()
                 .map(|e| {
-                    let s =
-                        convergence::study(e.engine.as_ref(), &scenario, &convergence::DEFAULT_DTS);
+                    let known = compared.map_or_else(Vec::new, |c| known_runs(c, e));
+                    let s = convergence::study_reusing(
+                        e.engine.as_ref(),
+                        &scenario,
+                        &convergence::DEFAULT_DTS,
+                        &known,
+                    );
                     progress.inc((convergence::DEFAULT_DTS.len() + 1) as u64);
                     Ok(s?)
                 })
@@ -206,6 +268,26 @@ fn run_studies(
             Ok((name.to_string(), studies))
         })
         .collect()
+}
+
+/// A comparison's runs of one engine, at dt and finer, as a study takes them.
+fn known_runs<'a>(c: &'a Comparison, e: &EngineUnderTest) -> Vec<convergence::Known<'a>> {
+    let Some(outcome) = c.engines.iter().find(|o| o.engine == e.engine.name()) else {
+        return Vec::new();
+    };
+    let base = outcome.trajectory.as_ref().zip(outcome.metrics.as_ref());
+    base.map(|(t, m)| convergence::Known {
+        scenario: &c.scenario,
+        trajectory: t,
+        wall_time: std::time::Duration::from_secs_f64(m.wall_time),
+    })
+    .into_iter()
+    .chain(outcome.finer.iter().map(|f| convergence::Known {
+        scenario: &f.scenario,
+        trajectory: &f.trajectory,
+        wall_time: f.wall_time,
+    }))
+    .collect()
 }
 
 /// The reference run of a report's comparison, which keeps its runs in

@@ -298,6 +298,32 @@ fn report_covers_every_builtin_on_every_engine() {
         5,
         "claims on every engine and the reference"
     );
+    // A study takes its runs at dt, dt/2 and dt/4 from the comparisons:
+    // it equals one that makes every run itself, all but the wall times.
+    let o = landfish(&[
+        "converge",
+        "--scenario",
+        "sine",
+        "--engines",
+        "rapier",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let fresh: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let without_cost = |study: &serde_json::Value| {
+        let mut study = study.clone();
+        for p in study["points"].as_array_mut().unwrap() {
+            p.as_object_mut().unwrap().remove("cost");
+        }
+        study
+    };
+    let shared = metrics["convergence"]["sine"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["engine"] == "rapier")
+        .unwrap();
+    assert_eq!(without_cost(shared), without_cost(&fresh["studies"][0]));
     let html = std::fs::read_to_string(dir.path().join("index.html")).unwrap();
     // The page opens with its summary, whose counts are the JSON's.
     let summary_at = html.find("<h2 id=\"summary\">").expect("a summary");
