@@ -136,6 +136,20 @@ impl Context {
         under_test: &EngineUnderTest,
         settings: &Settings,
     ) -> Result<EngineOutcome, CompareError> {
+        self.judge_unless(under_test, settings, &|_| false)
+    }
+
+    /// [`Context::judge`], where the gates judged on the run at dt alone
+    /// settle the outcome when `settled` says so of them: then the runs at
+    /// dt/2 and dt/4 (six times the run's cost) are not made, and the
+    /// outcome has no refinement and none of its gates. For a search that
+    /// needs only whether some gate fails.
+    pub fn judge_unless(
+        &self,
+        under_test: &EngineUnderTest,
+        settings: &Settings,
+        settled: &dyn Fn(&[GateResult]) -> bool,
+    ) -> Result<EngineOutcome, CompareError> {
         outcome(
             under_test,
             &self.scenario,
@@ -143,6 +157,7 @@ impl Context {
             self.amplification,
             &self.facts,
             settings,
+            settled,
         )
     }
 }
@@ -219,6 +234,7 @@ fn outcome(
     amplification: Option<f64>,
     facts: &ReferenceFacts,
     settings: &Settings,
+    settled: &dyn Fn(&[GateResult]) -> bool,
 ) -> Result<EngineOutcome, CompareError> {
     let engine = under_test.engine.as_ref();
     let run = metrics::timed_run(engine, scenario, settings.storage)?;
@@ -229,7 +245,17 @@ fn outcome(
     let mut m = metrics::measure(scenario, &trajectory, reference, run.wall_time);
     let shadow = shadow::shadow(scenario, &trajectory, settings.window)?;
     m.shadow = Some((&shadow).into());
+    let at_dt_alone = || {
+        let evidence = Evidence {
+            metrics: &m,
+            amplification,
+            reference: facts,
+            refinement: None,
+        };
+        settled(&gates::evaluate(&under_test.accuracy, scenario, &evidence))
+    };
     let (refinement, finer) = match (settings.refine, under_test.accuracy.convergence) {
+        (true, Some(_)) if at_dt_alone() => (None, Vec::new()),
         (true, Some(c)) => {
             match refine(
                 engine,

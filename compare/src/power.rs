@@ -16,6 +16,15 @@
 //! upper bound on the true threshold) beside the largest seen to pass below
 //! it.
 //!
+//! Where a failure would end the search (at the floor, or within the
+//! bracket of the last pass), the evaluation judges the mutant's run at dt
+//! first: if a gate fails there already (the agreement, the shadow
+//! windows, the slip, the torque), the mutant is caught, and its runs at
+//! dt/2 and dt/4 — six times the cost of the first — are not made. Every
+//! other evaluation judges all gates, since its m(δ) predicts the next
+//! error to try: the search takes the same path as with every gate judged
+//! every time, and finds the same thresholds.
+//!
 //! A parameter the scenario has no sensitivity to (the reference does not
 //! move when it is scaled by 1.5) is undetectable, and said so. With a
 //! locked head I_t and I_h act only through I_t + I_h: each is detectable,
@@ -29,7 +38,7 @@ use serde::Serialize;
 use crate::comparison::{Context, EngineOutcome, EngineUnderTest, Settings};
 use crate::difference::max_momentum_heading_error;
 use crate::error::CompareError;
-use crate::gates::Quantity;
+use crate::gates::{GateResult, Quantity};
 use crate::mutant::{Mutant, Param};
 use crate::reference;
 use crate::store::{self, Kept, Storage};
@@ -53,7 +62,8 @@ pub struct Search {
     pub fails_at: Option<f64>,
     /// The largest relative error below it seen to pass every gate.
     pub passes_at: Option<f64>,
-    /// The gate that failed at `fails_at` with the largest value/limit.
+    /// The gate that failed at `fails_at` with the largest value/limit: of
+    /// the gates judged at dt alone where one of them failed, else of all.
     pub gate: Option<Quantity>,
     /// Mutant evaluations made.
     pub evaluations: usize,
@@ -142,8 +152,13 @@ fn margin(outcome: &EngineOutcome) -> (f64, Option<Quantity>) {
         // A mutant that diverges is caught.
         return (f64::INFINITY, None);
     }
-    outcome
-        .gates
+    gate_margin(&outcome.gates)
+}
+
+/// The largest value/limit of `gates` that can fail, and the gate: above 1
+/// where one of them fails.
+fn gate_margin(gates: &[GateResult]) -> (f64, Option<Quantity>) {
+    gates
         .iter()
         .filter(|g| g.can_fail)
         .map(|g| {
@@ -165,23 +180,31 @@ fn search(
     param: Param,
     sign: f64,
 ) -> Result<Search, CompareError> {
-    let judge = |delta: f64| -> Result<(f64, Option<Quantity>), CompareError> {
-        let mutant = EngineUnderTest {
-            engine: Box::new(Mutant::new(
-                build(),
-                vec![(param, 1.0 + sign * delta)],
-                None,
-            )),
-            accuracy: *accuracy,
+    let judge =
+        |delta: f64, ends_if_fails: bool| -> Result<(f64, Option<Quantity>), CompareError> {
+            let mutant = EngineUnderTest {
+                engine: Box::new(Mutant::new(
+                    build(),
+                    vec![(param, 1.0 + sign * delta)],
+                    None,
+                )),
+                accuracy: *accuracy,
+            };
+            // Where a failure ends the search, a gate failing at dt alone
+            // settles it, and the refinement runs are made only where every
+            // such gate passes. Elsewhere the full m(δ) is needed: it predicts
+            // the next error to try.
+            let settled = |gates: &[GateResult]| ends_if_fails && gate_margin(gates).0 > 1.0;
+            Ok(margin(&context.judge_unless(&mutant, settings, &settled)?))
         };
-        Ok(margin(&context.judge(&mutant, settings)?))
-    };
     bisect(judge)
 }
 
-/// The search of one parameter and sign, `judge` giving m(δ) and the gate.
+/// The search of one parameter and sign, `judge(δ, ends_if_fails)` giving
+/// m(δ) and the gate; `ends_if_fails` says that a failure at δ ends the
+/// search, so that only whether δ fails matters there, not m.
 fn bisect(
-    mut judge: impl FnMut(f64) -> Result<(f64, Option<Quantity>), CompareError>,
+    mut judge: impl FnMut(f64, bool) -> Result<(f64, Option<Quantity>), CompareError>,
 ) -> Result<Search, CompareError> {
     let mut found = Search {
         fails_at: None,
@@ -191,7 +214,11 @@ fn bisect(
     };
     let mut delta = SMALLEST;
     for _ in 0..=ROUNDS + 1 {
-        let (m, gate) = judge(delta)?;
+        let ends_if_fails = found.evaluations == ROUNDS + 1
+            || found
+                .passes_at
+                .map_or(delta <= SMALLEST, |p| delta <= 1.25 * p);
+        let (m, gate) = judge(delta, ends_if_fails)?;
         found.evaluations += 1;
         if m > 1.0 {
             if found.fails_at.is_none_or(|f| delta < f) {
@@ -314,7 +341,7 @@ mod tests {
     /// threshold is known exactly.
     fn on_line(offset: f64, slope: f64) -> (Search, f64) {
         let threshold = (1.0 - offset) / slope;
-        let found = bisect(|d| Ok((offset + slope * d, None))).unwrap();
+        let found = bisect(|d, _| Ok((offset + slope * d, None))).unwrap();
         (found, threshold)
     }
 
@@ -342,6 +369,34 @@ mod tests {
                     "{offset} {threshold}: {found:?}"
                 );
                 assert!(found.fails_at.is_none_or(|f| f > exact), "{found:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn an_evaluation_is_told_a_failure_ends_the_search_exactly_where_it_would() {
+        for threshold in [3e-4, 2e-3, 1.4e-2, 0.07, 0.3] {
+            let line = |d: f64| d / threshold;
+            let mut told = Vec::new();
+            bisect(|d, ends| {
+                told.push(ends);
+                Ok((line(d), None))
+            })
+            .unwrap();
+            // The same search, failing at evaluation k instead: it ends
+            // there exactly where evaluation k was told it would.
+            for (k, &ends) in told.iter().enumerate() {
+                let mut calls = 0;
+                bisect(|d, _| {
+                    calls += 1;
+                    Ok((if calls == k + 1 { 2.0 } else { line(d) }, None))
+                })
+                .unwrap();
+                assert_eq!(
+                    calls == k + 1,
+                    ends,
+                    "{threshold}: evaluation {k} of {told:?}"
+                );
             }
         }
     }
