@@ -2,12 +2,16 @@
 Python package, from its keyframe `initial`, and write the trajectory as
 the CSV `landfish compare --trajectory` reads.
 
-The servos hold the keyframe's ctrl (the initial hinge angle and rate), so
-this suits scenarios with a locked head; a driven hinge needs its command
-every step. Nothing of landfish is used here: the file alone defines the
-model, its time step and its initial state.
+Without `--trace` the servos hold the keyframe's ctrl (the initial hinge
+angle and rate), which suits scenarios with a locked head; nothing of
+landfish is used then: the file alone defines the model, its time step and
+its initial state. A driven hinge needs its command every step: with
+`--trace` (the CSV `landfish export-mjcf --ctrl-trace` writes, one row per
+MuJoCo step) each step's ctrl is written before it, and the run lasts as
+many steps as the trace has rows.
 
     python mujoco_trajectory.py landfish.xml --duration 20 --sample 0.01 --out run.csv
+    python mujoco_trajectory.py landfish.xml --trace ctrl.csv --sample 0.01 --out run.csv
 """
 
 import argparse
@@ -20,7 +24,9 @@ import mujoco
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("mjcf", help="the exported MJCF file")
-    parser.add_argument("--duration", type=float, required=True, help="simulated time (s)")
+    duration = parser.add_mutually_exclusive_group(required=True)
+    duration.add_argument("--duration", type=float, help="simulated time (s), the servos holding the keyframe's ctrl")
+    duration.add_argument("--trace", help="the ctrl trace, one row per MuJoCo step")
     parser.add_argument("--sample", type=float, required=True, help="output interval (s)")
     parser.add_argument("--out", required=True, help="the CSV file to write")
     args = parser.parse_args()
@@ -29,7 +35,17 @@ def main() -> int:
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key("initial").id)
     dt = model.opt.timestep
-    steps = round(args.duration / dt)
+    trace = None
+    if args.trace is not None:
+        with open(args.trace, newline="") as f:
+            rows = list(csv.reader(f))
+        if not rows or rows[0] != ["ctrl_phi", "ctrl_alpha"]:
+            print(f"{args.trace}: not a ctrl trace (its header must be ctrl_phi,ctrl_alpha)", file=sys.stderr)
+            return 2
+        trace = [[float(x) for x in r] for r in rows[1:]]
+        steps = len(trace)
+    else:
+        steps = round(args.duration / dt)
     per_sample = round(args.sample / dt)
     if steps <= 0 or per_sample <= 0 or abs(per_sample * dt - args.sample) > 1e-9 * args.sample:
         print(f"--sample {args.sample} is not a whole number of the file's steps ({dt} s)", file=sys.stderr)
@@ -52,6 +68,8 @@ def main() -> int:
 
         row(0)
         for step in range(1, steps + 1):
+            if trace is not None:
+                data.ctrl[:] = trace[step - 1]
             mujoco.mj_step(model, data)
             if step % per_sample == 0 or step == steps:
                 row(step)

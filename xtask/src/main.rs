@@ -88,7 +88,7 @@ fn run() -> Result<()> {
 }
 
 /// The main job: the report with every engine's detection power and, beside
-/// MuJoCo on `locked` and `sine`, the `mjx` export replayed in MJX
+/// MuJoCo on `locked`, `sine` and `heading-k5`, the `mjx` export replayed in MJX
 /// (`--no-mjx` leaves it out; so do trajectories of the user's own, since
 /// one `--like`/`--tolerance` judges them all).
 fn report(root: &Path, rest: Vec<String>) -> Result<()> {
