@@ -3,7 +3,8 @@
 //!
 //! - group `scaling`, ids `<engine>/<dt>`: one simulated second of `sine`
 //!   through the harness (`advance` of all 1/dt steps; `Engine::start` is
-//!   set-up, untimed) at dt = 4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4 s, so each
+//!   set-up, untimed) at the convergence studies' dts
+//!   (`compare::convergence::DEFAULT_DTS`: 5e-3 … 2.5e-4 s), so each
 //!   iteration is the cost per simulated second. `analytic-adaptive`
 //!   (DOP853, 1e-10) does not step at dt: it is the flat line.
 //! - group `parallel`, ids `<engine>/1-thread` and `<engine>/2-threads`:
@@ -23,7 +24,8 @@ mod common;
 use common::ThreadCpuTime;
 
 use analytic::{AdaptiveEngine, Rk4Engine};
-use benches::{BENCH_DT, SCALING_DTS};
+use benches::BENCH_DT;
+use compare::convergence::DEFAULT_DTS as SCALING_DTS;
 use models::Engine;
 use mujoco_model::MujocoEngine;
 use rapier_model::{RapierEngine, RapierImpulseEngine};

@@ -40,9 +40,6 @@ use rapier_model::{MultibodyWorld, RapierEngine};
 /// The step of the `engines` bench (s).
 pub const BENCH_DT: f64 = 1e-3;
 
-/// The dts of the scaling bench (s).
-pub const SCALING_DTS: [f64; 5] = [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4];
-
 /// One simulated second of the built-in `sine` scenario at step `dt` (s),
 /// sampled only at its end.
 pub fn scenario(dt: f64) -> Scenario {

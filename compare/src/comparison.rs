@@ -45,8 +45,10 @@ pub struct EngineOutcome {
     /// Every shadow window, for plots; the summary is in the metrics.
     #[serde(skip)]
     pub shadow: Option<Shadow>,
-    /// The runs at dt/2 and dt/4, where they were kept in memory, for a
-    /// convergence study to take instead of making them again.
+    /// The runs at dt/2 and dt/4 where the comparison keeps its runs in
+    /// memory ([`Storage::Memory`], as the report does), for a convergence
+    /// study to take instead of making them again; otherwise empty, so that
+    /// a comparison's memory stays that of the runs it is measuring.
     #[serde(skip)]
     pub finer: Vec<FinerRun>,
 }
@@ -356,10 +358,14 @@ fn refine(
 ) -> Result<Result<(Refinement, Vec<FinerRun>), models::EngineError>, CompareError> {
     let half = extrapolation::at(scenario, scenario.dt / 2.0)?;
     let quarter = extrapolation::at(scenario, scenario.dt / 4.0)?;
-    let (h_run, q_run) = rayon::join(
-        || metrics::timed_run(engine, &half, settings.storage),
-        || metrics::timed_run(engine, &quarter, settings.storage),
-    );
+    let run = |s: &Scenario| metrics::timed_run(engine, s, settings.storage);
+    // Side by side in memory; one after the other on disk, so that no more
+    // runs are on disk at once than there are cores.
+    let (h_run, q_run) = if settings.storage.on_disk(&quarter) {
+        (run(&half), run(&quarter))
+    } else {
+        rayon::join(|| run(&half), || run(&quarter))
+    };
     let (h_run, q_run) = (h_run?, q_run?);
     let (h, q) = match (h_run.result, q_run.result) {
         (Ok(h), Ok(q)) => (h, q),
@@ -384,8 +390,10 @@ fn refine(
     let trajectory = extrapolation::model_error([base, &h, &q], reference, order);
     h.check()?;
     q.check()?;
+    let keep = settings.storage == Storage::Memory;
     let finer = [(half, h, h_run.wall_time), (quarter, q, q_run.wall_time)]
         .into_iter()
+        .filter(|_| keep)
         .filter_map(|(scenario, kept, wall_time)| {
             Some(FinerRun {
                 scenario,

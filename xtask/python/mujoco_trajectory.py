@@ -42,7 +42,18 @@ def main() -> int:
         if not rows or rows[0] != ["ctrl_phi", "ctrl_alpha"]:
             print(f"{args.trace}: not a ctrl trace (its header must be ctrl_phi,ctrl_alpha)", file=sys.stderr)
             return 2
-        trace = [[float(x) for x in r] for r in rows[1:]]
+        try:
+            trace = [[float(x) for x in r] for r in rows[1:]]
+        except ValueError as e:
+            print(f"{args.trace}: a ctrl value is not a number ({e})", file=sys.stderr)
+            return 2
+        if not trace:
+            print(f"{args.trace}: the trace has no rows (one per MuJoCo step)", file=sys.stderr)
+            return 2
+        widths = {len(r) for r in trace}
+        if widths != {model.nu}:
+            print(f"{args.trace}: rows of {sorted(widths)} values; the file's model has {model.nu} actuators", file=sys.stderr)
+            return 2
         steps = len(trace)
     else:
         steps = round(args.duration / dt)

@@ -40,16 +40,24 @@ pub fn run(root: &Path) -> Result<()> {
     let mut failures = Vec::new();
     for scenario in SCENARIOS {
         let run = replay(root, &python, &landfish, &dir, scenario)?;
-        let apart = max_apart(&run, &mujoco_replay(root, &python, &dir, scenario)?)?;
-        eprintln!(
-            "xtask: {scenario}: MJX against MuJoCo, the same file and trace: max |Δx| {:.2e}, |Δy| {:.2e}, |Δθ| {:.2e}, |Δφ| {:.2e} (limit {REPLAY_TOLERANCE:e})",
-            apart[0], apart[1], apart[2], apart[3]
-        );
-        if !apart.iter().all(|d| *d <= REPLAY_TOLERANCE) {
-            failures.push(format!(
-                "{scenario}: MJX's replay departs from MuJoCo's by {:.2e} (limit {REPLAY_TOLERANCE:e})",
-                apart.iter().fold(0.0, |m: f64, d| if d.is_nan() || *d > m { *d } else { m })
-            ));
+        match mujoco_replay(root, &python, &dir, scenario)
+            .and_then(|mujoco| max_apart(&run, &mujoco))
+        {
+            Ok(apart) => {
+                eprintln!(
+                    "xtask: {scenario}: MJX against MuJoCo, the same file and trace: max |Δx| {:.2e}, |Δy| {:.2e}, |Δθ| {:.2e}, |Δφ| {:.2e} (limit {REPLAY_TOLERANCE:e})",
+                    apart[0], apart[1], apart[2], apart[3]
+                );
+                if !apart.iter().all(|d| *d <= REPLAY_TOLERANCE) {
+                    let worst = apart
+                        .iter()
+                        .fold(0.0, |m: f64, d| if d.is_nan() || *d > m { *d } else { m });
+                    failures.push(format!(
+                        "{scenario}: MJX's replay departs from MuJoCo's by {worst:.2e} (limit {REPLAY_TOLERANCE:e})"
+                    ));
+                }
+            }
+            Err(e) => failures.push(format!("{scenario}: {e:#}")),
         }
         let label = format!("{scenario} in MJX");
         let name = format!("mjx-{scenario}");

@@ -479,12 +479,12 @@ fn convergence_section(
     let _ = write!(
         h,
         "<h2>Convergence and speed–accuracy</h2>\n<p>Each engine at dt = {:e} … {:e} s against the reference \
-         (its runs at the scenario's dt, dt/2 and dt/4 are its comparison's). ",
+         (its runs at the scenario's dt, dt/2 and dt/4 are its comparison's, where the comparison made them). ",
         dts[0],
         dts[dts.len() - 1]
     );
     h.push_str("The order is fitted over the points that still converge; an engine \"stops converging\" where halving dt \
-                shrinks its error by less than √2. Cost is wall time per simulated second on the machine above.</p>\n");
+                shrinks its error by less than √2. Cost is wall time per simulated second on the machine above, timed while the report's other runs share its cores.</p>\n");
     for (name, list) in studies {
         let _ = write!(h, "<h3>{}</h3>\n<table><tr><th>engine</th><th>fitted order</th><th>stops converging below</th>", escape(name));
         if let Some(s) = list.first() {

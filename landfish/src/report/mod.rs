@@ -78,37 +78,39 @@ pub fn collect(
     };
     // A claim made on a built-in's own scenario is judged on that
     // scenario's comparison runs, and a convergence study takes the
-    // comparisons' runs at dt, dt/2 and dt/4: those wait for the
-    // comparisons, everything else runs beside them.
+    // comparisons' runs at dt, dt/2 and dt/4: those follow the comparisons
+    // (and the other claim runs), beside the sweeps and power.
     let (shared_claims, own_claims): (Vec<_>, Vec<_>) = claims::claim_runs()
         .into_iter()
         .partition(|(_, s)| scenarios.contains(s));
-    let (((comparisons, own_runs), sweeps), power) = rayon::join(
+    let runs_then_judged = || -> Result<_, CliError> {
+        let (comparisons, own_runs) = rayon::join(
+            || run_comparisons(&scenarios, compared, progress),
+            || run_claims(&judged, &own_claims, progress),
+        );
+        let comparisons = comparisons?;
+        let (claims, studies) = rayon::join(
+            || judge_claims(&judged, own_runs, &shared_claims, &comparisons, progress),
+            || run_studies(compared, &comparisons, progress),
+        );
+        Ok((comparisons, claims, studies?))
+    };
+    let ((judged_runs, sweeps), power) = rayon::join(
         || {
-            rayon::join(
-                || {
-                    rayon::join(
-                        || run_comparisons(&scenarios, compared, progress),
-                        || run_claims(&judged, &own_claims, progress),
-                    )
-                },
-                || sweeps::run(&sweep_engines, &|| progress.inc(1)),
-            )
+            rayon::join(runs_then_judged, || {
+                sweeps::run(&sweep_engines, &|| progress.inc(1))
+            })
         },
         || match power {
             Some(names) => run_power(&scenarios, names, progress),
             None => Ok(Vec::new()),
         },
     );
-    let comparisons = comparisons?;
-    let (claims, studies) = rayon::join(
-        || judge_claims(&judged, own_runs, &shared_claims, &comparisons, progress),
-        || run_studies(compared, &comparisons, progress),
-    );
+    let (comparisons, claims, studies) = judged_runs?;
     Ok(Results {
         comparisons,
         claims,
-        studies: studies?,
+        studies,
         power: power?,
         sweeps: sweeps?,
         provenance,
