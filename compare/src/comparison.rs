@@ -406,6 +406,10 @@ fn refine(
         Refinement {
             trajectory,
             shadow: Scalar::new([base_shadow.max, shadow_h.max, shadow_q.max], order),
+            shadow_median: Scalar::new(
+                [base_shadow.median, shadow_h.median, shadow_q.median],
+                order,
+            ),
             outcomes,
         },
         finer,

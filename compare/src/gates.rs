@@ -18,8 +18,8 @@
 //! - a closed loop whose reference settles must settle too;
 //! - where the engine states its convergence, its model error (the
 //!   trajectory extrapolated to dt → 0, [`crate::extrapolation`]) and its
-//!   shadow windows' model error (the largest window error extrapolated to
-//!   dt → 0, [`crate::shadow`]) may not exceed the stated model error (× A
+//!   shadow windows' model error (the largest and the median window error
+//!   extrapolated to dt → 0, [`crate::shadow`]) may not exceed the stated model error (× A
 //!   for the trajectory in closed loop) plus [`EXTRAPOLATION_MARGIN`] times
 //!   the extrapolation's own uncertainty plus [`EXTRAPOLATION_RESOLUTION`]
 //!   times the error extrapolated away. These separate a wrong model from a
@@ -111,6 +111,12 @@ pub enum Quantity {
     ModelError,
     /// The largest shadow-window error extrapolated to dt → 0.
     ShadowModelError,
+    /// The median shadow-window error extrapolated to dt → 0: where the
+    /// runs at dt, dt/2 and dt/4 part (a closed loop that amplifies their
+    /// differences), the largest window falls in a different place in each
+    /// and its extrapolation loses its footing; the median of the windows
+    /// does not.
+    ShadowMedianModelError,
     /// Closed-loop outcomes against the reference's, each within
     /// [`OUTCOME_MARGIN`] × its own Richardson estimate of its step error.
     FinalHeading,
@@ -135,6 +141,7 @@ impl Quantity {
             Quantity::WorkEnergyResidual => "max |ΔT − ∫τα dt| / (dt·max(∫|τα| dt, T))",
             Quantity::ModelError => "model error (dt → 0)",
             Quantity::ShadowModelError => "shadow window error (dt → 0)",
+            Quantity::ShadowMedianModelError => "median shadow window error (dt → 0)",
             Quantity::FinalHeading => "|final θ − reference's|",
             Quantity::FinalJLt => "|final J_LT − reference's|",
             Quantity::FinalHingeRate => "|final |φ̇| − reference's|",
@@ -204,6 +211,7 @@ pub fn gates_for(accuracy: &Accuracy) -> Vec<Gate> {
         gate(Quantity::PositionError, accuracy.position),
         gate(Quantity::ModelError, model),
         gate(Quantity::ShadowModelError, model),
+        gate(Quantity::ShadowMedianModelError, model),
         gate(Quantity::LateralSlipRelative, accuracy.slip_relative),
         gate(Quantity::EnergyDrift, accuracy.energy_drift),
         gate(Quantity::TorqueError, accuracy.torque),
@@ -273,6 +281,8 @@ pub struct Refinement {
     pub trajectory: ModelError,
     /// The largest shadow-window error at dt, dt/2, dt/4, extrapolated.
     pub shadow: Scalar,
+    /// The median shadow-window error at dt, dt/2, dt/4, extrapolated.
+    pub shadow_median: Scalar,
     /// The closed-loop outcomes, where the engine and the reference have
     /// them (settling time only where all settle).
     pub outcomes: Vec<OutcomeConvergence>,
@@ -313,7 +323,9 @@ fn applies(g: &Gate, scenario: &Scenario, e: &Evidence, relative_agreement: bool
         Quantity::FinalHeadingError => {
             Kind::of(scenario) == Kind::ClosedLoop && e.reference.settles
         }
-        Quantity::ModelError | Quantity::ShadowModelError => e.refinement.is_some(),
+        Quantity::ModelError | Quantity::ShadowModelError | Quantity::ShadowMedianModelError => {
+            e.refinement.is_some()
+        }
         q if OUTCOMES.contains(&q) => e
             .refinement
             .is_some_and(|r| r.outcomes.iter().any(|o| o.name == outcome_name(q))),
@@ -411,8 +423,12 @@ fn judge(g: &Gate, scenario: &Scenario, e: &Evidence) -> GateResult {
                 }
             }
         }
-        Quantity::ShadowModelError => {
-            let s = &e.refinement.expect("applies only with a refinement").shadow;
+        Quantity::ShadowModelError | Quantity::ShadowMedianModelError => {
+            let r = e.refinement.expect("applies only with a refinement");
+            let s = match g.quantity {
+                Quantity::ShadowModelError => &r.shadow,
+                _ => &r.shadow_median,
+            };
             basis.push_str(&format!(
                 " + {EXTRAPOLATION_MARGIN} × the extrapolation's uncertainty {:.2e} + {EXTRAPOLATION_RESOLUTION} × the window error {:.2e}",
                 s.uncertainty, s.values[0]
@@ -490,7 +506,10 @@ fn judge(g: &Gate, scenario: &Scenario, e: &Evidence) -> GateResult {
     };
     let bounded_by_range = matches!(
         g.quantity,
-        Quantity::MomentumHeadingError | Quantity::ModelError | Quantity::ShadowModelError
+        Quantity::MomentumHeadingError
+            | Quantity::ModelError
+            | Quantity::ShadowModelError
+            | Quantity::ShadowMedianModelError
     );
     if can_fail && bounded_by_range && limit >= e.reference.range {
         can_fail = false;

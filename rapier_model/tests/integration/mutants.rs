@@ -68,23 +68,17 @@ fn both_engines_pass_every_gate_on_every_builtin() {
     }
 }
 
-/// Measured at dt = 1e-3: every 2 % mutant fails on every built-in except
-/// rapier-impulse's mutant of i_t on two-step, where rapier-impulse itself
-/// is not in its asymptotic range at dt = 1e-3 (its largest window error
-/// falls 3.2× from dt to dt/2, then 2.0×), so the extrapolation's
-/// uncertainty (2.8e-2) covers its model error. (Its mutant of b is caught
-/// by an outcome gate.) Asserted as measured, so that a change either way
-/// is noticed.
+/// Measured at dt = 1e-3: every 2 % mutant fails on every built-in.
+/// rapier-impulse's mutant of i_t on two-step-20s escapes the largest
+/// window's extrapolation (its runs at dt, dt/2, dt/4 part, the largest
+/// window moves, the ratio is −8.4 and the uncertainty 2.75e-2 covers its
+/// model error) and is caught by the median window's: 3.14e-3 against a
+/// limit of 9.3e-5.
 #[test]
 fn two_percent_mutants_fail_on_every_builtin() {
     for s in builtins() {
-        let mut undetected = passing(&s, &mutants());
-        undetected.sort();
-        let expected: &[&str] = match s.name.as_str() {
-            "two-step-20s" => &["rapier-impulse+i_t*1.02"],
-            _ => &[],
-        };
-        assert_eq!(undetected, expected, "{}", s.name);
+        let undetected = passing(&s, &mutants());
+        assert!(undetected.is_empty(), "{}: {undetected:?}", s.name);
     }
 }
 
