@@ -604,6 +604,6 @@ mod tests {
             }),
             ..EXACT
         };
-        assert_eq!(gates_for(&full).len(), 15);
+        assert_eq!(gates_for(&full).len(), 16);
     }
 }
