@@ -390,18 +390,21 @@ fn refine(
     let trajectory = extrapolation::model_error([base, &h, &q], reference, order);
     h.check()?;
     q.check()?;
-    let keep = settings.storage == Storage::Memory;
-    let finer = [(half, h, h_run.wall_time), (quarter, q, q_run.wall_time)]
-        .into_iter()
-        .filter(|_| keep)
-        .filter_map(|(scenario, kept, wall_time)| {
-            Some(FinerRun {
-                scenario,
-                trajectory: kept.into_trajectory()?,
-                wall_time,
-            })
-        })
-        .collect();
+    let finer = match (settings.storage, h, q) {
+        (Storage::Memory, Kept::Memory(h), Kept::Memory(q)) => vec![
+            FinerRun {
+                scenario: half,
+                trajectory: h,
+                wall_time: h_run.wall_time,
+            },
+            FinerRun {
+                scenario: quarter,
+                trajectory: q,
+                wall_time: q_run.wall_time,
+            },
+        ],
+        _ => Vec::new(),
+    };
     Ok(Ok((
         Refinement {
             trajectory,
