@@ -3,7 +3,14 @@
 //! whether the work tree differed from it, rustc, the target, and the
 //! versions of rapier2d-f64 and mujoco-rs in the workspace's Cargo.lock.
 //! Outside a git checkout the commit is "unknown".
+//!
+//! Git is only read: `--no-optional-locks` keeps `git status` from
+//! refreshing `.git/index`, which would make the next build stale.
 
+#[path = "build_support/git_watch.rs"]
+mod git_watch;
+
+use std::path::PathBuf;
 use std::process::Command;
 
 fn main() {
@@ -13,8 +20,12 @@ fn main() {
         .to_path_buf();
     let git = |args: &[&str]| {
         Command::new("git")
+            .arg("--no-optional-locks")
             .args(args)
             .current_dir(&root)
+            // A tree without its own `.git` must not take the commit of a
+            // repository that happens to enclose it.
+            .env("GIT_CEILING_DIRECTORIES", root.parent().unwrap_or(&root))
             .output()
             .ok()
             .filter(|o| o.status.success())
@@ -25,13 +36,18 @@ fn main() {
         .map_or("unknown".to_string(), |s| (!s.is_empty()).to_string());
     println!("cargo:rustc-env=LANDFISH_GIT_COMMIT={commit}");
     println!("cargo:rustc-env=LANDFISH_GIT_DIRTY={dirty}");
-    // The commit moves with HEAD and the index; an edit not yet staged
-    // shows in the members' sources.
+    // The commit moves with HEAD, the refs and the index; an edit not yet
+    // staged shows in the members' sources. Only paths that exist are
+    // named: cargo reruns the script for a missing one on every build.
+    let git_path =
+        |arg: &str| git(&["rev-parse", "--path-format=absolute", arg]).map(PathBuf::from);
+    if let (Some(git_dir), Some(common_dir)) = (git_path("--git-dir"), git_path("--git-common-dir"))
+    {
+        for path in git_watch::watched(&git_dir, &common_dir) {
+            println!("cargo:rerun-if-changed={}", path.display());
+        }
+    }
     for path in [
-        ".git/HEAD",
-        ".git/index",
-        ".git/refs",
-        ".git/packed-refs",
         "Cargo.lock",
         "models",
         "analytic",

@@ -4,8 +4,10 @@
 //!   MuJoCo runtime when it is missing);
 //! - `test`: setup, then the checks CI runs, each timed: `cargo fmt
 //!   --check`, clippy with warnings denied, `cargo doc` with warnings
-//!   denied, every test of the workspace, and the Python package's tests
-//!   (`python/` installed into `target/python-venv`, then pytest);
+//!   denied, every test of the workspace, that a second build compiles
+//!   nothing in a fresh clone and in a copy without `.git` (`fresh-build`),
+//!   and the Python package's tests (`python/` installed into
+//!   `target/python-venv`, then pytest);
 //! - `report`: setup, then the main job, the cross-validation report with
 //!   every engine's detection power and the MJX export replayed in MJX
 //!   beside MuJoCo (`--no-mjx` leaves that out);
@@ -24,10 +26,12 @@
 //! - `test-browser`: a report opened in headless chromium at 1280 px and
 //!   measured as rendered (installs Debian's chromium where missing; CI
 //!   runs it);
-//! - `test-python`: `test`'s Python stage alone, for work on the package.
+//! - `test-python`: `test`'s Python stage alone, for work on the package;
+//! - `test-fresh-build`: `test`'s `fresh-build` stage alone.
 
 mod apt;
 mod browser_check;
+mod fresh_build;
 mod fuzz;
 mod mjx_check;
 mod mujoco_runtime;
@@ -43,7 +47,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 
 const USAGE: &str =
-    "usage: cargo xtask <setup | test | report | measure NAME | fuzz [SECONDS] | test-trajectory | test-mjx | test-slurm | test-browser | test-python> \
+    "usage: cargo xtask <setup | test | report | measure NAME | fuzz [SECONDS] | test-trajectory | test-mjx | test-slurm | test-browser | test-python | test-fresh-build> \
                      [args passed on to the command]";
 
 fn main() -> ExitCode {
@@ -82,6 +86,7 @@ fn run() -> Result<()> {
         Some("test-slurm") => timed_check(&root, "test-slurm", slurm_check::run),
         Some("test-browser") => timed_check(&root, "test-browser", browser_check::run),
         Some("test-python") => timed_check(&root, "test-python", python_package::run),
+        Some("test-fresh-build") => timed_check(&root, "test-fresh-build", fresh_build::run),
         Some(other) => bail!("unknown command `{other}`; {USAGE}"),
         None => bail!("{USAGE}"),
     }
@@ -175,6 +180,9 @@ fn test(root: &Path, extra: &[String]) -> Result<()> {
         if !stage(name, || cargo_with_env(root, args, extra, env)) {
             failed.push(name);
         }
+    }
+    if !stage("fresh-build", || fresh_build::run(root)) {
+        failed.push("fresh-build");
     }
     if !stage("python", || python_package::run(root)) {
         failed.push("python");

@@ -1,6 +1,7 @@
 //! The landfish binary's integration tests, in one binary to cut link time:
 //! each runs the real `landfish` executable.
 
+mod build_watch;
 mod cli;
 mod commands;
 mod common;
