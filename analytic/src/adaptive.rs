@@ -113,7 +113,7 @@ impl AdaptiveSimulation {
         solver.set_output(ode_solvers::dop_shared::OutputType::Sparse);
         solver.integrate().map_err(|e| EngineError::Failed {
             engine: "analytic-adaptive".to_string(),
-            reason: format!("DOP853 stopped between t = {} s and {t_end} s: {e}", self.t),
+            reason: self.runaway(t_end, &e.to_string()),
         })?;
         let z = solver
             .y_out()
@@ -123,6 +123,24 @@ impl AdaptiveSimulation {
         self.t = t_end;
         self.steps_done = end;
         Ok(())
+    }
+}
+
+impl AdaptiveSimulation {
+    /// What the landfish did where DOP853 could not go on to `t_end`: the
+    /// state at the last time reached, in the model's terms, then the
+    /// integrator's own reason.
+    fn runaway(&self, t_end: f64, solver: &str) -> String {
+        let state = unpack(&self.system.params, self.t, &self.y);
+        format!(
+            "the landfish runs away between t = {:.4} s and {t_end:.4} s: at {:.4} s |α| = {:.3e} rad/s, |θ̇| = {:.3e} rad/s, |J_LT| = {:.3e} kg·m/s, |J_RW| = {:.3e} kg·m²/s, and the reduced equations could not be integrated on at 1e-12 (DOP853: {solver})",
+            self.t,
+            self.t,
+            state.alpha.abs(),
+            state.theta_dot.abs(),
+            self.y[5].abs(),
+            self.y[6].abs(),
+        )
     }
 }
 

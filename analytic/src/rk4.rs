@@ -17,6 +17,7 @@ use crate::reduced::{pack, unpack, Reduced, ReducedSystem};
 /// The bound, 1e-9, is what the reference's own 1e-12 tolerance leaves room
 /// for over a run's thousands of steps; RK4 itself sits five orders below.
 pub const RK4_ACCURACY: Accuracy = Accuracy {
+    stated_dt: Some(models::STATED_DT),
     // Absolute: RK4's error is at rounding level (≤ 5e-14 open loop), not a
     // first-order engine's per-step defect.
     agreement_relative: None,
@@ -26,13 +27,15 @@ pub const RK4_ACCURACY: Accuracy = Accuracy {
     ),
     position: Some(Measured::new(1e-6, "RK4 at dt = 1e-3: ≤ 3e-11 measured")),
     slip_relative: None,
-    energy_drift: None,
     // The engine reports the very torque the check computes, at its own
-    // state: zero for the right parameters, whatever the scenario.
+    // state: zero for the right parameters, whatever the scenario, so the
+    // check is listed as not judged (a mutant's wrong parameters show in
+    // the agreement at rounding level).
     torque: Some(Measured::new(
         1e-6,
         "the reduced model's own torque: 0 measured",
     )),
+    own_torque: true,
     // What is left is the check's quadrature at the samples (Simpson's
     // rule, per segment between switches): measured ≤ 3.4e-5 on the
     // built-ins (two-step) and 8.3e-5 on random scenarios (the landfish

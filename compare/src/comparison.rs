@@ -11,13 +11,14 @@ use crate::amplification::amplification;
 use crate::error::CompareError;
 use crate::extrapolation::{self, Scalar};
 use crate::gates::{
-    self, Evidence, GateResult, Kind, OutcomeConvergence, ReferenceFacts, Refinement,
+    self, Evidence, GateResult, Kind, OutcomeConvergence, Policy, ReferenceFacts, Refinement,
 };
-use crate::metrics::{self, EngineMetrics};
+use crate::metrics::{self, EngineMetrics, Outcome};
 use crate::reference;
 use crate::scales::{motion_rate, path_length, variation};
 use crate::shadow::{self, Shadow};
 use crate::store::{Kept, Storage};
+use crate::verdict::Verdict;
 
 /// An engine to be measured, with the accuracy it states of itself.
 pub struct EngineUnderTest {
@@ -36,8 +37,6 @@ pub struct EngineOutcome {
     #[serde(rename = "model_error")]
     pub refinement: Option<Refinement>,
     pub gates: Vec<GateResult>,
-    /// Every gate passed, and the run finished.
-    pub gates_passed: bool,
     pub failure: Option<String>,
     /// The run, where it was kept in memory ([`Storage`]).
     #[serde(skip)]
@@ -51,6 +50,13 @@ pub struct EngineOutcome {
     /// a comparison's memory stays that of the runs it is measuring.
     #[serde(skip)]
     pub finer: Vec<FinerRun>,
+}
+
+impl EngineOutcome {
+    /// What the run's checks say, derived from them.
+    pub fn verdict(&self) -> Verdict {
+        Verdict::of(&self.gates, self.failure.is_some())
+    }
 }
 
 /// One of an engine's runs at a finer step than the scenario's.
@@ -72,6 +78,8 @@ pub struct Settings {
     pub refine: bool,
     /// Where the runs are kept while they are measured.
     pub storage: Storage,
+    /// Which checks decide the verdict beyond the correctness checks.
+    pub policy: Policy,
 }
 
 impl Default for Settings {
@@ -80,6 +88,7 @@ impl Default for Settings {
             window: crate::shadow::DEFAULT_WINDOW,
             refine: true,
             storage: Storage::Auto,
+            policy: Policy::default(),
         }
     }
 }
@@ -95,8 +104,9 @@ pub struct Comparison {
 }
 
 impl Comparison {
-    pub fn all_gates_passed(&self) -> bool {
-        self.engines.iter().all(|e| e.gates_passed)
+    /// The verdicts of every engine.
+    pub fn verdicts(&self) -> impl Iterator<Item = Verdict> + '_ {
+        self.engines.iter().map(EngineOutcome::verdict)
     }
 }
 
@@ -178,15 +188,16 @@ impl Context {
 
     /// A trajectory made elsewhere (a user's own simulator), named `name`,
     /// measured and judged like an engine's run by the gates of
-    /// `accuracy`. It cannot be rerun at dt/2 and dt/4, so the model-error
-    /// and outcome gates do not apply; it was not timed, so its wall time
-    /// and steps per second are zero.
+    /// `accuracy`, binding as `policy` says. It cannot be rerun at dt/2 and
+    /// dt/4, so the model-error and outcome gates are not judged; it was
+    /// not timed, so its wall time and steps per second are zero.
     pub fn judge_trajectory(
         &self,
         name: &str,
         trajectory: Trajectory,
         accuracy: &Accuracy,
         settings: &Settings,
+        policy: Policy,
     ) -> Result<EngineOutcome, CompareError> {
         let mut m = metrics::measure(&self.scenario, &trajectory, &self.reference, Duration::ZERO);
         m.steps_per_second = 0.0;
@@ -205,6 +216,7 @@ impl Context {
             },
             self.amplification,
             &self.facts,
+            policy,
         ))
     }
 }
@@ -254,7 +266,12 @@ fn outcome(
             reference: facts,
             refinement: None,
         };
-        settled(&gates::evaluate(&under_test.accuracy, scenario, &evidence))
+        settled(&gates::evaluate(
+            &under_test.accuracy,
+            scenario,
+            &evidence,
+            settings.policy,
+        ))
     };
     let (refinement, finer) = match (settings.refine, under_test.accuracy.convergence) {
         (true, Some(_)) if at_dt_alone() => (None, Vec::new()),
@@ -288,6 +305,7 @@ fn outcome(
         },
         amplification,
         facts,
+        settings.policy,
     );
     outcome.finer = finer;
     Ok(outcome)
@@ -309,6 +327,7 @@ fn judged(
     run: Judged,
     amplification: Option<f64>,
     facts: &ReferenceFacts,
+    policy: Policy,
 ) -> EngineOutcome {
     let evidence = Evidence {
         metrics: &run.metrics,
@@ -316,10 +335,9 @@ fn judged(
         reference: facts,
         refinement: run.refinement.as_ref(),
     };
-    let gates = gates::evaluate(accuracy, scenario, &evidence);
+    let gates = gates::evaluate(accuracy, scenario, &evidence, policy);
     EngineOutcome {
         engine: name.to_string(),
-        gates_passed: gates.iter().all(|g| g.passed),
         metrics: Some(run.metrics),
         refinement: run.refinement,
         gates,
@@ -336,7 +354,6 @@ fn failed(engine: &dyn Engine, failure: String) -> EngineOutcome {
         metrics: None,
         refinement: None,
         gates: Vec::new(),
-        gates_passed: false,
         failure: Some(failure),
         trajectory: None,
         shadow: None,
@@ -373,13 +390,13 @@ fn refine(
     };
     let shadow_h = shadow::shadow(&half, &h, settings.window)?;
     let shadow_q = shadow::shadow(&quarter, &q, settings.window)?;
-    let named =
-        |run: &dyn Recorded| metrics::outcomes(scenario, run).map_or_else(Vec::new, |o| o.named());
-    let (r, o1, o2, o4) = (named(reference), named(base), named(&h), named(&q));
+    let each =
+        |run: &dyn Recorded| metrics::outcomes(scenario, run).map_or_else(Vec::new, |o| o.each());
+    let (r, o1, o2, o4) = (each(reference), each(base), each(&h), each(&q));
     let outcomes = r
         .iter()
         .filter_map(|&(name, reference)| {
-            let value = |list: &[(&str, f64)]| list.iter().find(|o| o.0 == name).map(|o| o.1);
+            let value = |list: &[(Outcome, f64)]| list.iter().find(|o| o.0 == name).map(|o| o.1);
             Some(OutcomeConvergence {
                 name,
                 reference,

@@ -1,9 +1,23 @@
-//! The pass/fail gates, and the one policy that turns an engine's measured
-//! [`Accuracy`] into limits.
+//! The checks applied to a run, and the one policy that turns an engine's
+//! measured [`Accuracy`] into limits.
 //!
-//! Every limit comes from the engine's own stated measurement (declared
-//! once in the engine's crate) or from [`models::Settle`]'s band. The
-//! policy is the same for every engine:
+//! Checks come in two families ([`Family`]):
+//! - **correctness**: whether the engine's landfish is the paper's. Their
+//!   limits come from the run itself: what remains as dt → 0 (the
+//!   trajectory's model error, the shadow windows' and the closed-loop
+//!   outcomes' extrapolations, each with its uncertainty from the engine's
+//!   own runs at dt, dt/2 and dt/4), or, for an engine at rounding level
+//!   and for a trajectory judged by one tolerance, the agreement it claims.
+//!   A failure means the engine's landfish is not the paper's (exit 3);
+//! - **accuracy at this dt**: the agreement, position, slip, hinge, torque
+//!   and work–energy figures against what the engine states of itself
+//!   (measured on the built-ins at dt = 1e-3). A step error larger than on
+//!   the built-ins is not a wrong landfish, so these are numbers, not
+//!   verdicts, unless the user holds the engine to them
+//!   ([`Policy::hold_accuracy`]); a trajectory judged `--like` an engine is
+//!   held to them.
+//!
+//! The limits:
 //! - open loop, the agreement limit is the engine's measured bound, in
 //!   units that carry over between scenarios where the engine states one
 //!   ([`Quantity::MomentumHeadingRelative`]: each quantity's error over
@@ -13,8 +27,6 @@
 //!   amplification A ([`crate::amplification`]): an engine whose open-loop
 //!   error is ε differs from the reference by up to about A·ε once the
 //!   heading is fed back;
-//! - slip, hinge error and energy drift apply where the engine states them
-//!   (energy only with a locked head);
 //! - a closed loop whose reference settles must settle too;
 //! - where the engine states its convergence, its model error (the
 //!   trajectory extrapolated to dt → 0, [`crate::extrapolation`]) and its
@@ -22,25 +34,26 @@
 //!   extrapolated to dt → 0, [`crate::shadow`]) may not exceed the stated model error (× A
 //!   for the trajectory in closed loop) plus [`EXTRAPOLATION_MARGIN`] times
 //!   the extrapolation's own uncertainty plus [`EXTRAPOLATION_RESOLUTION`]
-//!   times the error extrapolated away. These separate a wrong model from a
-//!   coarse step, so they can fail where pointwise agreement cannot. The
-//!   trajectory's is judged only in the asymptotic range; the windows', short
-//!   enough to be amplified little, always;
+//!   (the windows: [`WINDOW_RESOLUTION`]) times the error extrapolated
+//!   away. These separate a wrong model from a
+//!   coarse step. The trajectory's is judged only in the asymptotic range;
+//!   the windows', short enough to be amplified little, always;
 //! - in closed loop, each outcome (final θ, final J_LT, final |φ̇|, J_RW's
 //!   late amplitude, settling time) may differ from the reference's by at
 //!   most [`OUTCOME_MARGIN`] × its own Richardson estimate of its step error
-//!   at dt, where it converges steadily (else it is not judged and says so).
+//!   at dt, where it converges steadily.
 //!
-//! Every result says whether it could have failed on this run
-//! ([`GateResult::can_fail`]): a limit beyond the range the reference
-//! sweeps, or an extrapolation outside the engine's asymptotic range,
-//! passes whatever the engine does, and is reported as such.
+//! A check that cannot be made is *not judged* and says why
+//! ([`GateResult::not_judged`]): an extrapolation outside the asymptotic
+//! range, no runs at dt/2 and dt/4 (a trajectory made elsewhere, or
+//! `--no-refine`), a column the run lacks, a limit wider than the range the
+//! reference sweeps (it could not fail). It never counts as a pass.
 
 use models::{Accuracy, Measured, Scenario};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::extrapolation::{ModelError, Scalar};
-use crate::metrics::EngineMetrics;
+use crate::metrics::{EngineMetrics, Outcome};
 
 /// How many times the extrapolation's own uncertainty (its change when the
 /// steps are halved) a model error may reach. A correct first-order engine
@@ -58,6 +71,21 @@ pub const EXTRAPOLATION_MARGIN: f64 = 3.0;
 /// 1e-3 stands 7.7× above it; a mutant's error does not fall with dt, so
 /// its ratio is near 1.
 pub const EXTRAPOLATION_RESOLUTION: f64 = 1e-3;
+
+/// [`EXTRAPOLATION_RESOLUTION`] for the shadow windows' extrapolations: a
+/// largest or a median window error is a maximum or a median over windows,
+/// and over time within each, whose location moves with the step, so it is
+/// rougher in dt than a trajectory, and its extrapolation leaves more
+/// behind. Measured on the calibration seeds 0–59 of the random family
+/// (`landfish calibrate --set calibration`; never on validation seeds): the
+/// fraction of the window error a correct engine's extrapolation leaves
+/// beyond its stated model error and 3 × its uncertainty is at most 1.25e-2
+/// (rapier-impulse, `family-heading-27`, the median window), 2.2e-3
+/// (rapier, `family-heading-3`, median), 1.8e-3 (rapier-impulse,
+/// `family-locked-c1-positive-12`, largest window). 0.04 stands 3.2× above
+/// the worst; a mutant's window error does not fall with dt, so its
+/// fraction is near 1.
+pub const WINDOW_RESOLUTION: f64 = 0.04;
 
 /// Open-loop (locked, sine) or closed-loop (heading, two-step) scenarios.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -78,7 +106,7 @@ impl Kind {
 }
 
 /// What a gate limits.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Quantity {
     /// Largest of max |ΔJ_LT|, |ΔJ_RW|, |Δθ| against the reference.
@@ -100,8 +128,6 @@ pub enum Quantity {
     FinalHeadingError,
     /// Largest |φ_engine − φ_commanded| (rad).
     HingeError,
-    /// Largest |T − T₀|/T₀ with a locked head.
-    EnergyDrift,
     /// Largest |τ_engine − τ_needed| in units of a first-order engine's
     /// torque defect (see [`crate::torque::TorqueCheck::per_step_change`]).
     TorqueError,
@@ -136,7 +162,6 @@ impl Quantity {
             Quantity::LateralSlipRelative => "max |slip| / (dt·max|v|(|θ̇|+|α|))",
             Quantity::FinalHeadingError => "final |θ − θ_d|",
             Quantity::HingeError => "max |hinge error|",
-            Quantity::EnergyDrift => "max |ΔT|/T0",
             Quantity::TorqueError => "max |Δτ| / (dt·(max|τ̇| + max(|θ̇|+|α|+|v|/a)·max|τ|))",
             Quantity::WorkEnergyResidual => "max |ΔT − ∫τα dt| / (dt·max(∫|τα| dt, T))",
             Quantity::ModelError => "model error (dt → 0)",
@@ -151,15 +176,53 @@ impl Quantity {
     }
 }
 
+impl Quantity {
+    /// Its name in a verdict line: the serialised name in words.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Quantity::MomentumHeadingError => "agreement",
+            Quantity::MomentumHeadingRelative => "relative agreement",
+            Quantity::PositionError => "position",
+            Quantity::LateralSlipRelative => "lateral slip",
+            Quantity::FinalHeadingError => "final heading error",
+            Quantity::HingeError => "hinge error",
+            Quantity::TorqueError => "torque",
+            Quantity::WorkEnergyResidual => "work–energy residual",
+            Quantity::ModelError => "model error",
+            Quantity::ShadowModelError => "shadow window model error",
+            Quantity::ShadowMedianModelError => "median shadow window model error",
+            Quantity::FinalHeading => "final heading",
+            Quantity::FinalJLt => "final J_LT",
+            Quantity::FinalHingeRate => "final hinge rate",
+            Quantity::LateJRwAmplitude => "late J_RW amplitude",
+            Quantity::SettlingTime => "settling time",
+        }
+    }
+}
+
+/// Which question a check answers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Family {
+    /// Whether the engine's landfish is the paper's: a limit the run itself
+    /// sets (its refinement), a user's own tolerance, or the agreement of an
+    /// engine at rounding level. A failure is a disagreement.
+    Correctness,
+    /// How accurate the engine is at this dt against what it states of
+    /// itself on the built-ins: a figure, binding only where the engine is
+    /// held to it ([`Policy::hold_accuracy`]).
+    Accuracy,
+}
+
 /// A limit on one measured quantity, before any scaling.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gate {
     pub quantity: Quantity,
     pub bound: Measured,
+    pub family: Family,
 }
 
-/// The outcome gates, in table order, with the name each outcome has in
-/// [`crate::metrics::Outcomes::named`].
+/// The outcome gates, in table order.
 const OUTCOMES: [Quantity; 5] = [
     Quantity::FinalHeading,
     Quantity::FinalJLt,
@@ -168,13 +231,14 @@ const OUTCOMES: [Quantity; 5] = [
     Quantity::SettlingTime,
 ];
 
-fn outcome_name(q: Quantity) -> &'static str {
+/// The outcome an outcome gate limits.
+fn outcome_of(q: Quantity) -> Outcome {
     match q {
-        Quantity::FinalHeading => "final_heading",
-        Quantity::FinalJLt => "final_j_lt",
-        Quantity::FinalHingeRate => "final_hinge_rate",
-        Quantity::LateJRwAmplitude => "late_j_rw_amplitude",
-        _ => "settling_time",
+        Quantity::FinalHeading => Outcome::FinalHeading,
+        Quantity::FinalJLt => Outcome::FinalJLt,
+        Quantity::FinalHingeRate => Outcome::FinalHingeRate,
+        Quantity::LateJRwAmplitude => Outcome::LateJRwAmplitude,
+        _ => Outcome::SettlingTime,
     }
 }
 
@@ -199,25 +263,50 @@ const SETTLES: Measured = Measured::new(
 );
 
 /// The gates an engine of this accuracy is judged by, in table order.
+///
+/// The agreement is a correctness check only for an engine that states no
+/// convergence: one at rounding level (RK4), whose claim is that it *is*
+/// the reduced model, or a trajectory judged by the user's own tolerance.
+/// For an engine with a step error it is that engine's accuracy at this dt.
 pub fn gates_for(accuracy: &Accuracy) -> Vec<Gate> {
-    let gate = |quantity, bound: Option<Measured>| bound.map(|bound| Gate { quantity, bound });
+    use Family::{Accuracy as Stated, Correctness};
+    let gate = |quantity, bound: Option<Measured>, family| {
+        bound.map(|bound| Gate {
+            quantity,
+            bound,
+            family,
+        })
+    };
     let model = accuracy.convergence.map(|c| c.model_error);
+    let agreement = if accuracy.convergence.is_some() {
+        Stated
+    } else {
+        Correctness
+    };
     [
-        gate(Quantity::MomentumHeadingError, Some(accuracy.agreement)),
+        gate(
+            Quantity::MomentumHeadingError,
+            Some(accuracy.agreement),
+            agreement,
+        ),
         gate(
             Quantity::MomentumHeadingRelative,
             accuracy.agreement_relative,
+            agreement,
         ),
-        gate(Quantity::PositionError, accuracy.position),
-        gate(Quantity::ModelError, model),
-        gate(Quantity::ShadowModelError, model),
-        gate(Quantity::ShadowMedianModelError, model),
-        gate(Quantity::LateralSlipRelative, accuracy.slip_relative),
-        gate(Quantity::EnergyDrift, accuracy.energy_drift),
-        gate(Quantity::TorqueError, accuracy.torque),
-        gate(Quantity::WorkEnergyResidual, accuracy.work_energy),
-        gate(Quantity::FinalHeadingError, Some(SETTLES)),
-        gate(Quantity::HingeError, accuracy.hinge_error),
+        gate(Quantity::PositionError, accuracy.position, agreement),
+        gate(Quantity::ModelError, model, Correctness),
+        gate(Quantity::ShadowModelError, model, Correctness),
+        gate(Quantity::ShadowMedianModelError, model, Correctness),
+        gate(
+            Quantity::LateralSlipRelative,
+            accuracy.slip_relative,
+            Stated,
+        ),
+        gate(Quantity::TorqueError, accuracy.torque, Stated),
+        gate(Quantity::WorkEnergyResidual, accuracy.work_energy, Stated),
+        gate(Quantity::FinalHeadingError, Some(SETTLES), Correctness),
+        gate(Quantity::HingeError, accuracy.hinge_error, Stated),
     ]
     .into_iter()
     .chain(accuracy.convergence.into_iter().flat_map(|_| {
@@ -225,6 +314,7 @@ pub fn gates_for(accuracy: &Accuracy) -> Vec<Gate> {
             Some(Gate {
                 quantity: q,
                 bound: OUTCOME,
+                family: Correctness,
             })
         })
     }))
@@ -232,21 +322,96 @@ pub fn gates_for(accuracy: &Accuracy) -> Vec<Gate> {
     .collect()
 }
 
-/// A gate applied to a run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// What makes a check binding, beyond its family.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Policy {
+    /// Hold the engine to the accuracy it states at this dt: an accuracy
+    /// check that exceeds its figure fails the comparison too.
+    pub hold_accuracy: bool,
+}
+
+/// A check applied to a run. Built only by this module's judge: whether it
+/// passed cannot be set from outside. A check not judged for want of data
+/// has no value and no limit (NaN, written as null).
+#[derive(Debug, Clone, Serialize)]
 pub struct GateResult {
-    pub quantity: Quantity,
-    pub value: f64,
-    pub limit: f64,
-    pub passed: bool,
-    /// Where the limit comes from; says why when the gate cannot fail here.
-    pub basis: String,
-    /// Whether an engine that follows the reference's kind of motion could
-    /// fail this gate on this run: false where the limit exceeds the range
-    /// the reference sweeps (only an engine that leaves that range entirely
-    /// fails), or where an extrapolation is outside the asymptotic range
-    /// (not judged: the gate passes and says why).
-    pub can_fail: bool,
+    quantity: Quantity,
+    family: Family,
+    value: f64,
+    limit: f64,
+    /// Whether the check was made; `false` with [`GateResult::not_judged`]
+    /// saying why.
+    judged: bool,
+    /// `None` where not judged.
+    passed: Option<bool>,
+    /// Whether it decides the verdict: every correctness check, and the
+    /// accuracy checks where the engine is held to them.
+    binding: bool,
+    /// Where the limit comes from.
+    basis: String,
+    /// Why the check could not be made, where it could not.
+    not_judged: Option<String>,
+}
+
+/// Equal where every field is, a NaN value or limit equal to a NaN: two
+/// runs not judged for the same reason are the same result.
+impl PartialEq for GateResult {
+    fn eq(&self, other: &Self) -> bool {
+        let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
+        self.quantity == other.quantity
+            && self.family == other.family
+            && same(self.value, other.value)
+            && same(self.limit, other.limit)
+            && self.judged == other.judged
+            && self.passed == other.passed
+            && self.binding == other.binding
+            && self.basis == other.basis
+            && self.not_judged == other.not_judged
+    }
+}
+
+impl GateResult {
+    pub fn quantity(&self) -> Quantity {
+        self.quantity
+    }
+    pub fn family(&self) -> Family {
+        self.family
+    }
+    pub fn value(&self) -> f64 {
+        self.value
+    }
+    pub fn limit(&self) -> f64 {
+        self.limit
+    }
+    pub fn basis(&self) -> &str {
+        &self.basis
+    }
+    pub fn judged(&self) -> bool {
+        self.judged
+    }
+    /// `Some(true)` passed, `Some(false)` exceeded its limit, `None` not
+    /// judged.
+    pub fn passed(&self) -> Option<bool> {
+        self.passed
+    }
+    /// Judged and over its limit.
+    pub fn exceeded(&self) -> bool {
+        self.passed == Some(false)
+    }
+    pub fn binding(&self) -> bool {
+        self.binding
+    }
+    pub fn not_judged(&self) -> Option<&str> {
+        self.not_judged.as_deref()
+    }
+    /// value / limit (NaN where either is not finite and positive).
+    pub fn ratio(&self) -> f64 {
+        if self.limit > 0.0 {
+            self.value / self.limit
+        } else {
+            f64::NAN
+        }
+    }
 }
 
 /// What the gates need to know of the reference run.
@@ -269,7 +434,7 @@ pub struct ReferenceFacts {
 /// One closed-loop outcome at dt, dt/2, dt/4 beside the reference's.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct OutcomeConvergence {
-    pub name: &'static str,
+    pub name: Outcome,
     pub reference: f64,
     pub convergence: Scalar,
 }
@@ -299,211 +464,142 @@ pub struct Evidence<'a> {
     pub refinement: Option<&'a Refinement>,
 }
 
-/// Whether a gate applies to this run: energy only with a locked head, the
-/// final heading only in closed loops whose reference settles, the
-/// convergence gates only where the refinement runs were made; the
-/// agreement in open loop in units that carry over where the engine states
-/// them, else (and in closed loop always) absolute × A.
+/// Whether a gate belongs on this run's table at all: the relative
+/// agreement in open loop where the engine states it, the absolute one
+/// otherwise (in closed loop always); position in open loop only; the final
+/// heading and the outcomes in closed loop only. A check
+/// that belongs but cannot be made is listed as not judged ([`why_not`]).
 ///
 /// Why not the relative agreement × A in closed loop: it is so loose that
 /// no closed-loop gate could fail. Measured on rapier and rapier-impulse,
 /// correct engines sit at 1e-5 to 1.4e-3 of that limit on the closed-loop
 /// built-ins and 8 random heading scenarios, and every one of those limits
-/// exceeds the range its quantities sweep; the absolute target × A can
-/// fail on heading-k5 and the random heading runs in the paper's regime.
-fn applies(g: &Gate, scenario: &Scenario, e: &Evidence, relative_agreement: bool) -> bool {
+/// exceeds the range its quantities sweep.
+fn belongs(g: &Gate, scenario: &Scenario, relative_agreement: bool) -> bool {
     let open = Kind::of(scenario) == Kind::OpenLoop;
     match g.quantity {
         Quantity::MomentumHeadingRelative => open,
         Quantity::MomentumHeadingError => !(open && relative_agreement),
-        Quantity::EnergyDrift => e.metrics.energy_drift.is_some(),
-        Quantity::PositionError => Kind::of(scenario) == Kind::OpenLoop,
-        Quantity::TorqueError => e.metrics.torque.is_some(),
-        Quantity::WorkEnergyResidual => e.metrics.work_energy.is_some(),
-        Quantity::FinalHeadingError => {
-            Kind::of(scenario) == Kind::ClosedLoop && e.reference.settles
-        }
-        Quantity::ModelError | Quantity::ShadowModelError | Quantity::ShadowMedianModelError => {
-            e.refinement.is_some()
-        }
-        q if OUTCOMES.contains(&q) => e
-            .refinement
-            .is_some_and(|r| r.outcomes.iter().any(|o| o.name == outcome_name(q))),
+        Quantity::PositionError => open,
+        Quantity::FinalHeadingError => !open,
+        q if OUTCOMES.contains(&q) => !open,
         _ => true,
     }
 }
 
+/// Why a check that belongs cannot be made on this run, if it cannot.
+fn why_not(g: &Gate, scenario: &Scenario, e: &Evidence, accuracy: &Accuracy) -> Option<String> {
+    let no_refinement = || {
+        e.refinement.is_none().then(|| {
+            "no runs at dt/2 and dt/4 (a trajectory made elsewhere, --no-refine, or a run judged at dt alone)".to_string()
+        })
+    };
+    match g.quantity {
+        Quantity::TorqueError | Quantity::WorkEnergyResidual if e.metrics.torque.is_none() => {
+            Some("the run has no hinge torque τ".to_string())
+        }
+        Quantity::MomentumHeadingError | Quantity::HingeError => {
+            accuracy.stated_dt.and_then(|at| {
+                // Equal to rounding: a dt given as 0.001 or computed as 1e-3.
+                ((scenario.dt - at).abs() > 1e-9 * at).then(|| {
+                    format!(
+                        "stated at dt = {at:e} only, an absolute figure with no basis at dt = {}",
+                        scenario.dt
+                    )
+                })
+            })
+        }
+        Quantity::TorqueError if accuracy.own_torque => Some(
+            "the engine reports the reduced model's own torque at its state, which is what the check computes: it would compare a function with itself"
+                .to_string(),
+        ),
+        Quantity::FinalHeadingError if !e.reference.settles => {
+            Some("the reference does not end settled".to_string())
+        }
+        Quantity::ModelError | Quantity::ShadowModelError | Quantity::ShadowMedianModelError => {
+            no_refinement()
+        }
+        q if OUTCOMES.contains(&q) => no_refinement().or_else(|| {
+            let r = e.refinement.expect("checked above");
+            (!r.outcomes.iter().any(|o| o.name == outcome_of(q))).then(|| {
+                "the outcome is not defined on every run (settling time needs all to settle)"
+                    .to_string()
+            })
+        }),
+        _ => None,
+    }
+}
+
 /// Applies the gates of an engine of `accuracy` to the evidence of its run
-/// of `scenario`.
-pub fn evaluate(accuracy: &Accuracy, scenario: &Scenario, e: &Evidence) -> Vec<GateResult> {
+/// of `scenario`, binding as `policy` says.
+pub fn evaluate(
+    accuracy: &Accuracy,
+    scenario: &Scenario,
+    e: &Evidence,
+    policy: Policy,
+) -> Vec<GateResult> {
     let relative = accuracy.agreement_relative.is_some();
     gates_for(accuracy)
         .iter()
-        .filter(|g| applies(g, scenario, e, relative))
-        .map(|g| judge(g, scenario, e))
+        .filter(|g| belongs(g, scenario, relative))
+        .map(|g| {
+            let binding = g.family == Family::Correctness || policy.hold_accuracy;
+            match why_not(g, scenario, e, accuracy) {
+                Some(reason) => GateResult {
+                    quantity: g.quantity,
+                    family: g.family,
+                    value: f64::NAN,
+                    limit: f64::NAN,
+                    judged: false,
+                    passed: None,
+                    binding,
+                    basis: g.bound.basis.to_string(),
+                    not_judged: Some(reason),
+                },
+                None => judge(g, scenario, e, binding),
+            }
+        })
         .collect()
 }
 
-fn judge(g: &Gate, scenario: &Scenario, e: &Evidence) -> GateResult {
-    let closed = Kind::of(scenario) == Kind::ClosedLoop;
-    let amplified = |limit: f64, basis: &mut String| match (closed, e.amplification) {
-        (true, Some(a)) => {
-            basis.push_str(&format!(" × measured amplification A = {a:.3e}"));
-            limit * a
-        }
-        _ => limit,
-    };
-    let mut basis = g.bound.basis.to_string();
-    let mut can_fail = true;
-    // Outside the asymptotic range there is no model error to judge.
-    let mut judged = true;
-    let (value, limit) = match g.quantity {
-        Quantity::MomentumHeadingError => (
-            e.metrics.max_abs_error.momentum_heading(),
-            amplified(g.bound.limit, &mut basis),
-        ),
-        Quantity::MomentumHeadingRelative => {
-            let q = &e.metrics.max_abs_error;
-            let errors = [q.j_lt, q.j_rw, q.theta];
-            let scales = relative_scales(scenario, e.reference);
-            // NaN propagates: `f64::max` would drop it.
-            let value = errors
-                .iter()
-                .zip(&scales)
-                .map(|(d, s)| d / s.max(f64::MIN_POSITIVE))
-                .fold(0.0, |m, v| if v.is_nan() || v > m { v } else { m });
-            // Open loop only ([`applies`]): no amplification.
-            let limit = g.bound.limit;
-            basis.push_str(&format!(
-                "; max |ΔJ_LT|, |ΔJ_RW|, |Δθ| {:.2e}, {:.2e}, {:.2e} against dt·Ω·V {:.2e}, {:.2e}, {:.2e}",
-                errors[0], errors[1], errors[2], scales[0], scales[1], scales[2]
-            ));
-            // It can fail only where some quantity's own limit lies inside
-            // the range that quantity sweeps.
-            let ranges = e.reference.ranges;
-            if !scales.iter().zip(&ranges).any(|(s, r)| limit * s < *r) {
-                can_fail = false;
-                basis.push_str(&format!(
-                    "; the limit exceeds the range each quantity sweeps ({:.2e}, {:.2e}, {:.2e}), so it cannot fail here",
-                    ranges[0], ranges[1], ranges[2]
-                ));
-            }
-            (value, limit)
-        }
-        Quantity::PositionError => {
-            let q = &e.metrics.max_abs_error;
-            let scale = e.reference.path_length * scenario.dt * e.reference.motion_rate;
-            basis.push_str(&format!(
-                "; max |Δx|, |Δy| {:.2e} m over a path of {:.3} m",
-                q.x.max(q.y),
-                e.reference.path_length
-            ));
-            (q.x.max(q.y) / scale.max(f64::MIN_POSITIVE), g.bound.limit)
-        }
-        Quantity::ModelError => {
-            let m = &e
-                .refinement
-                .expect("applies only with a refinement")
-                .trajectory;
-            let stated = amplified(g.bound.limit, &mut basis);
-            basis.push_str(&format!(
-                " + {EXTRAPOLATION_MARGIN} × the extrapolation's uncertainty {:.2e} + {EXTRAPOLATION_RESOLUTION} × the step error {:.2e}",
-                m.uncertainty, m.step_error
-            ));
-            let limit = stated
-                + EXTRAPOLATION_MARGIN * m.uncertainty
-                + EXTRAPOLATION_RESOLUTION * m.step_error;
-            match m.model_error {
-                Some(v) => (v, limit),
-                None => {
-                    can_fail = false;
-                    judged = false;
-                    basis = not_asymptotic(m.ratio, m.order);
-                    (m.step_error, limit)
-                }
-            }
-        }
-        Quantity::ShadowModelError | Quantity::ShadowMedianModelError => {
-            let r = e.refinement.expect("applies only with a refinement");
-            let s = match g.quantity {
-                Quantity::ShadowModelError => &r.shadow,
-                _ => &r.shadow_median,
-            };
-            basis.push_str(&format!(
-                " + {EXTRAPOLATION_MARGIN} × the extrapolation's uncertainty {:.2e} + {EXTRAPOLATION_RESOLUTION} × the window error {:.2e}",
-                s.uncertainty, s.values[0]
-            ));
-            let limit = g.bound.limit
-                + EXTRAPOLATION_MARGIN * s.uncertainty
-                + EXTRAPOLATION_RESOLUTION * s.values[0];
-            // Judged in and out of the asymptotic range: where the window
-            // errors do not fall steadily the uncertainty is large and the
-            // limit with it; where they do not fall at all (a wrong model)
-            // the uncertainty is small and the extrapolated value is the
-            // window error itself.
-            if !s.asymptotic {
-                basis.push_str(&format!(
-                    "; outside the asymptotic range (ratio {:.2})",
-                    s.ratio
-                ));
-            }
-            (s.extrapolated.abs(), limit)
-        }
-        Quantity::LateralSlipRelative => (
+/// A check's measurement, before it is judged.
+struct Measurement {
+    value: f64,
+    limit: f64,
+    basis: String,
+    /// Why it cannot be judged on this run, where it cannot.
+    not_judged: Option<String>,
+}
+
+fn judge(g: &Gate, scenario: &Scenario, e: &Evidence, binding: bool) -> GateResult {
+    let m = match g.quantity {
+        Quantity::MomentumHeadingError => agreement(g, scenario, e),
+        Quantity::MomentumHeadingRelative => relative_agreement(g, scenario, e),
+        Quantity::PositionError => position(g, scenario, e),
+        Quantity::ModelError => model_error(g, scenario, e),
+        Quantity::ShadowModelError | Quantity::ShadowMedianModelError => shadow_model_error(g, e),
+        Quantity::LateralSlipRelative => stated(
+            g,
             e.metrics.lateral_slip.max / e.metrics.slip_scale.max(f64::MIN_POSITIVE),
-            g.bound.limit,
         ),
-        Quantity::FinalHeadingError => (
+        Quantity::FinalHeadingError => stated(
+            g,
             match (e.metrics.outcomes, scenario.control.final_theta_d()) {
                 (Some(o), Some(d)) => (o.final_heading - d).abs(),
                 _ => f64::NAN,
             },
-            g.bound.limit,
         ),
-        Quantity::HingeError => (e.metrics.hinge_error.max, g.bound.limit),
-        q @ (Quantity::FinalHeading
-        | Quantity::FinalJLt
-        | Quantity::FinalHingeRate
-        | Quantity::LateJRwAmplitude
-        | Quantity::SettlingTime) => {
-            let o = e
-                .refinement
-                .and_then(|r| r.outcomes.iter().find(|o| o.name == outcome_name(q)))
-                .expect("applies only where the outcome was measured");
-            let c = &o.convergence;
-            let estimate = (c.values[0] - c.extrapolated).abs();
-            basis = format!(
-                "{OUTCOME_MARGIN} × the Richardson estimate {estimate:.2e} of its step error (values at dt, dt/2, dt/4: {:.4e}, {:.4e}, {:.4e})",
-                c.values[0], c.values[1], c.values[2]
-            );
-            if !c.asymptotic {
-                can_fail = false;
-                judged = false;
-                basis = format!(
-                    "does not converge steadily: the differences at dt, dt/2, dt/4 fall by {:.2}, so not judged",
-                    c.ratio
-                );
-            }
-            ((c.values[0] - o.reference).abs(), g.bound.limit * estimate)
-        }
-        Quantity::EnergyDrift => (e.metrics.energy_drift.unwrap_or(0.0), g.bound.limit),
-        Quantity::TorqueError => {
-            let t = e.metrics.torque.expect("applies only with a torque");
-            basis.push_str(&format!(
-                "; max |Δτ| {:.2e} N·m of max |τ| {:.2e} outside the servos' settling ({:.2e} within it)",
-                t.max_difference, t.max_torque, t.settling_max_difference
-            ));
-            (t.per_step_change(scenario.dt), g.bound.limit)
-        }
-        Quantity::WorkEnergyResidual => {
-            let w = e.metrics.work_energy.expect("applies only with a torque");
-            basis.push_str(&format!(
-                "; max residual {:.2e} J of max T {:.2e} J",
-                w.max_residual, w.max_energy
-            ));
-            (w.per_step(scenario.dt), g.bound.limit)
-        }
+        Quantity::HingeError => stated(g, e.metrics.hinge_error.max),
+        Quantity::TorqueError => torque(g, scenario, e),
+        Quantity::WorkEnergyResidual => work_energy(g, scenario, e),
+        q => outcome(g, q, e),
     };
+    let Measurement {
+        value,
+        limit,
+        mut basis,
+        mut not_judged,
+    } = m;
     let bounded_by_range = matches!(
         g.quantity,
         Quantity::MomentumHeadingError
@@ -511,23 +607,232 @@ fn judge(g: &Gate, scenario: &Scenario, e: &Evidence) -> GateResult {
             | Quantity::ShadowModelError
             | Quantity::ShadowMedianModelError
     );
-    if can_fail && bounded_by_range && limit >= e.reference.range {
-        can_fail = false;
-        basis.push_str(&format!(
-            "; exceeds the range the reference sweeps ({:.2e}), so it cannot fail here",
+    if not_judged.is_none() && bounded_by_range && limit >= e.reference.range {
+        not_judged = Some(format!(
+            "the limit {limit:.2e} exceeds the range the reference sweeps ({:.2e}), so it could not fail",
             e.reference.range
         ));
     }
+    if let Some(reason) = &not_judged {
+        basis.push_str(&format!("; not judged: {reason}"));
+    }
+    let judged = not_judged.is_none();
     GateResult {
         quantity: g.quantity,
+        family: g.family,
         value,
         limit,
-        // NaN fails: a comparison with NaN is false. A limit beyond the
-        // reference's range is still applied (an engine far off fails it),
-        // only it cannot tell a near miss.
-        passed: !judged || value <= limit,
+        judged,
+        // NaN fails: a comparison with NaN is false.
+        passed: judged.then_some(value <= limit),
+        binding,
         basis,
-        can_fail,
+        not_judged,
+    }
+}
+
+/// The limit scaled by the measured amplification A in closed loop, with
+/// the basis saying so.
+fn amplified(limit: f64, scenario: &Scenario, e: &Evidence, basis: &mut String) -> f64 {
+    match (Kind::of(scenario), e.amplification) {
+        (Kind::ClosedLoop, Some(a)) => {
+            basis.push_str(&format!(" × measured amplification A = {a:.3e}"));
+            limit * a
+        }
+        _ => limit,
+    }
+}
+
+fn stated(g: &Gate, value: f64) -> Measurement {
+    Measurement {
+        value,
+        limit: g.bound.limit,
+        basis: g.bound.basis.to_string(),
+        not_judged: None,
+    }
+}
+
+fn agreement(g: &Gate, scenario: &Scenario, e: &Evidence) -> Measurement {
+    let mut basis = g.bound.basis.to_string();
+    let limit = amplified(g.bound.limit, scenario, e, &mut basis);
+    Measurement {
+        value: e.metrics.max_abs_error.momentum_heading(),
+        limit,
+        basis,
+        not_judged: None,
+    }
+}
+
+fn relative_agreement(g: &Gate, scenario: &Scenario, e: &Evidence) -> Measurement {
+    let q = &e.metrics.max_abs_error;
+    let errors = [q.j_lt, q.j_rw, q.theta];
+    let scales = relative_scales(scenario, e.reference);
+    // NaN propagates: `f64::max` would drop it.
+    let value = errors
+        .iter()
+        .zip(&scales)
+        .map(|(d, s)| d / s.max(f64::MIN_POSITIVE))
+        .fold(0.0, |m, v| if v.is_nan() || v > m { v } else { m });
+    // Open loop only ([`belongs`]): no amplification.
+    let limit = g.bound.limit;
+    let basis = format!(
+        "{}; max |ΔJ_LT|, |ΔJ_RW|, |Δθ| {:.2e}, {:.2e}, {:.2e} against dt·Ω·V {:.2e}, {:.2e}, {:.2e}",
+        g.bound.basis, errors[0], errors[1], errors[2], scales[0], scales[1], scales[2]
+    );
+    // It can fail only where some quantity's own limit lies inside the
+    // range that quantity sweeps.
+    let ranges = e.reference.ranges;
+    let not_judged = (!scales.iter().zip(&ranges).any(|(s, r)| limit * s < *r)).then(|| {
+        format!(
+            "the limit exceeds the range each quantity sweeps ({:.2e}, {:.2e}, {:.2e}), so it could not fail",
+            ranges[0], ranges[1], ranges[2]
+        )
+    });
+    Measurement {
+        value,
+        limit,
+        basis,
+        not_judged,
+    }
+}
+
+fn position(g: &Gate, scenario: &Scenario, e: &Evidence) -> Measurement {
+    let q = &e.metrics.max_abs_error;
+    let scale = e.reference.path_length * scenario.dt * e.reference.motion_rate;
+    Measurement {
+        value: q.x.max(q.y) / scale.max(f64::MIN_POSITIVE),
+        limit: g.bound.limit,
+        basis: format!(
+            "{}; max |Δx|, |Δy| {:.2e} m over a path of {:.3} m",
+            g.bound.basis,
+            q.x.max(q.y),
+            e.reference.path_length
+        ),
+        not_judged: None,
+    }
+}
+
+fn model_error(g: &Gate, scenario: &Scenario, e: &Evidence) -> Measurement {
+    let m = &e
+        .refinement
+        .expect("judged only with a refinement")
+        .trajectory;
+    let mut basis = g.bound.basis.to_string();
+    let stated = amplified(g.bound.limit, scenario, e, &mut basis);
+    basis.push_str(&format!(
+        " + {EXTRAPOLATION_MARGIN} × the extrapolation's uncertainty {:.2e} + {EXTRAPOLATION_RESOLUTION} × the step error {:.2e}",
+        m.uncertainty, m.step_error
+    ));
+    let limit =
+        stated + EXTRAPOLATION_MARGIN * m.uncertainty + EXTRAPOLATION_RESOLUTION * m.step_error;
+    match m.model_error {
+        Some(v) => Measurement {
+            value: v,
+            limit,
+            basis,
+            not_judged: None,
+        },
+        None => Measurement {
+            value: m.step_error,
+            limit,
+            basis,
+            not_judged: Some(not_asymptotic(m.ratio, m.order)),
+        },
+    }
+}
+
+fn shadow_model_error(g: &Gate, e: &Evidence) -> Measurement {
+    let r = e.refinement.expect("judged only with a refinement");
+    let s = match g.quantity {
+        Quantity::ShadowModelError => &r.shadow,
+        _ => &r.shadow_median,
+    };
+    let mut basis = format!(
+        "{} + {EXTRAPOLATION_MARGIN} × the extrapolation's uncertainty {:.2e} + {WINDOW_RESOLUTION} × the window error {:.2e}",
+        g.bound.basis, s.uncertainty, s.values[0]
+    );
+    let limit =
+        g.bound.limit + EXTRAPOLATION_MARGIN * s.uncertainty + WINDOW_RESOLUTION * s.values[0];
+    // A model error shows as a window error that stops falling with the
+    // step, never as one that grows: where it grows at each halving the
+    // runs at dt, dt/2 and dt/4 have parted (a chaotic loop) and the
+    // windows compare different motions.
+    let [v1, v2, v4] = s.values;
+    if v1 < v2 && v2 < v4 {
+        return Measurement {
+            value: s.extrapolated.abs(),
+            limit,
+            basis,
+            not_judged: Some(format!(
+                "the window errors grow as the step falls ({v1:.2e}, {v2:.2e}, {v4:.2e} at dt, dt/2, dt/4): the runs part, and the windows compare different motions"
+            )),
+        };
+    }
+    // Judged in and out of the asymptotic range: where the window errors
+    // do not fall steadily the uncertainty is large and the limit with it;
+    // where they do not fall at all (a wrong model) the uncertainty is
+    // small and the extrapolated value is the window error itself.
+    if !s.asymptotic {
+        basis.push_str(&format!(
+            "; outside the asymptotic range (ratio {:.2})",
+            s.ratio
+        ));
+    }
+    Measurement {
+        value: s.extrapolated.abs(),
+        limit,
+        basis,
+        not_judged: None,
+    }
+}
+
+fn outcome(g: &Gate, q: Quantity, e: &Evidence) -> Measurement {
+    let o = e
+        .refinement
+        .and_then(|r| r.outcomes.iter().find(|o| o.name == outcome_of(q)))
+        .expect("judged only where the outcome was measured");
+    let c = &o.convergence;
+    let estimate = (c.values[0] - c.extrapolated).abs();
+    let not_judged = (!c.asymptotic).then(|| {
+        format!(
+            "does not converge steadily: the differences at dt, dt/2, dt/4 fall by {:.2}",
+            c.ratio
+        )
+    });
+    Measurement {
+        value: (c.values[0] - o.reference).abs(),
+        limit: g.bound.limit * estimate,
+        basis: format!(
+            "{OUTCOME_MARGIN} × the Richardson estimate {estimate:.2e} of its step error (values at dt, dt/2, dt/4: {:.4e}, {:.4e}, {:.4e})",
+            c.values[0], c.values[1], c.values[2]
+        ),
+        not_judged,
+    }
+}
+
+fn torque(g: &Gate, scenario: &Scenario, e: &Evidence) -> Measurement {
+    let t = e.metrics.torque.expect("judged only with a torque");
+    Measurement {
+        value: t.per_step_change(scenario.dt),
+        limit: g.bound.limit,
+        basis: format!(
+            "{}; max |Δτ| {:.2e} N·m of max |τ| {:.2e} outside the servos' settling ({:.2e} within it)",
+            g.bound.basis, t.max_difference, t.max_torque, t.settling_max_difference
+        ),
+        not_judged: None,
+    }
+}
+
+fn work_energy(g: &Gate, scenario: &Scenario, e: &Evidence) -> Measurement {
+    let w = e.metrics.work_energy.expect("judged only with a torque");
+    Measurement {
+        value: w.per_step(scenario.dt),
+        limit: g.bound.limit,
+        basis: format!(
+            "{}; max residual {:.2e} J of max T {:.2e} J",
+            g.bound.basis, w.max_residual, w.max_energy
+        ),
+        not_judged: None,
     }
 }
 
@@ -596,7 +901,6 @@ mod tests {
             torque: Some(Measured::new(2.0, "t")),
             work_energy: Some(Measured::new(3.0, "w")),
             slip_relative: Some(Measured::new(0.5, "s")),
-            energy_drift: Some(Measured::new(1e-3, "e")),
             hinge_error: Some(Measured::new(1e-4, "h")),
             convergence: Some(Convergence {
                 order: 1,
@@ -604,6 +908,6 @@ mod tests {
             }),
             ..EXACT
         };
-        assert_eq!(gates_for(&full).len(), 16);
+        assert_eq!(gates_for(&full).len(), 15);
     }
 }

@@ -13,9 +13,11 @@
 //! - [`amplification`]: how much a closed loop magnifies a small difference;
 //! - [`metrics`]: one engine's run against the reference, with its own
 //!   diagnostics (slip, hinge error, energy drift, outcomes);
-//! - [`gates`]: the gate kinds and the one policy that turns an engine's
-//!   measured accuracy into limits ("settled" is [`models::Settle`]'s, one
-//!   rule for the gates, the claims and the sweeps);
+//! - [`gates`]: the checks, correctness and accuracy at this dt, and the
+//!   one policy that turns an engine's measured accuracy into limits
+//!   ("settled" is [`models::Settle`]'s, one rule for the gates, the claims
+//!   and the sweeps); [`verdict`]: what they say of an engine, and the one
+//!   line that states it;
 //! - [`scales`]: the rates and lengths limits are stated in, so that they
 //!   carry over between scenarios;
 //! - [`comparison`]: one scenario on several engines, measured and judged;
@@ -36,11 +38,14 @@
 //!   figures a sweep cell's run is summed up by, and their errors against
 //!   the reference's;
 //! - [`power`]: the smallest parameter error each engine's gates detect;
+//!   [`calibration`]: false alarms and detection on random scenarios of
+//!   the paper's family, with their confidence bounds;
 //! - [`convergence`]: error against dt, observed order and floor;
 //! - [`claims`]: the paper's qualitative claims, judged on one engine's
 //!   runs; [`series`]: the small statistics they use.
 
 pub mod amplification;
+pub mod calibration;
 pub mod claims;
 pub mod comparison;
 pub mod convergence;
@@ -59,7 +64,10 @@ pub mod series;
 pub mod shadow;
 pub mod store;
 pub mod torque;
+pub mod verdict;
 
 pub use comparison::{Comparison, EngineUnderTest, Settings};
 pub use error::CompareError;
+pub use gates::Policy;
 pub use store::Storage;
+pub use verdict::Verdict;

@@ -49,17 +49,29 @@ pub struct Outcomes {
     pub late_j_rw_amplitude: f64,
 }
 
+/// One of [`Outcomes`]' fields, as a type: what the outcome gates and the
+/// refinement join on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    FinalHeading,
+    FinalJLt,
+    FinalHingeRate,
+    LateJRwAmplitude,
+    SettlingTime,
+}
+
 impl Outcomes {
-    /// Each outcome by name, with the settling time where there is one.
-    pub fn named(&self) -> Vec<(&'static str, f64)> {
+    /// Each outcome with its value, the settling time where there is one.
+    pub fn each(&self) -> Vec<(Outcome, f64)> {
         let mut out = vec![
-            ("final_heading", self.final_heading),
-            ("final_j_lt", self.final_j_lt),
-            ("final_hinge_rate", self.final_hinge_rate),
-            ("late_j_rw_amplitude", self.late_j_rw_amplitude),
+            (Outcome::FinalHeading, self.final_heading),
+            (Outcome::FinalJLt, self.final_j_lt),
+            (Outcome::FinalHingeRate, self.final_hinge_rate),
+            (Outcome::LateJRwAmplitude, self.late_j_rw_amplitude),
         ];
         if let Some(t) = self.settling_time {
-            out.push(("settling_time", t));
+            out.push((Outcome::SettlingTime, t));
         }
         out
     }

@@ -2,13 +2,19 @@
 //! makes some gate fail, per engine and scenario — how wrong a landfish has
 //! to be before the comparison says so.
 //!
+//! The unmutated engine is judged first: where it does not agree with the
+//! reference (it fails, or nothing that could fail was judged), no
+//! threshold means anything, and the result says so
+//! ([`Power::undefined`]).
+//!
 //! For each parameter and sign the engine's mutant ([`crate::mutant`]) is
 //! judged first at the smallest error searched, [`SMALLEST`]: most
-//! parameters of most scenarios fail there already (249 of the 336 searches
-//! of the built-ins), and one evaluation settles them. Otherwise it is
-//! judged at a probe error of [`PROBE`], and the gate statistics, smooth in
-//! the factor, predict the threshold: with m(δ) the largest value/limit
-//! ratio of the gates that can fail, a statistic that grows linearly in δ
+//! parameters of most scenarios fail there already, and one evaluation
+//! settles them; a threshold at [`SMALLEST`] then says only that nothing
+//! was seen to pass below it. Otherwise it is judged at a probe error of
+//! [`PROBE`], and the statistics of the binding checks, smooth in the
+//! factor, predict the threshold: with m(δ) the largest value/limit ratio
+//! of the binding checks judged, a statistic that grows linearly in δ
 //! crosses 1 at δ/m(δ). The prediction is tested 10 % above it, and refined
 //! until the bracket is within 25 % (at most [`ROUNDS`] evaluations after
 //! the probe), within [`SMALLEST`, `LARGEST`].
@@ -18,12 +24,12 @@
 //!
 //! Where a failure would end the search (at the floor, or within the
 //! bracket of the last pass), the evaluation judges the mutant's run at dt
-//! first: if a gate fails there already (the agreement, the shadow
-//! windows, the slip, the torque), the mutant is caught, and its runs at
-//! dt/2 and dt/4 — six times the cost of the first — are not made. Every
-//! other evaluation judges all gates, since its m(δ) predicts the next
-//! error to try: the search takes the same path as with every gate judged
-//! every time, and finds the same thresholds.
+//! first: if a binding check fails there already (the final heading; the
+//! accuracy checks where the engine is held to them), the mutant is
+//! caught, and its runs at dt/2 and dt/4 — six times the cost of the first
+//! — are not made. Every other evaluation judges all checks, since its
+//! m(δ) predicts the next error to try: the search takes the same path as
+//! with every check judged every time, and finds the same thresholds.
 //!
 //! A parameter the scenario has no sensitivity to (the reference does not
 //! move when it is scaled by 1.5) is undetectable, and said so. With a
@@ -42,6 +48,7 @@ use crate::gates::{GateResult, Quantity};
 use crate::mutant::{Mutant, Param};
 use crate::reference;
 use crate::store::{self, Kept, Storage};
+use crate::verdict::Verdict;
 
 /// The relative error tried after [`SMALLEST`] passes.
 pub const PROBE: f64 = 0.02;
@@ -91,6 +98,10 @@ pub struct ParamPower {
 pub struct Power {
     pub scenario: String,
     pub engine: String,
+    /// Why no threshold means anything here, where none does: the engine
+    /// fails (or cannot be judged) unmutated, so a mutant failing says
+    /// nothing of its parameter. `params` is then empty.
+    pub undefined: Option<String>,
     pub params: Vec<ParamPower>,
 }
 
@@ -105,6 +116,39 @@ pub fn power(
 ) -> Result<Power, CompareError> {
     let scenario = &context.scenario;
     let engine = build().name().to_string();
+    // The unmutated engine first: a threshold is the smallest error that
+    // turns its verdict, which means nothing where it does not agree.
+    let unmutated = context.judge(
+        &EngineUnderTest {
+            engine: build(),
+            accuracy: *accuracy,
+        },
+        settings,
+    )?;
+    let undefined = match unmutated.verdict() {
+        Verdict::Agrees => None,
+        Verdict::Disagrees => Some(format!("{engine} fails unmutated on {}", scenario.name)),
+        Verdict::Inconclusive => Some(format!(
+            "{engine} cannot be judged unmutated on {}: no check that could fail was made",
+            scenario.name
+        )),
+        Verdict::RunFailed => Some(format!(
+            "{engine}'s unmutated run of {} failed: {}",
+            scenario.name,
+            unmutated.failure.as_deref().unwrap_or("")
+        )),
+    };
+    if undefined.is_some() {
+        for _ in Param::ALL {
+            done();
+        }
+        return Ok(Power {
+            scenario: scenario.name.clone(),
+            engine,
+            undefined,
+            params: Vec::new(),
+        });
+    }
     let params = Param::ALL
         .par_iter()
         .map(|&param| {
@@ -142,6 +186,7 @@ pub fn power(
     Ok(Power {
         scenario: scenario.name.clone(),
         engine,
+        undefined: None,
         params,
     })
 }
@@ -155,19 +200,22 @@ fn margin(outcome: &EngineOutcome) -> (f64, Option<Quantity>) {
     gate_margin(&outcome.gates)
 }
 
-/// The largest value/limit of `gates` that can fail, and the gate: above 1
-/// where one of them fails.
+/// The largest value/limit of the binding checks judged, and the check:
+/// above 1 where one of them fails.
 fn gate_margin(gates: &[GateResult]) -> (f64, Option<Quantity>) {
     gates
         .iter()
-        .filter(|g| g.can_fail)
+        .filter(|g| g.binding() && g.judged())
         .map(|g| {
-            let m = if g.passed {
-                (g.value / g.limit).min(1.0)
+            let m = if g.exceeded() {
+                g.ratio().max(1.0 + f64::EPSILON)
             } else {
-                (g.value / g.limit).max(1.0 + f64::EPSILON)
+                g.ratio().min(1.0)
             };
-            (if m.is_nan() { f64::INFINITY } else { m }, Some(g.quantity))
+            (
+                if m.is_nan() { f64::INFINITY } else { m },
+                Some(g.quantity()),
+            )
         })
         .fold((0.0, None), |best, m| if m.0 > best.0 { m } else { best })
 }
@@ -300,7 +348,13 @@ fn moved_by(
 }
 
 /// Whether the reference moves when `param` is scaled by 1.5.
-fn sensitive(scenario: &Scenario, base: &Kept, param: Param) -> Result<bool, CompareError> {
+/// Whether the reference moves when `param` is scaled by 1.5: the scenario
+/// depends on it.
+pub(crate) fn sensitive(
+    scenario: &Scenario,
+    base: &Kept,
+    param: Param,
+) -> Result<bool, CompareError> {
     Ok(moved_by(scenario, base, &[(param, 1.5)])? > NO_SENSITIVITY)
 }
 

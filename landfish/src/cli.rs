@@ -4,7 +4,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use crate::commands::{self, compare, converge, export, measure, power, report, run, sweep};
+use crate::commands::{
+    self, calibrate, compare, converge, export, measure, power, report, run, sweep,
+};
 
 /// Cross-validation of the landfish's reduced model against rapier and MuJoCo.
 #[derive(Debug, Parser)]
@@ -21,7 +23,8 @@ enum Command {
     /// List the built-in scenarios.
     Scenarios,
     /// Run one scenario on every engine and measure each against the
-    /// reference; exit 0 when every gate passes, 3 when one fails.
+    /// reference; exit 0 when every engine agrees, 3 when one does not, 4
+    /// when nothing that could fail was judged.
     Compare(compare::CompareArgs),
     /// Error against dt for each engine: observed order and the dt below
     /// which an engine stops converging.
@@ -40,6 +43,10 @@ enum Command {
     /// Per engine and parameter, the smallest relative error that makes
     /// some gate fail: how wrong a landfish must be before it is caught.
     Power(power::PowerArgs),
+    /// The calibration study: every engine at its defaults and as 2 %, 1 %
+    /// and 0.5 % mutants on random scenarios of the paper's family, with
+    /// false-alarm and detection rates; sharded and resumable.
+    Calibrate(calibrate::CalibrateArgs),
     /// Lab measurements behind numbers the docs quote (`cargo xtask
     /// measure NAME`).
     #[command(hide = true)]
@@ -48,7 +55,8 @@ enum Command {
 
 /// Parses the command line, runs the command, and turns any failure into a
 /// one-line message on stderr and an exit code: 2 for bad input, 1 for a run
-/// that could not finish, 3 for a failed gate.
+/// that could not finish, 3 for an engine that disagrees, 4 for a
+/// comparison with nothing judged that could fail.
 pub fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -63,6 +71,7 @@ pub fn main() -> ExitCode {
         Command::Sweep(args) => sweep::run(&args),
         Command::ExportMjcf(args) => export::run(&args),
         Command::Power(args) => power::run(&args),
+        Command::Calibrate(args) => calibrate::run(&args),
         Command::Measure(args) => measure::run(&args),
     };
     match result {

@@ -12,9 +12,14 @@ pub enum CliError {
     /// A run could not finish, e.g. an engine diverged (exit 1).
     #[error("{0}")]
     Run(String),
-    /// Everything ran but a gate did not pass (exit 3).
+    /// Everything ran but an engine's landfish is not the paper's, or a run
+    /// failed (exit 3).
     #[error("{0}")]
     GateFailed(String),
+    /// Everything ran, nothing disagreed, but some engine could not be
+    /// judged: no check that could fail was made (exit 4).
+    #[error("{0}")]
+    Inconclusive(String),
 }
 
 impl CliError {
@@ -23,6 +28,7 @@ impl CliError {
             CliError::Run(_) => 1,
             CliError::Input(_) => 2,
             CliError::GateFailed(_) => 3,
+            CliError::Inconclusive(_) => 4,
         }
     }
 }

@@ -3,16 +3,26 @@
 use serde_json::{json, Map, Value};
 
 use compare::gates::Kind;
+use compare::verdict::Counts;
 use compare::Comparison;
 
-/// `{"name": …, "kind": …, "engines": {"<engine>": {metrics…, "gates_passed": …}}}`.
+/// `{"name": …, "kind": …, "engines": {"<engine>": {metrics…, "gates": …,
+/// "verdict": …, "summary": …}}}`: the verdict and its line are derived
+/// from the checks here, not stored beside them.
 pub fn scenario_value(c: &Comparison) -> Value {
     let mut engines = Map::new();
     for e in &c.engines {
-        engines.insert(
-            e.engine.clone(),
-            serde_json::to_value(e).expect("metrics serialize"),
-        );
+        let mut value = serde_json::to_value(e).expect("metrics serialize");
+        if let Value::Object(fields) = &mut value {
+            let binding = e.gates.iter().filter(|g| g.binding());
+            fields.insert("verdict".into(), json!(e.verdict()));
+            fields.insert("checks".into(), json!(Counts::of(binding)));
+            fields.insert(
+                "summary".into(),
+                json!(compare::verdict::line(e, &c.scenario.name)),
+            );
+        }
+        engines.insert(e.engine.clone(), value);
     }
     json!({
         "name": c.scenario.name,

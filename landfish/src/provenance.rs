@@ -8,7 +8,7 @@ use serde::Serialize;
 
 /// The version of the JSON outputs' layout (`metrics.json`, `cells.json`,
 /// the `--json` outputs); raised when a field changes meaning or goes.
-pub const SCHEMA_VERSION: u32 = 1;
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// The build, the libraries, the machine and the time of one run.
 #[derive(Debug, Clone, Serialize)]

@@ -52,6 +52,16 @@ impl Judge {
         }
     }
 
+    /// What binds the trajectory's verdict: one judged `--like` an engine is
+    /// held to that engine's stated accuracy (it cannot be refined, so
+    /// that accuracy is all it can be judged by); one judged by a
+    /// tolerance, to that tolerance alone.
+    pub fn policy(&self) -> compare::Policy {
+        compare::Policy {
+            hold_accuracy: matches!(self, Judge::Like(_)),
+        }
+    }
+
     /// The accuracy the trajectory in `path` is judged by: the engine's,
     /// without the hinge gate where the file has no `hinge_error`; or the
     /// tolerance on the agreement alone (the settling gate applies to

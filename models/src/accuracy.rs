@@ -19,9 +19,18 @@ impl Measured {
     }
 }
 
+/// The step the engines' absolute figures were measured at (s): the
+/// built-ins' dt.
+pub const STATED_DT: f64 = 1e-3;
+
 /// An engine's measured accuracy at the built-ins' dt = 1e-3 s.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Accuracy {
+    /// The step the absolute figures (`agreement`, `hinge_error`) hold at:
+    /// [`STATED_DT`] for an engine's measured ones, which have no basis at
+    /// another step (those in per-step units carry over); `None` for a
+    /// limit that holds at any step (a user's own tolerance).
+    pub stated_dt: Option<f64>,
     /// Largest max |ΔJ_LT| (kg·m/s), |ΔJ_RW| (kg·m²/s), |Δθ| (rad) against
     /// the reference in open loop, at the built-ins' dt and scales: the
     /// project's open-loop target. The agreement gate of an engine that
@@ -43,8 +52,6 @@ pub struct Accuracy {
     /// of a velocity-level constraint's first-order defect. `None` for
     /// engines that impose the constraint exactly.
     pub slip_relative: Option<Measured>,
-    /// Largest |T − T₀|/T₀ with a locked head (dimensionless).
-    pub energy_drift: Option<Measured>,
     /// Largest |φ_engine − φ_commanded| (rad). `None` for engines that
     /// impose φ exactly.
     pub hinge_error: Option<Measured>,
@@ -53,6 +60,11 @@ pub struct Accuracy {
     /// hinge torque against the torque the reduced model needs at the
     /// engine's own state (see `compare::torque`).
     pub torque: Option<Measured>,
+    /// The engine reports as its τ the reduced model's own torque at its
+    /// state (`Params::hinge_torque`), the very function the torque check
+    /// evaluates: for it that check would compare a function with itself,
+    /// so it is listed as not judged.
+    pub own_torque: bool,
     /// Largest |T(t) − T(t₀) − ∫τ·α dt| over dt·max(gross work, max T)
     /// (1/s): the work–energy balance per step.
     pub work_energy: Option<Measured>,
@@ -67,13 +79,14 @@ impl Accuracy {
     /// the agreement gate (and the settling gate every run has) applies.
     pub const fn agreement_only(agreement: Measured) -> Accuracy {
         Accuracy {
+            stated_dt: None,
             agreement,
             agreement_relative: None,
             position: None,
             slip_relative: None,
-            energy_drift: None,
             hinge_error: None,
             torque: None,
+            own_torque: false,
             work_energy: None,
             convergence: None,
         }

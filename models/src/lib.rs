@@ -30,6 +30,7 @@ pub mod accuracy;
 pub mod control;
 pub mod engine;
 pub mod error;
+pub mod family;
 pub mod hinge;
 pub mod keys;
 pub mod momentum;
@@ -42,7 +43,7 @@ pub mod state;
 pub mod sweep;
 pub mod torque;
 
-pub use accuracy::{Accuracy, Convergence, Measured};
+pub use accuracy::{Accuracy, Convergence, Measured, STATED_DT};
 pub use control::{Control, Law, Stage, Until};
 pub use engine::{
     check_limits, run, run_each, run_until, Engine, EngineError, Sample, Simulation, Trajectory,

@@ -57,7 +57,7 @@ impl Params {
         Ok(())
     }
 
-    fn named(&self) -> [(&'static str, f64); 6] {
+    pub(crate) fn named(&self) -> [(&'static str, f64); 6] {
         [
             ("m_t", self.m_t),
             ("m_h", self.m_h),

@@ -157,7 +157,8 @@ impl Scenario {
     /// A built-in name, or else a path to a TOML file.
     pub fn resolve(name_or_path: &str) -> Result<Scenario, ModelError> {
         let path = Path::new(name_or_path);
-        if let Some(scenario) = builtin(name_or_path) {
+        if let Some(scenario) = builtin(name_or_path).or_else(|| crate::family::named(name_or_path))
+        {
             if path.exists() {
                 return Err(ModelError::invalid(
                     "scenario",

@@ -20,8 +20,6 @@ use models::{Accuracy, Convergence, Measured};
 ///   it is about h·|v|·|θ̇|: measured 0.2375 (= 0.950/4) of
 ///   dt·max|v|(|θ̇| + |α|) with the head locked, 0.054–0.068 with it
 ///   moving.
-/// - Energy drift with a locked head: measured 1.2e-5 (locked), 3.2e-5
-///   (locked-c1-negative, 60 s).
 /// - Hinge: position and velocity servos with gains from the hinge's
 ///   effective inertia over the physics step: second order in dt, measured
 ///   ≤ 3.2e-6 rad (two-step).
@@ -41,6 +39,7 @@ use models::{Accuracy, Convergence, Measured};
 ///   MuJoCo's model is not exactly the reduced equations at that level.
 ///   The bound, 1e-4, is 2.4 × the largest.
 pub const ACCURACY: Accuracy = Accuracy {
+    stated_dt: Some(models::STATED_DT),
     // In units that carry over (max |Δq| / (dt·Ω·V_q), see
     // `Accuracy::agreement_relative`): measured 0.043–0.15 on the open-loop
     // built-ins and up to 0.29 on 8 random locked and sine scenarios (rapier's
@@ -61,10 +60,6 @@ pub const ACCURACY: Accuracy = Accuracy {
         0.3,
         "acceleration-level friction, time constant 2 physics steps: 0.950/4 measured",
     )),
-    energy_drift: Some(Measured::new(
-        1e-3,
-        "measured ≤ 3.2e-5 (locked-c1-negative, 60 s)",
-    )),
     hinge_error: Some(Measured::new(
         1e-4,
         "servo lag, second order: measured ≤ 3.2e-6",
@@ -73,6 +68,7 @@ pub const ACCURACY: Accuracy = Accuracy {
         1.0,
         "first-order torque defect: measured ≤ 0.50",
     )),
+    own_torque: false,
     work_energy: Some(Measured::new(
         3.0,
         "one step's lag of τ behind α: measured ≤ 1.39",

@@ -16,9 +16,11 @@ pyo3::import_exception!(landfish._errors, RunError);
 pub fn to_py(e: CliError) -> PyErr {
     match e {
         CliError::Input(m) => InputError::new_err(m),
-        // A gate that fails is a result, not an error: `compare` returns
-        // it, so this arm only maps a run failure.
-        CliError::Run(m) | CliError::GateFailed(m) => RunError::new_err(m),
+        // A verdict is a result, not an error: `compare` returns it, so
+        // this arm only maps a run failure.
+        CliError::Run(m) | CliError::GateFailed(m) | CliError::Inconclusive(m) => {
+            RunError::new_err(m)
+        }
     }
 }
 

@@ -128,18 +128,21 @@ fn run_scenario(
 /// against the reference on `scenario`: the same metrics and gates as
 /// `landfish compare --json` and the report's `metrics.json`, as a dict.
 /// `window` is the shadow window (s); `refine=False` skips the runs at
-/// dt/2 and dt/4 that separate model error from step error. A gate that
-/// fails is a result (`gates_passed` is False), not an exception. The GIL
+/// dt/2 and dt/4 that separate model error from step error;
+/// `hold_accuracy=True` holds each engine to the accuracy it states at this
+/// dt (`--hold-accuracy`). A verdict that is not "agrees" is a result
+/// (each engine's `verdict` and `summary`), not an exception. The GIL
 /// is released; Ctrl-C on the main thread stops the engines' runs at their
 /// next sample and raises KeyboardInterrupt.
 #[pyfunction(name = "compare")]
-#[pyo3(signature = (scenario, engines = None, window = None, refine = true))]
+#[pyo3(signature = (scenario, engines = None, window = None, refine = true, hold_accuracy = false))]
 fn compare_engines(
     py: Python<'_>,
     scenario: &Bound<'_, PyAny>,
     engines: Option<Vec<String>>,
     window: Option<f64>,
     refine: bool,
+    hold_accuracy: bool,
 ) -> PyResult<Py<PyAny>> {
     let scenario = scenario_of(scenario)?;
     if let Some(names) = &engines {
@@ -158,6 +161,7 @@ fn compare_engines(
         window: window.unwrap_or(::compare::shadow::DEFAULT_WINDOW),
         refine,
         storage: ::compare::Storage::Auto,
+        policy: ::compare::Policy { hold_accuracy },
     };
     let list = engines.map(|names| names.join(","));
     let cancel = Arc::new(AtomicBool::new(false));

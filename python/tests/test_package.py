@@ -119,18 +119,25 @@ def without_run_facts(value):
 def test_compare_gives_the_clis_metrics_and_gates(cli, schema_validator):
     args = ["--scenario", "heading-k5", "--duration", "10", "--engines", "rapier,mujoco", "--json"]
     done = cli("compare", *args, check=False)
-    assert done.returncode in (0, 3), done.stderr
+    assert done.returncode in (0, 3, 4), done.stderr
     expected = json.loads(done.stdout)
     sc = landfish.load("heading-k5")
     sc.duration = 10.0
     got = landfish.compare(sc, engines=["rapier", "mujoco"])
-    assert got["schema_version"] == expected["schema_version"] == 1
+    assert got["schema_version"] == expected["schema_version"] == 2
     assert set(got["provenance"]) == set(expected["provenance"])
     assert without_run_facts(got) == without_run_facts(expected)
     schema_validator("comparison.schema.json").validate(got)
     gates = got["engines"]["mujoco"]["gates"]
-    assert gates and all({"quantity", "value", "limit", "passed"} <= set(g) for g in gates)
-    assert got["engines"]["mujoco"]["gates_passed"] == all(g["passed"] for g in gates)
+    assert gates and all({"quantity", "value", "limit", "judged", "passed", "binding"} <= set(g) for g in gates)
+    binding = [g for g in gates if g["binding"]]
+    judged = [g for g in binding if g["judged"]]
+    # The verdict is derived from the binding checks: not judged never passes.
+    expected_verdict = (
+        "disagrees" if any(g["passed"] is False for g in judged) else "agrees" if judged else "inconclusive"
+    )
+    assert got["engines"]["mujoco"]["verdict"] == expected_verdict
+    assert all(g["passed"] is None for g in gates if not g["judged"])
 
 
 def test_export_mjcf_is_the_clis_file(cli, tmp_path):

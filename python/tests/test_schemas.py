@@ -5,7 +5,7 @@ smallest arguments that exercise its branches (closed and open loop, a
 refined and an unrefined comparison, a failed engine run, a report with and
 without --power, open-loop, closed-loop and diverged sweep cells), then
 validated; mutated copies (a required field dropped, a field renamed, a
-string for a number, schema_version 2) must fail. Needs only the binary
+string for a number, schema_version 3) must fail. Needs only the binary
 (conftest.py's `cli`) and jsonschema.
 """
 
@@ -18,8 +18,9 @@ from conftest import SCHEMAS, load_schemas
 
 ID_BASE = "https://landfish.invalid/schemas/"
 
-# The exit codes of `landfish compare`: every gate passed, a gate failed.
-GATES_PASSED, GATE_FAILED = 0, 3
+# The exit codes of `landfish compare`: every engine agrees, one disagrees,
+# none disagrees but one is inconclusive.
+AGREES, DISAGREES, INCONCLUSIVE = 0, 3, 4
 
 # A sweep spec with diverged rows (α0 past max_alpha from the start) and
 # integer coordinates beside float ones.
@@ -60,7 +61,7 @@ def assert_valid(v, instance, what: str):
 
 def compare_json(cli, *args) -> dict:
     done = cli("compare", *args, "--json", check=False)
-    assert done.returncode in (GATES_PASSED, GATE_FAILED), f"compare {' '.join(args)} exited {done.returncode}: {done.stderr.strip()}"
+    assert done.returncode in (AGREES, DISAGREES, INCONCLUSIVE), f"compare {' '.join(args)} exited {done.returncode}: {done.stderr.strip()}"
     return json.loads(done.stdout)
 
 
@@ -184,7 +185,7 @@ def test_every_top_level_output_pins_schema_version(schemas):
     for name, schema in schemas.items():
         if name == "provenance.schema.json":
             continue
-        assert schema["properties"]["schema_version"]["const"] == 1, name
+        assert schema["properties"]["schema_version"]["const"] == 2, name
         assert "schema_version" in schema["required"], name
 
 
@@ -306,7 +307,7 @@ def resolve(instance, path):
 def mutated(instance, kind, path):
     copy_ = copy.deepcopy(instance)
     if kind == "schema_version":
-        copy_["schema_version"] = 2
+        copy_["schema_version"] = 3
         return copy_
     *parent, last = resolve(copy_, path)
     container = at(copy_, parent)

@@ -45,10 +45,6 @@ const SLIP: Measured = Measured::new(
     "velocity constraint's first-order defect: c = 1/2 derived, 0.500 measured",
 );
 
-/// Kinetic-energy drift with a locked head: measured 1.7e-5 (rapier,
-/// locked), 3.2e-4 (rapier, locked-c1-negative, 60 s).
-const ENERGY: Measured = Measured::new(1e-3, "measured ≤ 3.2e-4 (locked-c1-negative, 60 s)");
-
 /// Both variants converge at first order (measured 0.96–1.02), and their
 /// equations are the paper's: the trajectory extrapolated to dt → 0 from
 /// dt, dt/2, dt/4 differs from the reference by 0.85–1.72 × the
@@ -84,13 +80,14 @@ const WORK: Measured = Measured::new(3.0, "one step's lag of τ behind α: measu
 /// rigid velocity row, so only rounding is left in its tracking error:
 /// measured ≤ 2.8e-14 (two-step, 60 s).
 pub const MULTIBODY_ACCURACY: Accuracy = Accuracy {
+    stated_dt: Some(models::STATED_DT),
     agreement: AGREEMENT,
     agreement_relative: Some(AGREEMENT_RELATIVE),
     position: Some(POSITION),
     slip_relative: Some(SLIP),
-    energy_drift: Some(ENERGY),
     hinge_error: Some(Measured::new(1e-12, "rounding only: measured ≤ 2.8e-14")),
     torque: Some(TORQUE_MULTIBODY),
+    own_torque: false,
     work_energy: Some(WORK),
     convergence: Some(CONVERGENCE),
 };
@@ -99,16 +96,17 @@ pub const MULTIBODY_ACCURACY: Accuracy = Accuracy {
 /// in the hinge motor's row: measured ≤ 5.75e-6 rad (two-step), 3.3e-6
 /// (heading-k10), 4e-9 (locked).
 pub const IMPULSE_ACCURACY: Accuracy = Accuracy {
+    stated_dt: Some(models::STATED_DT),
     agreement: AGREEMENT,
     agreement_relative: Some(AGREEMENT_RELATIVE),
     position: Some(POSITION),
     slip_relative: Some(SLIP),
-    energy_drift: Some(ENERGY),
     hinge_error: Some(Measured::new(
         1.2e-5,
         "one step's PGS residual: measured ≤ 5.75e-6",
     )),
     torque: Some(TORQUE_IMPULSE),
+    own_torque: false,
     work_energy: Some(WORK),
     convergence: Some(CONVERGENCE),
 };

@@ -53,8 +53,7 @@ pub fn run(root: &Path) -> Result<()> {
 fn tempfile_dir(root: &Path) -> Result<std::path::PathBuf> {
     let dir = root.join("target/fresh-build-check");
     if dir.exists() {
-        std::fs::remove_dir_all(&dir)
-            .with_context(|| format!("cannot clear {}", dir.display()))?;
+        std::fs::remove_dir_all(&dir).with_context(|| format!("cannot clear {}", dir.display()))?;
     }
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     Ok(dir)

@@ -11,6 +11,9 @@
 //! - `report`: setup, then the main job, the cross-validation report with
 //!   every engine's detection power and the MJX export replayed in MJX
 //!   beside MuJoCo (`--no-mjx` leaves that out);
+//! - `calibrate [ARGS]`: setup, then the full calibration study (`landfish
+//!   calibrate` on 60 calibration and 360 validation seeds) into
+//!   `target/landfish-calibration/`, which the report reads;
 //! - `measure NAME [ARGS]`: setup, then one of the lab measurements behind
 //!   the documented numbers (`landfish measure`, run as a subprocess so
 //!   that xtask itself compiles no engine);
@@ -47,7 +50,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 
 const USAGE: &str =
-    "usage: cargo xtask <setup | test | report | measure NAME | fuzz [SECONDS] | test-trajectory | test-mjx | test-slurm | test-browser | test-python | test-fresh-build> \
+    "usage: cargo xtask <setup | test | report | calibrate | measure NAME | fuzz [SECONDS] | test-trajectory | test-mjx | test-slurm | test-browser | test-python | test-fresh-build> \
                      [args passed on to the command]";
 
 fn main() -> ExitCode {
@@ -69,6 +72,7 @@ fn run() -> Result<()> {
         Some("setup") => setup(&root),
         Some("test") => test(&root, &rest),
         Some("report") => report(&root, rest),
+        Some("calibrate") => calibrate(&root, &rest),
         Some("measure") => {
             if rest.is_empty() {
                 bail!("measure: name a measurement; `cargo xtask measure help` lists them");
@@ -123,6 +127,46 @@ fn report(root: &Path, rest: Vec<String>) -> Result<()> {
         ],
         &args,
     )
+}
+
+/// The seed sets of the full calibration study and their sizes: 60 of
+/// each control kind to validate on, 10 of each to calibrate on.
+const CALIBRATION_STUDY: [(&str, u64); 2] = [("calibration", 60), ("validation", 360)];
+
+/// The full calibration study, each set into
+/// `target/landfish-calibration/SET/` (resumed where a run was cut short),
+/// each timed; `rest` goes to `landfish calibrate` (e.g. `--shard I/N`).
+fn calibrate(root: &Path, rest: &[String]) -> Result<()> {
+    setup(root)?;
+    for (set, count) in CALIBRATION_STUDY {
+        let start = Instant::now();
+        let out = root.join("target/landfish-calibration").join(set);
+        let count = count.to_string();
+        let out = out.display().to_string();
+        cargo(
+            root,
+            &[
+                "run",
+                "--release",
+                "--bin",
+                "landfish",
+                "--",
+                "calibrate",
+                "--set",
+                set,
+                "--count",
+                &count,
+                "--out",
+                &out,
+            ],
+            rest,
+        )?;
+        eprintln!(
+            "xtask: the {set} set took {:.0} s",
+            start.elapsed().as_secs_f64()
+        );
+    }
+    Ok(())
 }
 
 /// Setup, then one of the checks CI runs after `test`, with its time.

@@ -7,8 +7,10 @@
 //! left alone); submits `contrib/slurm/sweep.sbatch` as a three-task array
 //! for a small spec and `contrib/slurm/merge.sbatch` after it; runs the same
 //! spec unsharded; requires the merged `cells.csv` and `cells.json` to be
-//! byte-identical to the unsharded ones; and stops the daemons it started,
-//! by their PIDs, whatever happened.
+//! byte-identical to the unsharded ones; does the same for
+//! `contrib/slurm/calibrate.sbatch` (a small calibration study, whose
+//! pooled summary must equal an unsharded run's); and stops the daemons it
+//! started, by their PIDs, whatever happened.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -285,8 +287,74 @@ fn check(root: &Path, dir: &Path, landfish: &Path) -> Result<()> {
         "xtask: test-slurm: {TASKS} array tasks and the merge ran on Slurm in {on_slurm:.1} s; \
          merged cells.csv and cells.json are byte-identical to the unsharded sweep's"
     );
+    calibration(dir, landfish, &script("calibrate.sbatch"), &array, &tasks)
+}
+
+/// The calibration study's array script: [`TASKS`] shards of a small
+/// validation study into one directory, whose pooled summary must equal
+/// an unsharded run's (wall times aside).
+fn calibration(dir: &Path, landfish: &Path, script: &Path, array: &str, tasks: &str) -> Result<()> {
+    let study = ["--no-mutants", "--engines", "rapier-impulse"];
+    let sharded = dir.join("calibration-sharded");
+    let started = Instant::now();
+    let mut args = vec!["validation", CALIBRATION_COUNT, sharded.to_str().unwrap()];
+    args.extend(study);
+    submit(dir, landfish, &[array, tasks], script, &args)?;
+    let on_slurm = started.elapsed().as_secs_f64();
+    let summary = |out: &Path, run: bool| -> Result<serde_json::Value> {
+        let mut cmd = Command::new(landfish);
+        cmd.args([
+            "calibrate",
+            "--set",
+            "validation",
+            "--count",
+            CALIBRATION_COUNT,
+            "--json",
+        ]);
+        cmd.args(study).arg("--out").arg(out);
+        if !run {
+            cmd.arg("--summarize");
+        }
+        let o = cmd.output()?;
+        if !o.status.success() {
+            bail!(
+                "landfish calibrate into {} failed ({}): {}",
+                out.display(),
+                o.status,
+                String::from_utf8_lossy(&o.stderr)
+            );
+        }
+        let mut v: serde_json::Value = serde_json::from_slice(&o.stdout)?;
+        let c = &mut v["calibration"];
+        for key in ["wall_time", "wall_time_per_scenario"] {
+            c.as_object_mut().map(|m| m.remove(key));
+        }
+        Ok(c.clone())
+    };
+    let pooled = summary(&sharded, false)?;
+    let whole = summary(&dir.join("calibration-whole"), true)?;
+    if pooled != whole {
+        bail!("the sharded calibration study's summary differs from the unsharded one's:\n{pooled}\n{whole}");
+    }
+    let journals = fs::read_dir(&sharded)?
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with("records-"))
+        .count();
+    if journals != TASKS {
+        bail!(
+            "{journals} shard journals in {}, not {TASKS}",
+            sharded.display()
+        );
+    }
+    eprintln!(
+        "xtask: test-slurm: {TASKS} calibration shards ran on Slurm in {on_slurm:.1} s; \
+         their pooled summary equals the unsharded study's"
+    );
     Ok(())
 }
+
+/// Scenarios of the Slurm check's calibration study.
+const CALIBRATION_COUNT: &str = "6";
 
 /// `sbatch --wait` with a deadline: the job's exit code, or an error.
 fn submit(

@@ -1,3 +1,4 @@
 //! The compare crate's integration tests, in one binary to cut link time.
 
 mod paper_claims;
+mod verdicts;

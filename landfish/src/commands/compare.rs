@@ -1,10 +1,13 @@
 //! `landfish compare`: one scenario on every engine, measured against the
-//! reference; exit 0 when every gate passes, 3 when one fails.
+//! reference; exit 0 when every engine agrees, 3 when one does not (or its
+//! run failed), 4 when none disagrees but some engine could not be judged
+//! (no check that could fail was made).
 
 use std::path::PathBuf;
 
 use clap::Args;
-use compare::{comparison, Comparison, Settings};
+use compare::gates::Family;
+use compare::{comparison, Comparison, Policy, Settings, Verdict};
 use models::{Accuracy, Trajectory};
 
 use super::scenario_args::ScenarioArgs;
@@ -24,9 +27,17 @@ pub struct CompareArgs {
     #[arg(long, default_value_t = compare::shadow::DEFAULT_WINDOW)]
     pub window: f64,
     /// Skip the runs at dt/2 and dt/4 that separate each engine's model
-    /// error from its step error (faster; those gates are then not applied).
+    /// error from its step error (faster; those checks are then not judged,
+    /// and an engine left without any check that could fail is
+    /// inconclusive).
     #[arg(long)]
     pub no_refine: bool,
+    /// Hold each engine to the accuracy it states at this dt (agreement,
+    /// position, slip, hinge, torque, work–energy, measured on the
+    /// built-ins): exceeding it fails the comparison. Without it those are
+    /// reported as figures, and only the correctness checks decide.
+    #[arg(long)]
+    pub hold_accuracy: bool,
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -71,7 +82,7 @@ impl TrajectoryArgs {
     pub fn load(
         &self,
         scenario: &models::Scenario,
-    ) -> Result<Option<(Trajectory, Accuracy)>, CliError> {
+    ) -> Result<Option<(Trajectory, Accuracy, Policy)>, CliError> {
         let Some(path) = &self.trajectory else {
             return Ok(None);
         };
@@ -85,7 +96,7 @@ impl TrajectoryArgs {
         };
         trajectory::check_name("--name", &name)?;
         let run = trajectory::read(path, &name, scenario)?;
-        Ok(Some((run, judge.accuracy(path))))
+        Ok(Some((run, judge.accuracy(path), judge.policy())))
     }
 }
 
@@ -101,27 +112,55 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
         window: args.window,
         refine: !args.no_refine,
         storage: compare::Storage::Auto,
+        policy: Policy {
+            hold_accuracy: args.hold_accuracy,
+        },
     };
     let mut result = comparison::run(&scenario, &engines, &settings)?;
-    if let Some((trajectory, accuracy)) = external {
+    if let Some((trajectory, accuracy, policy)) = external {
         let context = comparison::Context::from_comparison(&result);
         let name = trajectory.engine.clone();
+        let policy = Policy {
+            hold_accuracy: policy.hold_accuracy || args.hold_accuracy,
+        };
         result
             .engines
-            .push(context.judge_trajectory(&name, trajectory, &accuracy, &settings)?);
+            .push(context.judge_trajectory(&name, trajectory, &accuracy, &settings, policy)?);
     }
     if args.json {
         output::to_stdout(json::comparison(&result).as_bytes())?;
     } else {
         output::to_stdout(text(&result).as_bytes())?;
     }
-    if result.all_gates_passed() {
-        Ok(())
-    } else {
+    exit_for(&result)
+}
+
+/// 0 when every engine agrees; 3 when one disagrees or its run failed; 4
+/// when none does but some engine could not be judged.
+pub fn exit_for(c: &Comparison) -> Result<(), CliError> {
+    let names = |wanted: &[Verdict]| -> Vec<&str> {
+        c.engines
+            .iter()
+            .filter(|e| wanted.contains(&e.verdict()))
+            .map(|e| e.engine.as_str())
+            .collect()
+    };
+    let against = names(&[Verdict::Disagrees, Verdict::RunFailed]);
+    let inconclusive = names(&[Verdict::Inconclusive]);
+    if !against.is_empty() {
         Err(CliError::GateFailed(format!(
-            "{}: a gate failed",
-            scenario.name
+            "{}: {} not the paper's landfish, or its run failed",
+            c.scenario.name,
+            against.join(", ")
         )))
+    } else if !inconclusive.is_empty() {
+        Err(CliError::Inconclusive(format!(
+            "{}: {} could not be judged: no check that could fail was made",
+            c.scenario.name,
+            inconclusive.join(", ")
+        )))
+    } else {
+        Ok(())
     }
 }
 
@@ -153,7 +192,7 @@ pub fn text(c: &Comparison) -> String {
                     sci(m.work_energy.map(|w| w.relative())),
                     format!("{:.3}", m.wall_time),
                     format!("{:.3e}", m.steps_per_second),
-                    verdict(e.gates_passed, e.gates.is_empty()),
+                    verdict(e.verdict()),
                 ]
             }
             None => {
@@ -193,28 +232,49 @@ pub fn text(c: &Comparison) -> String {
             out.push_str(&format!("{}: run failed: {reason}\n", e.engine));
         }
         for g in &e.gates {
-            let verdict = match (g.passed, g.can_fail) {
-                (_, false) => "(cannot fail)",
-                (true, true) => "<=",
-                (false, true) => "EXCEEDS",
+            let family = match (g.family(), g.binding()) {
+                (Family::Correctness, _) => "correctness",
+                (Family::Accuracy, true) => "accuracy (held)",
+                (Family::Accuracy, false) => "accuracy at this dt",
             };
-            out.push_str(&format!(
-                "{}: {} = {:.3e} {verdict} {:.1e} ({})\n",
-                e.engine,
-                g.quantity.label(),
-                g.value,
-                g.limit,
-                g.basis
-            ));
+            match (g.passed(), g.not_judged()) {
+                (None, Some(reason)) => out.push_str(&format!(
+                    "{}: [{family}] {}: not judged ({reason})\n",
+                    e.engine,
+                    g.quantity().label(),
+                )),
+                (passed, _) => {
+                    let relation = match (passed, g.binding()) {
+                        (Some(true), _) => "<=",
+                        (_, true) => "EXCEEDS",
+                        (_, false) => "exceeds",
+                    };
+                    out.push_str(&format!(
+                        "{}: [{family}] {} = {:.3e} {relation} {:.1e} ({})\n",
+                        e.engine,
+                        g.quantity().label(),
+                        g.value(),
+                        g.limit(),
+                        g.basis()
+                    ));
+                }
+            }
         }
+    }
+    out.push_str("verdicts:\n");
+    for e in &c.engines {
+        out.push_str(&compare::verdict::line(e, &c.scenario.name));
+        out.push('\n');
     }
     out
 }
 
-fn verdict(passed: bool, none: bool) -> String {
-    match (passed, none) {
-        (_, true) => "none".to_string(),
-        (true, false) => "pass".to_string(),
-        (false, false) => "FAIL".to_string(),
+fn verdict(v: Verdict) -> String {
+    match v {
+        Verdict::Agrees => "agrees",
+        Verdict::Disagrees => "DISAGREES",
+        Verdict::Inconclusive => "inconclusive",
+        Verdict::RunFailed => "FAILED",
     }
+    .to_string()
 }

@@ -1,5 +1,6 @@
 //! One module per `landfish` command.
 
+pub mod calibrate;
 pub mod compare;
 pub mod converge;
 pub mod export;

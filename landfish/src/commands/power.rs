@@ -1,5 +1,6 @@
 //! `landfish power`: per engine and parameter, the smallest relative error
-//! that makes some gate fail.
+//! that makes some binding check fail; undefined where the unmutated
+//! engine does not agree.
 
 use clap::Args;
 use compare::comparison::Context;
@@ -96,6 +97,8 @@ pub fn text(scenario: &str, results: &[Power]) -> String {
                     format!("not separable from {other}")
                 } else if p.threshold.is_none() {
                     format!("no error up to {} % fails", 100.0 * power::LARGEST)
+                } else if p.threshold == Some(power::SMALLEST) {
+                    "at the search floor: nothing was seen to pass below it".to_string()
                 } else {
                     String::new()
                 };
@@ -112,8 +115,13 @@ pub fn text(scenario: &str, results: &[Power]) -> String {
         })
         .collect();
     let mut out = format!(
-        "{scenario}: the smallest relative parameter error that fails a gate (the worse sign)\n"
+        "{scenario}: the smallest relative parameter error that fails a check (the worse sign)\n"
     );
     out.push_str(&render(&header, &rows));
+    for r in results {
+        if let Some(reason) = &r.undefined {
+            out.push_str(&format!("{}: undefined: {reason}\n", r.engine));
+        }
+    }
     out
 }

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
+use compare::Verdict;
 
 use crate::error::CliError;
 use crate::{engines, report, trajectory};
@@ -16,8 +17,9 @@ pub struct ReportArgs {
     /// Comma-separated engines (default: every engine but the reference).
     #[arg(long)]
     pub engines: Option<String>,
-    /// Exit 3 when a gate fails (by default the report is written and the
-    /// failures are findings in it).
+    /// Exit 3 when an engine disagrees or a run fails, 4 when none does but
+    /// some run could not be judged (by default the report is written and
+    /// both are findings in it).
     #[arg(long)]
     pub strict: bool,
     /// Also find each engine's detection power on every built-in: the
@@ -36,6 +38,15 @@ pub struct ReportArgs {
     /// Judge the trajectories by one limit on max |ΔJ_LT|, |ΔJ_RW|, |Δθ|.
     #[arg(long, value_name = "X", allow_hyphen_values = true)]
     pub tolerance: Option<f64>,
+    /// Where the stored calibration study is read from (its
+    /// `calibration/` and `validation/`, as `cargo xtask calibrate` writes
+    /// them); the report shows it, it does not run it.
+    #[arg(
+        long,
+        value_name = "DIR",
+        default_value = "target/landfish-calibration"
+    )]
+    pub calibration: PathBuf,
 }
 
 /// One `--trajectory SCENARIO:NAME=FILE`, read and ready to be judged.
@@ -43,6 +54,7 @@ struct External {
     scenario: String,
     run: models::Trajectory,
     accuracy: models::Accuracy,
+    policy: compare::Policy,
 }
 
 /// Reads every `--trajectory` before anything runs, so a bad one costs
@@ -84,6 +96,7 @@ fn externals(args: &ReportArgs) -> Result<Vec<External>, CliError> {
                 scenario: scenario.to_string(),
                 run: trajectory::read(path, name, &s)?,
                 accuracy: judge.accuracy(path),
+                policy: judge.policy(),
             })
         })
         .collect()
@@ -102,7 +115,9 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
             .map(|e| e.engine.name().to_string())
             .collect()
     });
+    let calibration = report::stored_studies(&args.calibration)?;
     let mut results = report::collect(&compared, power_names.as_deref(), &bar)?;
+    results.calibration = calibration;
     bar.finish_and_clear();
     for e in externals {
         let c = results
@@ -112,31 +127,45 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
             .expect("every built-in is in the report");
         let context = compare::comparison::Context::from_comparison(c);
         let name = e.run.engine.clone();
-        let judged =
-            context.judge_trajectory(&name, e.run, &e.accuracy, &compare::Settings::default())?;
+        let judged = context.judge_trajectory(
+            &name,
+            e.run,
+            &e.accuracy,
+            &compare::Settings::default(),
+            e.policy,
+        )?;
         c.engines.push(judged);
     }
     report::write(target.staging(), &results)?;
     target.commit()?;
-    let failed_gates = results
-        .comparisons
-        .iter()
-        .flat_map(|c| &c.engines)
-        .filter(|e| !e.gates_passed && (e.failure.is_some() || !e.gates.is_empty()))
-        .count();
+    let count = |wanted: &[Verdict]| {
+        results
+            .comparisons
+            .iter()
+            .flat_map(|c| &c.engines)
+            .filter(|e| wanted.contains(&e.verdict()))
+            .count()
+    };
+    let against = count(&[Verdict::Disagrees, Verdict::RunFailed]);
+    let inconclusive = count(&[Verdict::Inconclusive]);
     let not_holding: usize = results
         .claims
         .iter()
         .map(|(_, v)| v.iter().filter(|c| !c.holds).count())
         .sum();
     eprintln!(
-        "report written to {} in {:.1} s: {failed_gates} engine runs failed a gate or did not finish; {not_holding} claim verdicts do not hold (see index.html)",
+        "report written to {} in {:.1} s: {against} engine runs disagree or did not finish, {inconclusive} inconclusive; {not_holding} claim verdicts do not hold (see index.html)",
         dir.join("index.html").display(),
         start.elapsed().as_secs_f64()
     );
-    if args.strict && failed_gates > 0 {
+    if args.strict && against > 0 {
         return Err(CliError::GateFailed(format!(
-            "{failed_gates} engine runs failed a gate"
+            "{against} engine runs disagree or did not finish"
+        )));
+    }
+    if args.strict && inconclusive > 0 {
+        return Err(CliError::Inconclusive(format!(
+            "{inconclusive} engine runs could not be judged: no check that could fail was made"
         )));
     }
     Ok(())

@@ -8,9 +8,11 @@ use models::Trajectory;
 use super::plots;
 use super::Results;
 use crate::table::sci;
-use compare::claims::Verdict;
+use compare::claims;
 use compare::comparison::{Comparison, EngineOutcome};
 use compare::convergence::Study;
+use compare::gates::GateResult;
+use compare::verdict::{Counts, Verdict};
 
 /// Evenly timed snapshots of the landfish in trajectory plots.
 const SNAPSHOTS: usize = 8;
@@ -134,6 +136,7 @@ pub fn page(results: &Results, figures: &[(String, String)]) -> String {
     if !results.power.is_empty() {
         power_section(&mut h, &results.power);
     }
+    calibration_section(&mut h, &results.calibration);
     for c in &results.comparisons {
         scenario_section(&mut h, c, figures);
     }
@@ -143,24 +146,27 @@ pub fn page(results: &Results, figures: &[(String, String)]) -> String {
     h
 }
 
-/// What a reader takes in first: how many runs and gates, which gates and
-/// claims fail where, and the run closest to (or furthest past) a limit.
+/// What a reader takes in first: how many runs and checks, judged and not
+/// judged, each engine's verdict line where it does not simply agree, and
+/// which claims fail where.
 fn summary_section(h: &mut String, results: &Results) {
     let runs: Vec<(&str, &EngineOutcome)> = results
         .comparisons
         .iter()
         .flat_map(|c| c.engines.iter().map(move |e| (c.scenario.name.as_str(), e)))
         .collect();
-    let gates: Vec<(&str, &str, &compare::gates::GateResult)> = runs
+    let binding = Counts::of(
+        runs.iter()
+            .flat_map(|(_, e)| e.gates.iter().filter(|g| g.binding())),
+    );
+    let figures = Counts::of(
+        runs.iter()
+            .flat_map(|(_, e)| e.gates.iter().filter(|g| !g.binding())),
+    );
+    let not_agreeing: Vec<String> = runs
         .iter()
-        .flat_map(|(s, e)| e.gates.iter().map(move |g| (*s, e.engine.as_str(), g)))
-        .collect();
-    let passed = gates.iter().filter(|(_, _, g)| g.passed).count();
-    let vacuous = gates.iter().filter(|(_, _, g)| !g.can_fail).count();
-    let failed_runs: Vec<String> = runs
-        .iter()
-        .filter(|(_, e)| !e.gates_passed)
-        .map(|(s, e)| format!("{} on {s}", e.engine))
+        .filter(|(_, e)| e.verdict() != Verdict::Agrees)
+        .map(|(s, e)| compare::verdict::line(e, s))
         .collect();
     let mut failing_claims: Vec<(&str, &str, Vec<&str>)> = Vec::new();
     for (engine, verdicts) in &results.claims {
@@ -171,44 +177,25 @@ fn summary_section(h: &mut String, results: &Results) {
             }
         }
     }
-    // The judged gate with the largest value over its limit.
-    let closest = gates
-        .iter()
-        .filter(|(_, _, g)| g.can_fail && g.limit > 0.0 && g.value.is_finite())
-        .max_by(|a, b| (a.2.value / a.2.limit).total_cmp(&(b.2.value / b.2.limit)));
     h.push_str("<h2 id=\"summary\">Summary</h2>\n<ul>\n");
     let _ = writeln!(
         h,
-        "<li><strong>{} runs</strong> of {} scenarios; <strong>{passed} of {} gates pass</strong>{}.</li>",
+        "<li><strong>{} runs</strong> of {} scenarios; correctness checks: <strong>{} of {} judged pass</strong>, {} not judged; accuracy at this dt (figures, not held): {} of {} within what the engine states, {} not judged.</li>",
         runs.len(),
         results.comparisons.len(),
-        gates.len(),
-        if vacuous > 0 {
-            format!(" ({vacuous} of them cannot fail on their run and say so)")
-        } else {
-            String::new()
-        }
+        binding.passed,
+        binding.judged,
+        binding.not_judged,
+        figures.passed,
+        figures.judged,
+        figures.not_judged,
     );
-    if failed_runs.is_empty() {
-        h.push_str("<li class=\"pass\">Every run passes every gate.</li>\n");
+    if not_agreeing.is_empty() {
+        h.push_str("<li class=\"pass\">Every engine's landfish is the paper's on every scenario, as far as its judged checks tell.</li>\n");
     } else {
-        let _ = writeln!(
-            h,
-            "<li class=\"fail\">Failing a gate or not finishing: {}.</li>",
-            escape(&failed_runs.join(", "))
-        );
-    }
-    if let Some((scenario, engine, g)) = closest {
-        let _ = writeln!(
-            h,
-            "<li>Closest to its limit: {} on {}, {} = {:.2e} against {:.2e} ({:.0} % of it).</li>",
-            escape(engine),
-            escape(scenario),
-            escape(g.quantity.label()),
-            g.value,
-            g.limit,
-            100.0 * g.value / g.limit
-        );
+        for line in &not_agreeing {
+            let _ = writeln!(h, "<li class=\"fail\">{}</li>", escape(line));
+        }
     }
     if failing_claims.is_empty() {
         h.push_str(
@@ -230,8 +217,11 @@ fn summary_section(h: &mut String, results: &Results) {
 fn gates_section(h: &mut String, results: &Results) {
     h.push_str("<h2>Gates</h2>\n<p>Each engine states its measured accuracy in its own crate; one policy \
                 (<code>compare/src/gates.rs</code>) turns it into limits. Closed-loop limits are scaled by the \
-                scenario's measured amplification A of a change of θ0; a limit beyond the range the reference \
-                sweeps cannot fail and is marked <em>cannot fail</em>.</p>\n<table><tr><th>scenario</th>");
+                scenario's measured amplification A of a change of θ0. Correctness checks (model error, shadow \
+                windows and outcomes extrapolated to dt → 0 from the engine's own runs at dt, dt/2, dt/4) decide \
+                the verdict; the accuracy figures at this dt are held against what the engine states of itself but \
+                decide nothing. A check that cannot be made (outside the asymptotic range, a limit beyond the \
+                range the reference sweeps) is <em>not judged</em>, never counted as a pass.</p>\n<table><tr><th>scenario</th>");
     let engines: Vec<String> = results
         .comparisons
         .first()
@@ -256,42 +246,59 @@ fn gate_cell(e: &EngineOutcome) -> String {
         return format!("<td class=\"fail\">run failed: {}</td>", escape(reason));
     }
     if e.gates.is_empty() {
-        return "<td class=\"none\">no gate</td>".to_string();
+        return "<td class=\"none\">no check</td>".to_string();
     }
     let lines: Vec<String> = e
         .gates
         .iter()
         .map(|g| {
-            format!(
-                "{} {:.2e} {} {:.1e}{}",
-                escape(g.quantity.label()),
-                g.value,
-                if g.passed { "≤" } else { "&gt;" },
-                g.limit,
-                if g.can_fail { "" } else { " (cannot fail)" }
-            )
+            let family = if g.binding() {
+                ""
+            } else {
+                " (accuracy at this dt, not held)"
+            };
+            match g.not_judged() {
+                Some(reason) => format!(
+                    "{}: not judged ({}){family}",
+                    escape(g.quantity().label()),
+                    escape(reason)
+                ),
+                None => format!(
+                    "{} {:.2e} {} {:.1e}{family}",
+                    escape(g.quantity().label()),
+                    g.value(),
+                    if g.exceeded() { "&gt;" } else { "≤" },
+                    g.limit(),
+                ),
+            }
         })
         .collect();
-    let class = if e.gates_passed { "pass" } else { "fail" };
-    // One mark and the decisive number; the gates themselves one click
-    // away. The decisive gate: the first failing one, else the one closest
-    // to its limit among those that can fail.
-    let passed = e.gates.iter().filter(|g| g.passed).count();
-    let decisive = e.gates.iter().find(|g| !g.passed).or_else(|| {
-        e.gates
+    let verdict = e.verdict();
+    let (class, mark) = match verdict {
+        Verdict::Agrees => ("pass", "✓"),
+        Verdict::Inconclusive => ("none", "?"),
+        Verdict::Disagrees | Verdict::RunFailed => ("fail", "✗"),
+    };
+    // One mark and the decisive number; the checks themselves one click
+    // away. The decisive check: the first binding one failing, else the
+    // binding one judged closest to its limit.
+    let binding: Vec<&GateResult> = e.gates.iter().filter(|g| g.binding()).collect();
+    let counts = Counts::of(binding.iter().copied());
+    let decisive = binding.iter().find(|g| g.exceeded()).or_else(|| {
+        binding
             .iter()
-            .filter(|g| g.can_fail && g.limit > 0.0)
-            .max_by(|a, b| (a.value / a.limit).total_cmp(&(b.value / b.limit)))
+            .filter(|g| g.judged() && g.ratio().is_finite())
+            .max_by(|a, b| a.ratio().total_cmp(&b.ratio()))
     });
-    let mark = if e.gates_passed { "✓" } else { "✗" };
     let headline = match decisive {
         Some(g) => format!(
-            "{mark} {passed}/{} · {} at {:.2} of its limit",
-            e.gates.len(),
-            escape(g.quantity.label()),
-            g.value / g.limit
+            "{mark} {}/{} judged · {} at {:.2} of its limit",
+            counts.passed,
+            counts.judged,
+            escape(g.quantity().label()),
+            g.ratio()
         ),
-        None => format!("{mark} {passed}/{}", e.gates.len()),
+        None => format!("{mark} {}", counts.phrase()),
     };
     format!(
         "<td class=\"{class}\"><details><summary>{headline}</summary>{}</details></td>",
@@ -299,11 +306,34 @@ fn gate_cell(e: &EngineOutcome) -> String {
     )
 }
 
+/// The stored calibration study's tables, as `landfish calibrate` wrote
+/// them, each with the provenance of the run that made it.
+fn calibration_section(h: &mut String, studies: &[super::StoredStudy]) {
+    h.push_str("<h2 id=\"calibration\">Calibration</h2>\n");
+    if studies.is_empty() {
+        h.push_str("<p class=\"none\">No stored calibration study: <code>cargo xtask calibrate</code> makes one \
+                    (<code>landfish calibrate</code>, see docs/verdicts.md); the report reads it, it does not run it.</p>\n");
+        return;
+    }
+    h.push_str("<p>False alarms and detection on random scenarios of the paper's family, read from the stored \
+                study (<code>landfish calibrate</code>): the validation seeds are never used to choose a number.</p>\n");
+    for s in studies {
+        let _ = writeln!(
+            h,
+            "<h3>{} set</h3>\n<p class=\"provenance\">Made by {}.</p>\n<pre>{}</pre>",
+            escape(&s.set),
+            escape(&s.provenance),
+            escape(&s.table)
+        );
+    }
+}
+
 fn power_section(h: &mut String, power: &[compare::power::Power]) {
     h.push_str("<h2>Detection power</h2>\n<p>Per scenario, engine and parameter, the smallest relative error of \
-                the parameter (the worse of both signs) with which the engine fails some gate: how wrong a landfish \
-                must be before this comparison says so. Searched from 0.01 % to 50 %; 0.010 % means caught at the \
-                smallest error tried (<code>compare/src/power.rs</code>).</p>\n<table><tr><th>scenario</th><th>engine</th>");
+                the parameter (the worse of both signs) with which the engine fails some binding check: how wrong a \
+                landfish must be before this comparison says so. Searched from 0.01 % to 50 %; 0.010 % means caught \
+                at the smallest error tried, with nothing seen to pass below it (<code>compare/src/power.rs</code>). \
+                Undefined where the unmutated engine does not agree.</p>\n<table><tr><th>scenario</th><th>engine</th>");
     for p in compare::mutant::Param::ALL {
         let _ = write!(h, "<th>{}</th>", p.name());
     }
@@ -315,6 +345,14 @@ fn power_section(h: &mut String, power: &[compare::power::Power]) {
             escape(&r.scenario),
             escape(&r.engine)
         );
+        if let Some(why) = &r.undefined {
+            let _ = write!(
+                h,
+                "<td class=\"none\" colspan=\"{}\">undefined: {}</td>",
+                compare::mutant::Param::ALL.len(),
+                escape(why)
+            );
+        }
         for p in &r.params {
             let cell = if p.undetectable {
                 "<td class=\"none\">undetectable</td>".to_string()
@@ -334,7 +372,7 @@ fn power_section(h: &mut String, power: &[compare::power::Power]) {
     h.push_str("</table>\n");
 }
 
-fn claims_section(h: &mut String, claims: &[(String, Vec<Verdict>)]) {
+fn claims_section(h: &mut String, claims: &[(String, Vec<claims::Verdict>)]) {
     h.push_str("<h2>The paper's claims</h2>\n<p>Each claim checked on each engine with the numbers it rests on \
                 (<code>compare/src/claims.rs</code>). A claim that does not hold is a finding.</p>\n");
     h.push_str("<table><tr><th>claim</th><th>section</th>");

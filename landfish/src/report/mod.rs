@@ -47,6 +47,59 @@ pub struct Results {
     pub sweeps: Vec<sweeps::SweepResult>,
     /// What produced the report, taken when its runs began.
     pub provenance: crate::provenance::Provenance,
+    /// The stored calibration study, where there is one ([`stored_studies`]).
+    pub calibration: Vec<StoredStudy>,
+}
+
+/// One seed set's stored calibration study: its table and what made it.
+pub struct StoredStudy {
+    pub set: String,
+    pub table: String,
+    pub provenance: String,
+}
+
+/// The calibration studies `landfish calibrate` left in `dir`'s
+/// `calibration/` and `validation/` (as `cargo xtask calibrate` lays them
+/// out), read, not run: the report's time does not grow with them. A
+/// study that cannot be read is an error naming its file.
+pub fn stored_studies(dir: &Path) -> Result<Vec<StoredStudy>, CliError> {
+    let mut out = Vec::new();
+    for set in ["calibration", "validation"] {
+        let table = dir.join(set).join("calibration.md");
+        let summary = dir.join(set).join("calibration.json");
+        if !table.exists() {
+            continue;
+        }
+        let read = |p: &Path| {
+            std::fs::read_to_string(p)
+                .map_err(|e| CliError::Run(format!("cannot read {}: {e}", p.display())))
+        };
+        let value: serde_json::Value = serde_json::from_str(&read(&summary)?).map_err(|e| {
+            CliError::Input(format!(
+                "{}: not a calibration summary: {e}",
+                summary.display()
+            ))
+        })?;
+        let p = &value["provenance"];
+        out.push(StoredStudy {
+            set: set.to_string(),
+            table: read(&table)?,
+            provenance: format!(
+                "landfish {} (commit {}{}), run {} on {} ({} threads)",
+                p["landfish"].as_str().unwrap_or("?"),
+                p["git_commit"].as_str().unwrap_or("unknown"),
+                if p["git_dirty"] == "true" {
+                    ", with uncommitted changes"
+                } else {
+                    ""
+                },
+                p["time"].as_str().unwrap_or("?"),
+                p["cpu"].as_str().unwrap_or("?"),
+                p["threads"]
+            ),
+        });
+    }
+    Ok(out)
 }
 
 /// Runs everything the report needs: `compared` are the engines measured
@@ -114,6 +167,7 @@ pub fn collect(
         power: power?,
         sweeps: sweeps?,
         provenance,
+        calibration: Vec::new(),
     })
 }
 

@@ -4,16 +4,21 @@
 use crate::common::{landfish, stderr, stdout};
 
 #[test]
-fn compare_passes_its_gates_on_locked_and_prints_json() {
+fn compare_agrees_on_locked_and_prints_json() {
     let o = landfish(&["compare", "--scenario", "locked", "--json"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
     assert_eq!(v["name"], "locked");
-    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["schema_version"], 2);
     assert_eq!(v["provenance"]["mujoco_library"], "3.17.0");
     for engine in ["analytic", "rapier", "rapier-impulse", "mujoco"] {
         let e = &v["engines"][engine];
-        assert_eq!(e["gates_passed"], true, "{engine}: {e}");
+        assert_eq!(e["verdict"], "agrees", "{engine}: {e}");
+        let summary = e["summary"].as_str().unwrap();
+        assert!(
+            summary.starts_with(&format!("{engine}: the paper's landfish on locked — ")),
+            "{summary}"
+        );
         assert!(
             e["max_abs_error"]["j_lt"].as_f64().unwrap() >= 0.0,
             "{engine}"
@@ -22,8 +27,27 @@ fn compare_passes_its_gates_on_locked_and_prints_json() {
 }
 
 #[test]
-fn compare_exits_3_when_a_gate_fails() {
-    // RK4 at dt = 0.1 errs by ≈1e-5, far above its 1e-9 gate for dt = 1e-3.
+fn compare_exits_3_when_a_check_fails() {
+    let o = landfish(&[
+        "compare",
+        "--scenario",
+        "locked",
+        "--duration",
+        "5",
+        "--engines",
+        "analytic+m_h*1.001",
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(stdout(&o).contains("EXCEEDS"));
+    assert!(stdout(&o).contains("analytic+m_h*1.001: NOT the paper's landfish on locked"));
+    assert_eq!(stderr(&o).trim().lines().count(), 1);
+}
+
+/// RK4's agreement at rounding level is stated at dt = 1e-3: at dt = 0.1
+/// there is no basis for it, so nothing that could fail is judged, and the
+/// comparison is inconclusive (exit 4), not passed and not failed.
+#[test]
+fn compare_exits_4_when_nothing_could_be_judged() {
     let o = landfish(&[
         "compare",
         "--scenario",
@@ -35,8 +59,10 @@ fn compare_exits_3_when_a_gate_fails() {
         "--sample",
         "0.1",
     ]);
-    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
-    assert!(stdout(&o).contains("EXCEEDS"));
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("not judged (stated at dt = 1e-3"), "{out}");
+    assert!(out.contains("analytic: inconclusive on locked"), "{out}");
     assert_eq!(stderr(&o).trim().lines().count(), 1);
 }
 
@@ -57,8 +83,8 @@ fn a_mutant_engine_is_caught_and_named_as_given() {
     ]);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
-    assert_eq!(v["engines"]["analytic"]["gates_passed"], true);
-    assert_eq!(v["engines"]["analytic+i_h*1.02"]["gates_passed"], false);
+    assert_eq!(v["engines"]["analytic"]["verdict"], "agrees");
+    assert_eq!(v["engines"]["analytic+i_h*1.02"]["verdict"], "disagrees");
     for bad in ["analytic+q*2", "analytic+i_h", "analytic-adaptive+i_h*1.1"] {
         let o = landfish(&["compare", "--scenario", "locked", "--engines", bad]);
         assert_eq!(o.status.code(), Some(2), "{bad}: {}", stderr(&o));
@@ -83,7 +109,7 @@ fn power_finds_a_threshold_for_every_parameter() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
-    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["schema_version"], 2);
     assert!(
         v["provenance"]["landfish"].is_string(),
         "{}",
@@ -137,7 +163,7 @@ fn converge_reports_fourth_order_for_rk4() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
-    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["schema_version"], 2);
     let order = v["studies"][0]["fitted_order"].as_f64().unwrap();
     // Measured 3.96–3.98 per halving on heading-k5 (analytic/tests/integrators.rs).
     assert!((3.6..4.4).contains(&order), "order {order}");
@@ -257,7 +283,7 @@ fn report_covers_every_builtin_on_every_engine() {
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("metrics.json")).unwrap())
             .unwrap();
     // What made it: the build, the libraries actually loaded, the machine.
-    assert_eq!(metrics["schema_version"], 1);
+    assert_eq!(metrics["schema_version"], 2);
     let p = &metrics["provenance"];
     let commit = p["git_commit"].as_str().unwrap();
     assert!(
@@ -284,7 +310,7 @@ fn report_covers_every_builtin_on_every_engine() {
                 "{} {engine}: {e}",
                 s["name"]
             );
-            assert!(e["gates_passed"].is_boolean());
+            assert!(e["verdict"].is_string());
             let csv = dir
                 .path()
                 .join("runs")
@@ -332,20 +358,39 @@ fn report_covers_every_builtin_on_every_engine() {
         .iter()
         .map(|s| s["engines"].as_object().unwrap().len())
         .sum();
-    let gates: usize = scenarios
-        .iter()
-        .flat_map(|s| s["engines"].as_object().unwrap().values())
-        .map(|e| e["gates"].as_array().unwrap().len())
-        .sum();
+    let engines = || {
+        scenarios
+            .iter()
+            .flat_map(|s| s["engines"].as_object().unwrap().values())
+    };
+    let count = |field: &str| -> u64 {
+        engines()
+            .map(|e| e["checks"][field].as_u64().unwrap())
+            .sum()
+    };
     assert!(
         html.contains(&format!("<strong>{runs} runs</strong>")),
         "run count"
     );
     assert!(
-        html.contains(&format!(" of {gates} gates pass</strong>")),
-        "gate count"
+        html.contains(&format!(
+            "correctness checks: <strong>{} of {} judged pass</strong>, {} not judged",
+            count("passed"),
+            count("judged"),
+            count("not_judged")
+        )),
+        "check counts"
     );
-    assert!(html.contains("Closest to its limit: "));
+    // Every engine that does not simply agree has its verdict line there.
+    for e in engines().filter(|e| e["verdict"] != "agrees") {
+        let line = e["summary"]
+            .as_str()
+            .unwrap()
+            .replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;");
+        assert!(html.contains(&line), "{line}");
+    }
     // Self-contained: no scripts, nothing fetched from elsewhere. The SVG
     // namespace is a name, not an address that is fetched.
     let html = html.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
@@ -437,7 +482,7 @@ fn a_failed_engine_run_is_marked_and_the_others_go_on() {
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     let mujoco = &v["engines"]["mujoco"];
-    assert_eq!(mujoco["gates_passed"], false);
+    assert_eq!(mujoco["verdict"], "run_failed");
     assert!(
         mujoco["failure"].as_str().unwrap().contains("mujoco"),
         "{mujoco}"

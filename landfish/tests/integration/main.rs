@@ -2,6 +2,7 @@
 //! each runs the real `landfish` executable.
 
 mod build_watch;
+mod calibration;
 mod cli;
 mod commands;
 mod common;

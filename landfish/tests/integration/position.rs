@@ -29,14 +29,17 @@ fn every_engine_meets_its_position_limit_on_random_open_loop_scenarios() {
             let g = e
                 .gates
                 .iter()
-                .find(|g| g.quantity == Quantity::PositionError)
+                .find(|g| g.quantity() == Quantity::PositionError)
                 .unwrap_or_else(|| panic!("{} {}: no position gate", s.name, e.engine));
             println!(
                 "{} {}: position {:.3e} (limit {})",
-                s.name, e.engine, g.value, g.limit
+                s.name,
+                e.engine,
+                g.value(),
+                g.limit()
             );
-            if !g.passed {
-                beyond.push(format!("{} {}: {:.3e}", s.name, e.engine, g.value));
+            if g.exceeded() {
+                beyond.push(format!("{} {}: {:.3e}", s.name, e.engine, g.value()));
             }
         }
     }

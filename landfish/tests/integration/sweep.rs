@@ -68,7 +68,7 @@ fn threads_and_shards_give_the_same_bytes_and_merge_refuses_bad_sets() {
     let runs = |dir: &str| -> usize {
         let text = fs::read_to_string(d.join(dir).join("provenance.json")).unwrap();
         let v: serde_json::Value = serde_json::from_str(&text).unwrap();
-        assert_eq!(v["schema_version"], 1);
+        assert_eq!(v["schema_version"], 2);
         v["runs"].as_array().unwrap().len()
     };
     assert_eq!((runs("one"), runs("s0"), runs("merged")), (1, 1, 2));

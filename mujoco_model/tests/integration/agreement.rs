@@ -42,11 +42,11 @@ fn print_gates(name: &str, amplification: Option<f64>, gates: &[GateResult]) {
     for g in gates {
         println!(
             "  {:?}: {:.4e} / limit {:.4e} = {:.4}{}",
-            g.quantity,
-            g.value,
-            g.limit,
-            g.value / g.limit,
-            if g.can_fail {
+            g.quantity(),
+            g.value(),
+            g.limit(),
+            g.value() / g.limit(),
+            if g.judged() {
                 ""
             } else {
                 " (cannot fail here)"
@@ -83,7 +83,7 @@ fn open_loop_builtins_pass_every_gate_of_the_stated_accuracy() {
             );
         }
         for g in &judged.gates {
-            assert!(g.passed, "{name}: {g:?}");
+            assert!(!g.exceeded(), "{name}: {g:?}");
         }
     }
 }
@@ -113,15 +113,15 @@ fn closed_loop_builtins_pass_every_gate_of_the_stated_accuracy_times_the_amplifi
         let judged = judge(&s);
         print_gates(name, judged.amplification, &judged.gates);
         for g in &judged.gates {
-            assert!(g.passed, "{name}: {g:?}");
+            assert!(!g.exceeded(), "{name}: {g:?}");
         }
         let agreement = judged.agreement();
         match vacuous_measured.iter().find(|(n, _)| *n == name) {
             Some((_, measured)) => {
-                assert!(!agreement.can_fail, "{name}: {agreement:?}");
-                assert_at_measured(name, agreement.value, *measured);
+                assert!(!agreement.judged(), "{name}: {agreement:?}");
+                assert_at_measured(name, agreement.value(), *measured);
             }
-            None => assert!(agreement.can_fail, "{name}: {agreement:?}"),
+            None => assert!(agreement.judged(), "{name}: {agreement:?}"),
         }
     }
 }
@@ -156,9 +156,9 @@ fn two_step_first_stage_is_within_the_amplified_accuracy() {
     let judged = judge(&s);
     print_gates(&s.name, judged.amplification, &judged.gates);
     let agreement = judged.agreement();
-    assert!(agreement.can_fail, "{agreement:?}");
-    assert!(agreement.passed, "{agreement:?}");
-    assert_at_measured(&s.name, agreement.value / agreement.limit, 0.4275);
+    assert!(agreement.judged(), "{agreement:?}");
+    assert!(!agreement.exceeded(), "{agreement:?}");
+    assert_at_measured(&s.name, agreement.value() / agreement.limit(), 0.4275);
 }
 
 /// Seeds of `random_open_loop`: even ones lock the head, odd ones drive it

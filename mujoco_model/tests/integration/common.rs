@@ -55,11 +55,11 @@ impl Judged {
     pub fn agreement(&self) -> &GateResult {
         self.gates
             .iter()
-            .find(|g| g.quantity == Quantity::MomentumHeadingRelative)
+            .find(|g| g.quantity() == Quantity::MomentumHeadingRelative)
             .or_else(|| {
                 self.gates
                     .iter()
-                    .find(|g| g.quantity == Quantity::MomentumHeadingError)
+                    .find(|g| g.quantity() == Quantity::MomentumHeadingError)
             })
             .expect("every engine has an agreement gate")
     }
@@ -81,7 +81,15 @@ pub fn judge(s: &Scenario) -> Judged {
         reference: &facts,
         refinement: None,
     };
-    let gates = gates::evaluate(&ACCURACY, s, &evidence);
+    // Held to the accuracy MuJoCo states: these tests are where it is measured.
+    let gates = gates::evaluate(
+        &ACCURACY,
+        s,
+        &evidence,
+        gates::Policy {
+            hold_accuracy: true,
+        },
+    );
     Judged {
         metrics,
         amplification,

@@ -36,7 +36,7 @@ pub fn reference(scenario: &Scenario) -> Trajectory {
 
 /// One variant's agreement with the reference on one scenario, as the
 /// agreement gate of `compare::gates` judges it: the limit is the variant's
-/// `accuracy.agreement.limit` in open loop, times the scenario's measured
+/// `accuracy.agreement.limit()` in open loop, times the scenario's measured
 /// amplification A (`compare::amplification`) in closed loop.
 #[derive(Debug, Clone)]
 pub struct Agreement {
@@ -91,7 +91,7 @@ pub struct Judged {
 impl Judged {
     /// The result of one gate, where it applies.
     pub fn gate(&self, quantity: Quantity) -> Option<&GateResult> {
-        self.gates.iter().find(|g| g.quantity == quantity)
+        self.gates.iter().find(|g| g.quantity() == quantity)
     }
 }
 
@@ -132,7 +132,12 @@ pub fn judge(scenario: &Scenario) -> Judgement {
                 reference: &facts,
                 refinement: None,
             };
-            let gates = evaluate(&under_test.accuracy, scenario, &evidence);
+            // Held to the accuracy each variant states: these tests are
+            // where it is measured.
+            let policy = compare::Policy {
+                hold_accuracy: true,
+            };
+            let gates = evaluate(&under_test.accuracy, scenario, &evidence, policy);
             Judged {
                 engine,
                 metrics,
@@ -167,9 +172,9 @@ pub fn agreement_of(judgement: &Judgement) -> Vec<Agreement> {
                 scenario: judgement.scenario.name.clone(),
                 engine: run.engine.clone(),
                 max: run.metrics.max_abs_error,
-                value: gate.value,
-                limit: gate.limit,
-                vacuous: !gate.can_fail,
+                value: gate.value(),
+                limit: gate.limit(),
+                vacuous: !gate.judged(),
             };
             println!("{a}");
             a

@@ -1,6 +1,6 @@
 //! Diagnostics of both rapier variants on every built-in at dt = 1e-3:
-//! lateral slip of the wheel, hinge tracking error, kinetic-energy drift
-//! with the head locked, each judged by the gate `compare::gates` builds
+//! lateral slip of the wheel and hinge tracking error, each judged by the
+//! gate `compare::gates` builds
 //! from the variant's stated accuracy (`rapier_model::accuracy`), which
 //! these tests re-measure; and how far the impulse hinge comes apart.
 
@@ -25,18 +25,18 @@ fn assert_gate(quantity: Quantity) -> usize {
                 judgement.scenario.name,
                 run.engine,
                 quantity.label(),
-                gate.value,
-                gate.limit
+                gate.value(),
+                gate.limit()
             );
             assert!(
-                gate.passed,
+                !gate.exceeded(),
                 "{} on {}: {} {:.3e} beyond {:e} ({})",
                 judgement.scenario.name,
                 run.engine,
                 quantity.label(),
-                gate.value,
-                gate.limit,
-                gate.basis
+                gate.value(),
+                gate.limit(),
+                gate.basis()
             );
         }
     }
@@ -75,18 +75,6 @@ fn lateral_slip_is_the_first_order_defect_of_the_velocity_constraint() {
 #[test]
 fn hinge_tracks_the_command() {
     assert_eq!(assert_gate(Quantity::HingeError), 14);
-}
-
-/// The relative kinetic-energy drift max_t |KE(t) − KE(0)|/KE(0) with the
-/// head locked, where the reference conserves KE exactly (the wheel's
-/// constraint force does no work), against both variants' `energy_drift`
-/// (1e-3). Measured at dt = 1e-3: locked (20 s) 1.7e-5 (rapier), 2.7e-5
-/// (rapier-impulse); locked-c1-negative (60 s) 3.2e-4, 1.2e-4. The drift
-/// is first order (it halves with dt; see `convergence`).
-#[test]
-fn kinetic_energy_is_conserved_with_the_head_locked() {
-    // locked and locked-c1-negative, on both variants.
-    assert_eq!(assert_gate(Quantity::EnergyDrift), 4);
 }
 
 /// Bound on how far the impulse hinge comes apart (m). rapier holds the two

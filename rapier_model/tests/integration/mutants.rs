@@ -7,7 +7,7 @@
 
 use compare::gates::Quantity;
 use compare::mutant::{Mutant, Param};
-use compare::{comparison, EngineUnderTest, Settings};
+use compare::{comparison, EngineUnderTest, Settings, Verdict};
 use models::Scenario;
 use rapier_model::{RapierEngine, RapierImpulseEngine, IMPULSE_ACCURACY, MULTIBODY_ACCURACY};
 
@@ -51,12 +51,12 @@ fn passing(scenario: &Scenario, engines: &[EngineUnderTest]) -> Vec<String> {
             let failed: Vec<String> = e
                 .gates
                 .iter()
-                .filter(|g| !g.passed)
-                .map(|g| format!("{:?} {:.2e} > {:.2e}", g.quantity, g.value, g.limit))
+                .filter(|g| g.binding() && g.exceeded())
+                .map(|g| format!("{:?} {:.2e} > {:.2e}", g.quantity(), g.value(), g.limit()))
                 .collect();
             println!("{} {}: {failed:?}", scenario.name, e.engine);
             assert!(e.failure.is_none(), "{}: {:?}", e.engine, e.failure);
-            e.gates_passed.then(|| e.engine.clone())
+            (e.verdict() == Verdict::Agrees).then(|| e.engine.clone())
         })
         .collect()
 }
@@ -83,17 +83,13 @@ fn two_percent_mutants_fail_on_every_builtin() {
 }
 
 /// On random scenarios of every control kind (locked, sine, heading,
-/// two-step) every gate that judges the model passes at the defaults and
-/// fails for every 2 % mutant. The open-loop agreement is judged in units
-/// that carry over (max |Δq| / (dt·Ω·V_q)): random-open-21-1, a sine gait
-/// faster than the paper's, whose absolute errors of 2.15e-3 (rapier) and
-/// 1.96e-3 (rapier-impulse) were beyond the absolute target of 1e-3, is at
-/// 0.18 and 0.17 of that limit, and its 2 % mutants at 2.1 to 4.3 of it.
-/// The closed-loop agreement gate (the absolute target × A) is left out of
-/// the first half: it does not carry over; measured with a correct model,
-/// random-closed-22-0 over 10 s at 1.25 × its amplified limit (A = 38).
+/// two-step) both engines agree at their defaults (every binding check
+/// passes) and every 2 % mutant disagrees. The accuracy figures decide
+/// nothing, but the one known to exceed what rapier states is pinned as
+/// measured: the closed-loop agreement (the absolute target × A), which
+/// does not carry over, on random-closed-22-0 over 10 s (A = 38).
 #[test]
-fn on_random_scenarios_the_defaults_pass_and_the_mutants_fail() {
+fn on_random_scenarios_the_defaults_agree_and_the_mutants_do_not() {
     let mut scenarios = random_open_loop(21, 2, 1e-3);
     scenarios.extend(random_closed_loop(22, 2, 1e-3, 0.8));
     for s in &mut scenarios {
@@ -107,15 +103,41 @@ fn on_random_scenarios_the_defaults_pass_and_the_mutants_fail() {
         for e in &c.engines {
             for g in &e.gates {
                 println!(
-                    "{} {}: {:?} {:.3e} (limit {:.3e})",
-                    s.name, e.engine, g.quantity, g.value, g.limit
+                    "{} {}: {:?} {:.3e} (limit {:.3e}, ratio {:.4})",
+                    s.name,
+                    e.engine,
+                    g.quantity(),
+                    g.value(),
+                    g.limit(),
+                    g.ratio()
                 );
-                if g.quantity != Quantity::MomentumHeadingError {
-                    assert!(g.passed, "{} {}: {g:?}", s.name, e.engine);
-                }
+                assert!(
+                    !(g.binding() && g.exceeded()),
+                    "{} {}: {g:?}",
+                    s.name,
+                    e.engine
+                );
+            }
+            assert_eq!(e.verdict(), Verdict::Agrees, "{} {}", s.name, e.engine);
+            if s.name == "random-closed-22-0" && e.engine == "rapier" {
+                let agreement = e
+                    .gates
+                    .iter()
+                    .find(|g| g.quantity() == Quantity::MomentumHeadingError)
+                    .expect("closed loops have the absolute agreement figure");
+                let measured = KNOWN_CLOSED_LOOP_EXCESS;
+                assert!(
+                    (agreement.ratio() / measured - 1.0).abs() < 0.05,
+                    "random-closed-22-0 rapier: agreement at {:.4} of its figure, measured {measured}",
+                    agreement.ratio()
+                );
             }
         }
         let undetected = passing(&s, &mutants());
         assert!(undetected.is_empty(), "{}: {undetected:?}", s.name);
     }
 }
+
+/// rapier's closed-loop agreement on random-closed-22-0 (10 s, A = 38) as a
+/// fraction of the figure rapier states (1e-3 × A): beyond it, as measured.
+const KNOWN_CLOSED_LOOP_EXCESS: f64 = 1.25;

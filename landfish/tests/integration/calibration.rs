@@ -1,0 +1,110 @@
+//! `landfish calibrate` as CI runs it: a fixed validation subset with no
+//! false alarm, resumed without running anything again, and bad input
+//! refused in one line.
+
+use crate::common::{landfish, stderr, stdout};
+
+/// The validation subset CI holds the verdicts to: the first 24 validation
+/// seeds, four of each control kind, every physics engine at its defaults.
+/// A disagreement is allowed only where it persists at a quarter of the
+/// step (a finding: the engine's landfish differs from the paper's there);
+/// one that goes away is a false alarm, and fails this test.
+const SUBSET: &str = "24";
+
+#[test]
+fn the_validation_subset_has_no_false_alarm_and_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let args = [
+        "calibrate",
+        "--set",
+        "validation",
+        "--count",
+        SUBSET,
+        "--no-mutants",
+        "--strict",
+        "--json",
+        "--out",
+        out,
+    ];
+    let o = landfish(&args);
+    println!(
+        "{}",
+        std::fs::read_to_string(dir.path().join("calibration.md")).unwrap_or_default()
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    let summary = &v["calibration"];
+    assert_eq!(summary["scenarios"], 24);
+    let engines = summary["engines"].as_array().unwrap();
+    assert_eq!(engines.len(), 3);
+    for e in engines {
+        assert_eq!(e["false_alarms"]["count"], 0, "{e}");
+        let judged = e["scenarios"].as_u64().unwrap();
+        let inconclusive = e["inconclusive"].as_u64().unwrap();
+        assert!(judged >= 20 && inconclusive <= 2, "{e}");
+    }
+    // A second run finds every seed done and runs none of them again.
+    let again = landfish(&args);
+    assert_eq!(again.status.code(), Some(0), "{}", stderr(&again));
+    assert!(
+        stderr(&again).contains("0 scenarios in") && stderr(&again).contains("24 were already in"),
+        "{}",
+        stderr(&again)
+    );
+    let v2: serde_json::Value = serde_json::from_str(&stdout(&again)).unwrap();
+    assert_eq!(v2["calibration"], v["calibration"]);
+}
+
+#[test]
+fn bad_calibrate_input_is_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    for args in [
+        vec![
+            "calibrate",
+            "--set",
+            "validation",
+            "--count",
+            "0",
+            "--out",
+            out,
+        ],
+        vec![
+            "calibrate",
+            "--set",
+            "validation",
+            "--shard",
+            "2/2",
+            "--out",
+            out,
+        ],
+        vec!["calibrate", "--set", "nowhere", "--out", out],
+        vec![
+            "calibrate",
+            "--set",
+            "validation",
+            "--engines",
+            "analytic-adaptive",
+            "--out",
+            out,
+        ],
+        vec![
+            "calibrate",
+            "--set",
+            "validation",
+            "--summarize",
+            "--out",
+            out,
+        ],
+    ] {
+        let o = landfish(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert_eq!(
+            stderr(&o).trim().lines().count(),
+            1,
+            "{args:?}: {}",
+            stderr(&o)
+        );
+    }
+}
