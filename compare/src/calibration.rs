@@ -14,9 +14,10 @@
 //! as the power search's does.
 //!
 //! Where an engine at its defaults disagrees, the same comparison is made
-//! again at a quarter of the step: a disagreement that persists there is a
-//! *finding* (the engine's landfish differs from the paper's by what the
-//! check measured, as dt → 0), one that does not is a *false alarm*.
+//! again at a quarter of the step: a failed check whose value persists
+//! there (falls by less than half) is a *finding* (the engine's landfish
+//! differs from the paper's by what the check measured, as dt → 0); one
+//! whose value falls like a step error is a *false alarm*.
 //!
 //! [`Summary`] pools the records: per engine the false-alarm rate with its
 //! one-sided 95 % upper bound (Clopper–Pearson: zero in 300 bounds the rate
@@ -80,8 +81,9 @@ pub struct EngineRecord {
     /// Binding checks judged and not judged.
     pub judged: usize,
     pub not_judged: usize,
-    /// Where the engine disagrees: whether it still does at a quarter of
-    /// the step (a finding) or not (a false alarm).
+    /// Where the engine disagrees: whether a failed check's value persists
+    /// at a quarter of the step (a finding) or falls like a step error (a
+    /// false alarm).
     pub persists: Option<bool>,
     /// Why the run failed, where it did.
     pub failure: Option<String>,
@@ -89,14 +91,16 @@ pub struct EngineRecord {
 }
 
 impl EngineRecord {
-    /// A disagreement that went away at a quarter of the step.
+    /// A disagreement whose value fell like a step error at a quarter of
+    /// the step, or a run that failed at dt and not at a quarter of it.
     pub fn false_alarm(&self) -> bool {
-        self.verdict == Verdict::Disagrees && self.persists == Some(false)
+        self.persists == Some(false)
     }
 
-    /// A disagreement that persisted at a quarter of the step.
+    /// A disagreement whose value persisted at a quarter of the step, or a
+    /// run that failed there too: what the engine does, not its step.
     pub fn finding(&self) -> bool {
-        self.verdict == Verdict::Disagrees && self.persists == Some(true)
+        self.persists == Some(true)
     }
 }
 
@@ -157,8 +161,8 @@ pub fn study(seed: u64, subjects: &[Subject], plan: Plan) -> Result<Record, Comp
             &settings,
         )?;
         let mut engine = engine_record(&subject.name, &outcome);
-        if engine.verdict == Verdict::Disagrees {
-            engine.persists = Some(persists(&scenario, subject, &engine.failed)?);
+        if matches!(engine.verdict, Verdict::Disagrees | Verdict::RunFailed) {
+            engine.persists = Some(persists(&scenario, subject, &outcome)?);
         }
         if plan.mutants {
             for (size_index, &size) in SIZES.iter().enumerate() {
@@ -227,12 +231,17 @@ fn engine_record(name: &str, outcome: &EngineOutcome) -> EngineRecord {
     }
 }
 
-/// Whether the engine still fails one of the checks `failed` with the
-/// scenario's step divided by 4.
+/// Whether a failed check's value persists as the step falls: the same
+/// comparison at a quarter of the step, where a value that is a step error
+/// left over by the extrapolation falls at least fourfold (a first-order
+/// remainder; a second-order one sixteenfold), and a model error stays. A
+/// failed check persists where its value at dt/4 is at least half its
+/// value at dt: halfway, on a log scale, between staying and the slowest
+/// fall of a step error.
 fn persists(
     scenario: &models::Scenario,
     subject: &Subject,
-    failed: &[Quantity],
+    at_dt: &EngineOutcome,
 ) -> Result<bool, CompareError> {
     let mut finer = scenario.clone();
     finer.dt /= 4.0;
@@ -245,10 +254,25 @@ fn persists(
         },
         &Settings::default(),
     )?;
-    Ok(outcome
+    // A run that fails at dt fails at dt/4 too, or the step made it fail.
+    if at_dt.failure.is_some() || outcome.failure.is_some() {
+        return Ok(outcome.failure.is_some());
+    }
+    Ok(at_dt
         .gates
         .iter()
-        .any(|g| g.binding() && g.exceeded() && failed.contains(&g.quantity())))
+        .filter(|g| g.binding() && g.exceeded())
+        .any(|failed| {
+            outcome
+                .gates
+                .iter()
+                .find(|g| g.quantity() == failed.quantity() && g.judged())
+                .is_some_and(|g| {
+                    // A value that is not a number did not fall.
+                    let (finer, coarse) = (g.value(), failed.value());
+                    finer.is_nan() || coarse.is_nan() || finer >= 0.5 * coarse
+                })
+        }))
 }
 
 fn mutant(
@@ -329,8 +353,8 @@ impl Rate {
             lower: Some(if count == 0 {
                 0.0
             } else {
-                // P(X ≥ count | p) = 0.05.
-                solve(|p| 0.95 - binomial_cdf(count - 1, of, p))
+                // P(X ≥ count | p) = 0.05: P(X ≤ count − 1 | p) = 0.95.
+                solve(|p| binomial_cdf(count - 1, of, p) - 0.95)
             }),
         }
     }
@@ -377,13 +401,18 @@ pub struct EngineSummary {
     /// Scenarios the engine was judged on (the reference integrated them).
     pub scenarios: usize,
     pub agrees: usize,
-    /// Disagreements that went away at a quarter of the step, over the
-    /// scenarios whose verdict was not inconclusive.
+    /// Disagreements and failed runs that went away at a quarter of the
+    /// step, over the scenarios whose verdict was not inconclusive.
     pub false_alarms: Rate,
-    /// Disagreements that persisted at a quarter of the step.
+    /// Disagreements and failed runs that persisted at a quarter of the
+    /// step.
     pub findings: usize,
     pub inconclusive: usize,
     pub run_failures: usize,
+    /// The scenarios of the false alarms and of the findings, with the
+    /// checks that failed (none for a failed run).
+    pub false_alarm_seeds: Vec<(u64, Vec<Quantity>)>,
+    pub finding_seeds: Vec<(u64, Vec<Quantity>)>,
     /// Per check: how often it raised a false alarm, and how often a
     /// finding.
     pub by_check: Vec<(Quantity, usize, usize)>,
@@ -444,6 +473,17 @@ impl Summary {
                 .flat_map(|r| r.engines.iter().filter(|e| e.engine == name))
                 .collect()
         };
+        let seeds = |name: &str, f: &dyn Fn(&EngineRecord) -> bool| -> Vec<(u64, Vec<Quantity>)> {
+            judged
+                .iter()
+                .flat_map(|r| {
+                    r.engines
+                        .iter()
+                        .filter(|e| e.engine == name && f(e))
+                        .map(|e| (r.seed, e.failed.clone()))
+                })
+                .collect()
+        };
         let engines = names
             .iter()
             .map(|name| {
@@ -452,7 +492,7 @@ impl Summary {
                     |f: &dyn Fn(&EngineRecord) -> bool| runs.iter().filter(|e| f(e)).count();
                 let inconclusive = count(&|e| e.verdict == Verdict::Inconclusive);
                 let run_failures = count(&|e| e.verdict == Verdict::RunFailed);
-                let decided = runs.len() - inconclusive - run_failures;
+                let decided = runs.len() - inconclusive;
                 let mut by_check: Vec<(Quantity, usize, usize)> = Vec::new();
                 for e in runs.iter().filter(|e| e.verdict == Verdict::Disagrees) {
                     for q in &e.failed {
@@ -488,6 +528,8 @@ impl Summary {
                     agrees: count(&|e| e.verdict == Verdict::Agrees),
                     false_alarms: Rate::new(count(&|e| e.false_alarm()), decided),
                     findings: count(&|e| e.finding()),
+                    false_alarm_seeds: seeds(name, &|e| e.false_alarm()),
+                    finding_seeds: seeds(name, &|e| e.finding()),
                     inconclusive,
                     run_failures,
                     by_check,

@@ -498,7 +498,14 @@ fn why_not(g: &Gate, scenario: &Scenario, e: &Evidence, accuracy: &Accuracy) -> 
         Quantity::TorqueError | Quantity::WorkEnergyResidual if e.metrics.torque.is_none() => {
             Some("the run has no hinge torque τ".to_string())
         }
-        Quantity::MomentumHeadingError | Quantity::HingeError => {
+        // The position in per-step units carries over between steps for a
+        // first-order engine; for one at rounding level (no convergence to
+        // state, a correctness check) it is as absolute as its agreement,
+        // and neither has a basis at another dt. An accuracy figure of an engine with a stated order is scaled to
+        // the run's dt instead ([`at_dt`]).
+        Quantity::MomentumHeadingError | Quantity::HingeError | Quantity::PositionError
+            if g.family == Family::Correctness =>
+        {
             accuracy.stated_dt.and_then(|at| {
                 // Equal to rounding: a dt given as 0.001 or computed as 1e-3.
                 ((scenario.dt - at).abs() > 1e-9 * at).then(|| {
@@ -556,7 +563,7 @@ pub fn evaluate(
                     basis: g.bound.basis.to_string(),
                     not_judged: Some(reason),
                 },
-                None => judge(g, scenario, e, binding),
+                None => judge(g, accuracy, scenario, e, binding),
             }
         })
         .collect()
@@ -571,9 +578,15 @@ struct Measurement {
     not_judged: Option<String>,
 }
 
-fn judge(g: &Gate, scenario: &Scenario, e: &Evidence, binding: bool) -> GateResult {
+fn judge(
+    g: &Gate,
+    accuracy: &Accuracy,
+    scenario: &Scenario,
+    e: &Evidence,
+    binding: bool,
+) -> GateResult {
     let m = match g.quantity {
-        Quantity::MomentumHeadingError => agreement(g, scenario, e),
+        Quantity::MomentumHeadingError => agreement(g, accuracy, scenario, e),
         Quantity::MomentumHeadingRelative => relative_agreement(g, scenario, e),
         Quantity::PositionError => position(g, scenario, e),
         Quantity::ModelError => model_error(g, scenario, e),
@@ -589,7 +602,11 @@ fn judge(g: &Gate, scenario: &Scenario, e: &Evidence, binding: bool) -> GateResu
                 _ => f64::NAN,
             },
         ),
-        Quantity::HingeError => stated(g, e.metrics.hinge_error.max),
+        Quantity::HingeError => {
+            let mut m = stated(g, e.metrics.hinge_error.max);
+            m.limit = at_dt(m.limit, accuracy, scenario, &mut m.basis);
+            m
+        }
         Quantity::TorqueError => torque(g, scenario, e),
         Quantity::WorkEnergyResidual => work_energy(g, scenario, e),
         q => outcome(g, q, e),
@@ -652,9 +669,29 @@ fn stated(g: &Gate, value: f64) -> Measurement {
     }
 }
 
-fn agreement(g: &Gate, scenario: &Scenario, e: &Evidence) -> Measurement {
+/// An absolute accuracy figure stated at `stated_dt`, scaled to the run's
+/// dt by the engine's order of convergence (dt/stated_dt)^p, with the basis
+/// saying so; unchanged where the run is at the stated dt or nothing is
+/// stated (a correctness check is refused at another dt instead, in
+/// [`why_not`]).
+fn at_dt(limit: f64, accuracy: &Accuracy, scenario: &Scenario, basis: &mut String) -> f64 {
+    match (accuracy.stated_dt, accuracy.convergence) {
+        (Some(at), Some(c)) if (scenario.dt - at).abs() > 1e-9 * at => {
+            let factor = (scenario.dt / at).powi(c.order as i32);
+            basis.push_str(&format!(
+                " × (dt / {at:e})^{} = {factor:.3e}: stated at dt = {at:e}, scaled by the engine's order",
+                c.order
+            ));
+            limit * factor
+        }
+        _ => limit,
+    }
+}
+
+fn agreement(g: &Gate, accuracy: &Accuracy, scenario: &Scenario, e: &Evidence) -> Measurement {
     let mut basis = g.bound.basis.to_string();
-    let limit = amplified(g.bound.limit, scenario, e, &mut basis);
+    let limit = at_dt(g.bound.limit, accuracy, scenario, &mut basis);
+    let limit = amplified(limit, scenario, e, &mut basis);
     Measurement {
         value: e.metrics.max_abs_error.momentum_heading(),
         limit,

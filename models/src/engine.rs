@@ -14,12 +14,16 @@ use crate::scenario::Scenario;
 use crate::schedule::Switch;
 use crate::state::State;
 
-/// Largest |lateral slip| (m/s) a run may show before it is stopped as
-/// diverged: the wheel's constraint has then failed, not just drifted. The
-/// worst slip measured on the built-ins is 1e-3 m/s at dt = 1e-3 (MuJoCo,
-/// heading-k5) and 0.05 m/s at dt = 0.05 (rapier-impulse, heading-k10),
-/// where it grows with dt; 0.5 m/s is ten times that and as fast as the
-/// landfish's own forward speed (0.3–1 m/s).
+/// The floor of the largest |lateral slip| (m/s) a run may show before it
+/// is stopped as diverged: the wheel's constraint has then failed, not
+/// just drifted. The limit is the larger of this and the tail's own speed
+/// |v| at the sample: a wheel that slides sideways faster than it rolls is
+/// no longer a no-slip wheel, whatever the scenario's speeds (a fast gait
+/// of the random family reaches 19 m/s, where a first-order engine's slip
+/// is tenths of a m/s). The worst slip measured on the built-ins is 1e-3
+/// m/s at dt = 1e-3 (MuJoCo, heading-k5) and 0.05 m/s at dt = 0.05
+/// (rapier-impulse, heading-k10), where it grows with dt; 0.5 m/s is ten
+/// times that and as fast as the built-ins' landfish goes (0.3–1 m/s).
 pub const SLIP_LIMIT: f64 = 0.5;
 /// Largest |hinge tracking error| (rad) before a run is stopped as diverged:
 /// about 30°, where the head is no longer where the controller put it. The
@@ -260,14 +264,30 @@ pub fn check_limits(engine: &str, sample: &Sample) -> Result<(), EngineError> {
     if let Some(tau) = sample.tau.filter(|tau| !tau.is_finite()) {
         return Err(diverged("tau".to_string(), tau));
     }
+    let speed = sample.state.x_dot.hypot(sample.state.y_dot);
+    let slip_limit = SLIP_LIMIT.max(speed);
     let limited = [
-        ("hinge_error", sample.hinge_error, HINGE_LIMIT, "rad"),
-        ("lateral_slip", sample.lateral_slip, SLIP_LIMIT, "m/s"),
+        (
+            "hinge_error",
+            sample.hinge_error,
+            HINGE_LIMIT,
+            format!("limit {HINGE_LIMIT} rad"),
+        ),
+        (
+            "lateral_slip",
+            sample.lateral_slip,
+            slip_limit,
+            if speed > SLIP_LIMIT {
+                format!("limit the tail's speed {} m/s", readable(speed))
+            } else {
+                format!("limit {SLIP_LIMIT} m/s")
+            },
+        ),
     ];
-    for (name, value, limit, unit) in limited {
+    for (name, value, limit, what) in limited {
         // NaN is caught too: it is not finite.
         if !value.is_finite() || value.abs() > limit {
-            return Err(diverged(format!("{name} (limit {limit} {unit})"), value));
+            return Err(diverged(format!("{name} ({what})"), value));
         }
     }
     Ok(())
@@ -301,6 +321,16 @@ mod tests {
         assert_eq!(
             e,
             "e: diverged at t = 2.5 s: lateral_slip (limit 0.5 m/s) = -0.6"
+        );
+        // Faster than 0.5 m/s, the tail's speed is the limit.
+        let mut fast = sample(-0.6, 0.0);
+        (fast.state.x_dot, fast.state.y_dot) = (3.0, 4.0);
+        assert!(check_limits("e", &fast).is_ok());
+        fast.lateral_slip = -5.5;
+        let e = check_limits("e", &fast).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "e: diverged at t = 2.5 s: lateral_slip (limit the tail's speed 5 m/s) = -5.5"
         );
         let e = check_limits("e", &sample(0.0, f64::NAN))
             .unwrap_err()

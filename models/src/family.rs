@@ -143,14 +143,7 @@ pub fn draw(seed: u64) -> Scenario {
 }
 
 fn attempt(rng: &mut ChaCha8Rng, family: Family, seed: u64) -> Option<Scenario> {
-    let paper = Params {
-        m_t: 1.0,
-        m_h: 2.0,
-        i_t: 1.0,
-        i_h: 1.0,
-        a: 1.0,
-        b: 1.0,
-    };
+    let paper = Params::default();
     let mut factor = || rng.gen_range(PARAM_LOW.ln()..PARAM_HIGH.ln()).exp();
     let params = Params {
         m_t: paper.m_t * factor(),
@@ -274,11 +267,8 @@ mod tests {
                 Family::LockedC1Negative => assert!(c1 < 0.0, "{seed}: {c1}"),
                 _ => {}
             }
-            for (name, value) in s.params.named() {
-                let paper = match name {
-                    "m_h" => 2.0,
-                    _ => 1.0,
-                };
+            let paper = Params::default().named();
+            for ((name, value), (_, paper)) in s.params.named().into_iter().zip(paper) {
                 let f = value / paper;
                 assert!((PARAM_LOW..=PARAM_HIGH).contains(&f), "{seed} {name}: {f}");
             }

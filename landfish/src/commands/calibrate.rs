@@ -284,6 +284,29 @@ pub fn text(s: &Summary) -> String {
             num(e.margins[3]),
         ));
     }
+    for e in &s.engines {
+        for (what, list) in [
+            ("false alarms", &e.false_alarm_seeds),
+            ("findings", &e.finding_seeds),
+        ] {
+            if list.is_empty() {
+                continue;
+            }
+            let items: Vec<String> = list
+                .iter()
+                .map(|(seed, checks)| {
+                    let scenario = models::family::draw(*seed).name;
+                    if checks.is_empty() {
+                        format!("{scenario} (run failed)")
+                    } else {
+                        let names: Vec<&str> = checks.iter().map(|q| q.name()).collect();
+                        format!("{scenario} ({})", names.join(", "))
+                    }
+                })
+                .collect();
+            out.push_str(&format!("\n{} {what}: {}\n", e.engine, items.join("; ")));
+        }
+    }
     for e in s.engines.iter().filter(|e| !e.by_check.is_empty()) {
         let list: Vec<String> = e
             .by_check
@@ -327,7 +350,7 @@ pub fn text(s: &Summary) -> String {
         out.push_str(&format!("\nseed {seed}: {why}\n"));
     }
     out.push_str(&format!(
-        "\nwall time {:.0} s of all scenarios' evaluations summed, {} s per scenario\n",
+        "\nwall time {:.0} s summed over the scenarios' evaluations, {} s per scenario (scenarios run side by side, one per core: the study's elapsed time is about this sum over the cores)\n",
         s.wall_time,
         s.wall_time_per_scenario
             .map_or("-".to_string(), |t| format!("{t:.1}"))

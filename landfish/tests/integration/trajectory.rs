@@ -191,7 +191,7 @@ fn the_report_shows_a_trajectory_beside_the_engines() {
         .iter()
         .find(|s| s["name"] == "locked")
         .unwrap();
-    assert_eq!(locked["engines"]["my-sim"]["gates_passed"], true);
+    assert_eq!(locked["engines"]["my-sim"]["verdict"], "agrees");
     assert!(out.join("runs/locked/my-sim.csv").exists());
     let plot = fs::read_to_string(out.join("plots/locked-j_lt.svg")).unwrap();
     assert!(
