@@ -140,6 +140,25 @@ def test_compare_gives_the_clis_metrics_and_gates(cli, schema_validator):
     assert all(g["passed"] is None for g in gates if not g["judged"])
 
 
+def test_without_refinement_a_step_error_engine_is_inconclusive_unless_held(cli):
+    # rapier states a step error: without its runs at dt/2 and dt/4 no
+    # correctness check can be made; held to its stated accuracy, the
+    # figures decide. The same as the CLI's --no-refine and --hold-accuracy.
+    sc = landfish.load("locked")
+    sc.duration = 2.0
+    loose = landfish.compare(sc, engines=["rapier"], refine=False)
+    held = landfish.compare(sc, engines=["rapier"], refine=False, hold_accuracy=True)
+    assert loose["engines"]["rapier"]["verdict"] == "inconclusive"
+    assert held["engines"]["rapier"]["verdict"] == "agrees"
+    done = cli("compare", "--scenario", "locked", "--duration", "2", "--engines", "rapier",
+               "--no-refine", "--hold-accuracy", "--json", check=False)
+    assert done.returncode == 0, done.stderr
+    expected = json.loads(done.stdout)
+    assert without_run_facts(held) == without_run_facts(expected)
+    assert cli("compare", "--scenario", "locked", "--duration", "2", "--engines", "rapier",
+               "--no-refine", check=False).returncode == 4
+
+
 def test_export_mjcf_is_the_clis_file(cli, tmp_path):
     for target in ("mujoco", "mjx"):
         out = tmp_path / f"{target}.xml"
