@@ -162,7 +162,7 @@ pub fn study(seed: u64, subjects: &[Subject], plan: Plan) -> Result<Record, Comp
         )?;
         let mut engine = engine_record(&subject.name, &outcome);
         if matches!(engine.verdict, Verdict::Disagrees | Verdict::RunFailed) {
-            engine.persists = Some(persists(&scenario, subject, &outcome)?);
+            engine.persists = persists(&scenario, subject, &outcome)?;
         }
         if plan.mutants {
             for (size_index, &size) in SIZES.iter().enumerate() {
@@ -238,15 +238,23 @@ fn engine_record(name: &str, outcome: &EngineOutcome) -> EngineRecord {
 /// failed check persists where its value at dt/4 is at least half its
 /// value at dt: halfway, on a log scale, between staying and the slowest
 /// fall of a step error.
+///
+/// `None` where the reference cannot integrate the scenario at that step
+/// (a loop on the edge of running away): then the disagreement is neither
+/// a finding nor a false alarm, and the summary counts it apart.
 fn persists(
     scenario: &models::Scenario,
     subject: &Subject,
     at_dt: &EngineOutcome,
-) -> Result<bool, CompareError> {
+) -> Result<Option<bool>, CompareError> {
     let mut finer = scenario.clone();
     finer.dt /= 4.0;
     finer.validate()?;
-    let context = Context::new(&finer, Storage::Auto)?;
+    let context = match Context::new(&finer, Storage::Auto) {
+        Ok(c) => c,
+        Err(CompareError::Reference { .. }) => return Ok(None),
+        Err(e) => return Err(e),
+    };
     let outcome = context.judge(
         &EngineUnderTest {
             engine: (subject.build)(),
@@ -256,23 +264,25 @@ fn persists(
     )?;
     // A run that fails at dt fails at dt/4 too, or the step made it fail.
     if at_dt.failure.is_some() || outcome.failure.is_some() {
-        return Ok(outcome.failure.is_some());
+        return Ok(Some(outcome.failure.is_some()));
     }
-    Ok(at_dt
-        .gates
-        .iter()
-        .filter(|g| g.binding() && g.exceeded())
-        .any(|failed| {
-            outcome
-                .gates
-                .iter()
-                .find(|g| g.quantity() == failed.quantity() && g.judged())
-                .is_some_and(|g| {
-                    // A value that is not a number did not fall.
-                    let (finer, coarse) = (g.value(), failed.value());
-                    finer.is_nan() || coarse.is_nan() || finer >= 0.5 * coarse
-                })
-        }))
+    Ok(Some(
+        at_dt
+            .gates
+            .iter()
+            .filter(|g| g.binding() && g.exceeded())
+            .any(|failed| {
+                outcome
+                    .gates
+                    .iter()
+                    .find(|g| g.quantity() == failed.quantity() && g.judged())
+                    .is_some_and(|g| {
+                        // A value that is not a number did not fall.
+                        let (finer, coarse) = (g.value(), failed.value());
+                        finer.is_nan() || coarse.is_nan() || finer >= 0.5 * coarse
+                    })
+            }),
+    ))
 }
 
 fn mutant(
@@ -282,11 +292,17 @@ fn mutant(
     size: f64,
     (param, sign): (Param, f64),
 ) -> Result<MutantRecord, CompareError> {
+    // A reference that runs away with the parameter scaled by 1.5 depends
+    // on it.
+    let sensitive = match crate::power::sensitive(&context.scenario, &context.reference, param) {
+        Err(CompareError::Reference { .. }) => true,
+        other => other?,
+    };
     let mut record = MutantRecord {
         size,
         param: param.name().to_string(),
         sign,
-        sensitive: crate::power::sensitive(&context.scenario, &context.reference, param)?,
+        sensitive,
         detected: None,
         verdict: None,
         caught_by: None,
@@ -407,6 +423,10 @@ pub struct EngineSummary {
     /// Disagreements and failed runs that persisted at a quarter of the
     /// step.
     pub findings: usize,
+    /// Disagreements and failed runs that could not be re-judged at a
+    /// quarter of the step (the reference cannot integrate the scenario
+    /// there).
+    pub undecided: usize,
     pub inconclusive: usize,
     pub run_failures: usize,
     /// The scenarios of the false alarms and of the findings, with the
@@ -528,6 +548,10 @@ impl Summary {
                     agrees: count(&|e| e.verdict == Verdict::Agrees),
                     false_alarms: Rate::new(count(&|e| e.false_alarm()), decided),
                     findings: count(&|e| e.finding()),
+                    undecided: count(&|e| {
+                        matches!(e.verdict, Verdict::Disagrees | Verdict::RunFailed)
+                            && e.persists.is_none()
+                    }),
                     false_alarm_seeds: seeds(name, &|e| e.false_alarm()),
                     finding_seeds: seeds(name, &|e| e.finding()),
                     inconclusive,

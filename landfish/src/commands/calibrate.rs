@@ -265,10 +265,10 @@ pub fn text(s: &Summary) -> String {
             .join(", "),
         s.reference_failures.len()
     );
-    out.push_str("| engine | judged | agrees | false alarms | rate (95 % upper) | findings | inconclusive | run failed | margin q50 / q90 / q99 / max |\n|---|---|---|---|---|---|---|---|---|\n");
+    out.push_str("| engine | judged | agrees | false alarms | rate (95 % upper) | findings | undecided | inconclusive | run failed | margin q50 / q90 / q99 / max |\n|---|---|---|---|---|---|---|---|---|---|\n");
     for e in &s.engines {
         out.push_str(&format!(
-            "| {} | {} | {} | {} | {} ({}) | {} | {} | {} | {} / {} / {} / {} |\n",
+            "| {} | {} | {} | {} | {} ({}) | {} | {} | {} | {} | {} / {} / {} / {} |\n",
             e.engine,
             e.scenarios,
             e.agrees,
@@ -276,6 +276,7 @@ pub fn text(s: &Summary) -> String {
             pct(e.false_alarms.rate),
             pct(e.false_alarms.upper),
             e.findings,
+            e.undecided,
             e.inconclusive,
             e.run_failures,
             num(e.margins[0]),
