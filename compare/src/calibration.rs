@@ -209,10 +209,7 @@ fn draw_mutant(seed: u64, subjects: usize, size_index: usize) -> Drawn {
 
 fn engine_record(name: &str, outcome: &EngineOutcome) -> EngineRecord {
     let binding: Vec<_> = outcome.gates.iter().filter(|g| g.binding()).collect();
-    let closest = binding
-        .iter()
-        .filter(|g| g.judged() && !g.ratio().is_nan())
-        .max_by(|a, b| a.ratio().total_cmp(&b.ratio()));
+    let closest = crate::verdict::decisive(&outcome.gates);
     EngineRecord {
         engine: name.to_string(),
         verdict: outcome.verdict(),
@@ -324,11 +321,8 @@ fn mutant(
     let verdict = outcome.verdict();
     record.verdict = Some(verdict);
     record.detected = Some(matches!(verdict, Verdict::Disagrees | Verdict::RunFailed));
-    record.caught_by = outcome
-        .gates
-        .iter()
-        .filter(|g| g.binding() && g.exceeded())
-        .max_by(|a, b| a.ratio().total_cmp(&b.ratio()))
+    record.caught_by = crate::verdict::decisive(&outcome.gates)
+        .filter(|g| g.exceeded())
         .map(|g| g.quantity());
     Ok(record)
 }
@@ -431,8 +425,8 @@ pub struct EngineSummary {
     pub run_failures: usize,
     /// The scenarios of the false alarms and of the findings, with the
     /// checks that failed (none for a failed run).
-    pub false_alarm_seeds: Vec<(u64, Vec<Quantity>)>,
-    pub finding_seeds: Vec<(u64, Vec<Quantity>)>,
+    pub false_alarm_scenarios: Vec<(String, Vec<Quantity>)>,
+    pub finding_scenarios: Vec<(String, Vec<Quantity>)>,
     /// Per check: how often it raised a false alarm, and how often a
     /// finding.
     pub by_check: Vec<(Quantity, usize, usize)>,
@@ -493,17 +487,18 @@ impl Summary {
                 .flat_map(|r| r.engines.iter().filter(|e| e.engine == name))
                 .collect()
         };
-        let seeds = |name: &str, f: &dyn Fn(&EngineRecord) -> bool| -> Vec<(u64, Vec<Quantity>)> {
-            judged
-                .iter()
-                .flat_map(|r| {
-                    r.engines
-                        .iter()
-                        .filter(|e| e.engine == name && f(e))
-                        .map(|e| (r.seed, e.failed.clone()))
-                })
-                .collect()
-        };
+        let scenarios =
+            |name: &str, f: &dyn Fn(&EngineRecord) -> bool| -> Vec<(String, Vec<Quantity>)> {
+                judged
+                    .iter()
+                    .flat_map(|r| {
+                        r.engines
+                            .iter()
+                            .filter(|e| e.engine == name && f(e))
+                            .map(|e| (r.scenario.clone(), e.failed.clone()))
+                    })
+                    .collect()
+            };
         let engines = names
             .iter()
             .map(|name| {
@@ -552,8 +547,8 @@ impl Summary {
                         matches!(e.verdict, Verdict::Disagrees | Verdict::RunFailed)
                             && e.persists.is_none()
                     }),
-                    false_alarm_seeds: seeds(name, &|e| e.false_alarm()),
-                    finding_seeds: seeds(name, &|e| e.finding()),
+                    false_alarm_scenarios: scenarios(name, &|e| e.false_alarm()),
+                    finding_scenarios: scenarios(name, &|e| e.finding()),
                     inconclusive,
                     run_failures,
                     by_check,

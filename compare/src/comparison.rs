@@ -103,13 +103,6 @@ pub struct Comparison {
     pub engines: Vec<EngineOutcome>,
 }
 
-impl Comparison {
-    /// The verdicts of every engine.
-    pub fn verdicts(&self) -> impl Iterator<Item = Verdict> + '_ {
-        self.engines.iter().map(EngineOutcome::verdict)
-    }
-}
-
 /// What every engine of one scenario is measured against: the reference
 /// run, the closed loop's amplification and what the gates need of the
 /// reference; made once, used for any number of engines.

@@ -174,9 +174,7 @@ impl Quantity {
             Quantity::SettlingTime => "|settling time − reference's|",
         }
     }
-}
 
-impl Quantity {
     /// Its name in a verdict line: the serialised name in words.
     pub fn name(&self) -> &'static str {
         match self {
@@ -498,12 +496,12 @@ fn why_not(g: &Gate, scenario: &Scenario, e: &Evidence, accuracy: &Accuracy) -> 
         Quantity::TorqueError | Quantity::WorkEnergyResidual if e.metrics.torque.is_none() => {
             Some("the run has no hinge torque τ".to_string())
         }
-        // The position in per-step units carries over between steps for a
-        // first-order engine; for one at rounding level (no convergence to
-        // state, a correctness check) it is as absolute as its agreement,
-        // and neither has a basis at another dt. An accuracy figure of an engine with a stated order is scaled to
-        // the run's dt instead ([`at_dt`]).
-        Quantity::MomentumHeadingError | Quantity::HingeError | Quantity::PositionError
+        // The agreement and position of an engine at rounding level (its
+        // correctness claim, with no order to scale it by) have no basis at
+        // another dt: the position's per-step unit carries over only for a
+        // first-order engine. An accuracy figure of an engine with an order
+        // is scaled to the run's dt instead ([`at_dt`]).
+        Quantity::MomentumHeadingError | Quantity::PositionError
             if g.family == Family::Correctness =>
         {
             accuracy.stated_dt.and_then(|at| {
@@ -550,21 +548,21 @@ pub fn evaluate(
         .iter()
         .filter(|g| belongs(g, scenario, relative))
         .map(|g| {
-            let binding = g.family == Family::Correctness || policy.hold_accuracy;
-            match why_not(g, scenario, e, accuracy) {
-                Some(reason) => GateResult {
-                    quantity: g.quantity,
-                    family: g.family,
+            let m = match why_not(g, scenario, e, accuracy) {
+                Some(reason) => Measurement {
                     value: f64::NAN,
                     limit: f64::NAN,
-                    judged: false,
-                    passed: None,
-                    binding,
                     basis: g.bound.basis.to_string(),
                     not_judged: Some(reason),
                 },
-                None => judge(g, accuracy, scenario, e, binding),
-            }
+                None => measure(g, accuracy, scenario, e),
+            };
+            judge(
+                g,
+                m,
+                e,
+                g.family == Family::Correctness || policy.hold_accuracy,
+            )
         })
         .collect()
 }
@@ -578,14 +576,10 @@ struct Measurement {
     not_judged: Option<String>,
 }
 
-fn judge(
-    g: &Gate,
-    accuracy: &Accuracy,
-    scenario: &Scenario,
-    e: &Evidence,
-    binding: bool,
-) -> GateResult {
-    let m = match g.quantity {
+/// The check's value and limit on this run, and whether its own
+/// statistics let it be judged.
+fn measure(g: &Gate, accuracy: &Accuracy, scenario: &Scenario, e: &Evidence) -> Measurement {
+    match g.quantity {
         Quantity::MomentumHeadingError => agreement(g, accuracy, scenario, e),
         Quantity::MomentumHeadingRelative => relative_agreement(g, scenario, e),
         Quantity::PositionError => position(g, scenario, e),
@@ -610,7 +604,13 @@ fn judge(
         Quantity::TorqueError => torque(g, scenario, e),
         Quantity::WorkEnergyResidual => work_energy(g, scenario, e),
         q => outcome(g, q, e),
-    };
+    }
+}
+
+/// The one place a [`GateResult`] is made: `m` judged against its limit,
+/// unless it could not be made or its limit exceeds what the reference
+/// sweeps.
+fn judge(g: &Gate, m: Measurement, e: &Evidence, binding: bool) -> GateResult {
     let Measurement {
         value,
         limit,

@@ -94,7 +94,7 @@ pub fn line(outcome: &EngineOutcome, scenario: &str) -> String {
             .map(|g| format!("{} at {:.2} of its limit", g.quantity().name(), g.ratio()))
             .collect();
         out.push_str(&format!(", failed: {}", list.join(", ")));
-    } else if let Some(g) = closest(&binding) {
+    } else if let Some(g) = decisive(&outcome.gates) {
         out.push_str(&format!(
             ", closest: {} at {:.2} of its limit",
             g.quantity().name(),
@@ -137,13 +137,17 @@ pub fn line(outcome: &EngineOutcome, scenario: &str) -> String {
     out
 }
 
-/// The judged check nearest its limit.
-fn closest<'a>(gates: &[&'a GateResult]) -> Option<&'a GateResult> {
-    gates
-        .iter()
-        .filter(|g| g.judged() && g.ratio().is_finite())
-        .max_by(|a, b| a.ratio().total_cmp(&b.ratio()))
-        .copied()
+/// The binding check that decides the verdict: of those that failed, the
+/// one furthest past its limit (a value that is not a number counts as
+/// furthest); where none failed, the judged one nearest its limit.
+pub fn decisive(gates: &[GateResult]) -> Option<&GateResult> {
+    let largest = |keep: fn(&GateResult) -> bool| {
+        gates
+            .iter()
+            .filter(|g| g.binding() && keep(g))
+            .max_by(|a, b| a.ratio().total_cmp(&b.ratio()))
+    };
+    largest(GateResult::exceeded).or_else(|| largest(|g| g.judged() && g.ratio().is_finite()))
 }
 
 /// A not-judged reason's first clause, for grouping.

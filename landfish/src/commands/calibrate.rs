@@ -287,16 +287,15 @@ pub fn text(s: &Summary) -> String {
     }
     for e in &s.engines {
         for (what, list) in [
-            ("false alarms", &e.false_alarm_seeds),
-            ("findings", &e.finding_seeds),
+            ("false alarms", &e.false_alarm_scenarios),
+            ("findings", &e.finding_scenarios),
         ] {
             if list.is_empty() {
                 continue;
             }
             let items: Vec<String> = list
                 .iter()
-                .map(|(seed, checks)| {
-                    let scenario = models::family::draw(*seed).name;
+                .map(|(scenario, checks)| {
                     if checks.is_empty() {
                         format!("{scenario} (run failed)")
                     } else {

@@ -284,12 +284,7 @@ fn gate_cell(e: &EngineOutcome) -> String {
     // binding one judged closest to its limit.
     let binding: Vec<&GateResult> = e.gates.iter().filter(|g| g.binding()).collect();
     let counts = Counts::of(binding.iter().copied());
-    let decisive = binding.iter().find(|g| g.exceeded()).or_else(|| {
-        binding
-            .iter()
-            .filter(|g| g.judged() && g.ratio().is_finite())
-            .max_by(|a, b| a.ratio().total_cmp(&b.ratio()))
-    });
+    let decisive = compare::verdict::decisive(&e.gates);
     let headline = match decisive {
         Some(g) => format!(
             "{mark} {}/{} judged · {} at {:.2} of its limit",

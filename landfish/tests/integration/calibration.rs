@@ -16,7 +16,8 @@ const SUBSET: &str = "24";
 /// The known false alarm: MuJoCo's largest shadow window on
 /// `family-heading-1000017` (A = 1.6e4) extrapolates to 1.33e-2 against a
 /// limit of 6.7e-3, and falls by more than half at a quarter of the step.
-const KNOWN_FALSE_ALARMS: [(&str, u64, &str); 1] = [("mujoco", 1_000_017, "shadow_model_error")];
+const KNOWN_FALSE_ALARMS: [(&str, &str, &str); 1] =
+    [("mujoco", "family-heading-1000017", "shadow_model_error")];
 
 #[test]
 fn the_validation_subset_has_no_false_alarm_and_resumes() {
@@ -46,7 +47,7 @@ fn the_validation_subset_has_no_false_alarm_and_resumes() {
     assert_eq!(engines.len(), 3);
     for e in engines {
         let name = e["engine"].as_str().unwrap();
-        let alarms: Vec<(u64, String)> = e["false_alarm_seeds"]
+        let alarms: Vec<(String, String)> = e["false_alarm_scenarios"]
             .as_array()
             .unwrap()
             .iter()
@@ -57,13 +58,13 @@ fn the_validation_subset_has_no_false_alarm_and_resumes() {
                     .iter()
                     .map(|q| q.as_str().unwrap())
                     .collect();
-                (a[0].as_u64().unwrap(), checks.join(","))
+                (a[0].as_str().unwrap().to_string(), checks.join(","))
             })
             .collect();
-        let known: Vec<(u64, String)> = KNOWN_FALSE_ALARMS
+        let known: Vec<(String, String)> = KNOWN_FALSE_ALARMS
             .iter()
             .filter(|(engine, _, _)| *engine == name)
-            .map(|(_, seed, check)| (*seed, check.to_string()))
+            .map(|(_, scenario, check)| (scenario.to_string(), check.to_string()))
             .collect();
         assert_eq!(alarms, known, "{name}: {e}");
         let judged = e["scenarios"].as_u64().unwrap();
