@@ -11,7 +11,9 @@ use compare::{comparison, EngineUnderTest, Settings, Verdict};
 use models::Scenario;
 use rapier_model::{RapierEngine, RapierImpulseEngine, IMPULSE_ACCURACY, MULTIBODY_ACCURACY};
 
-use crate::common::{builtins, engines, random_closed_loop, random_open_loop, random_two_step};
+use crate::common::{
+    builtins, engines, random_closed_loop, random_open_loop, random_two_step, EXCESS_BAND,
+};
 
 /// The relative parameter error every mutant carries.
 const FACTOR: f64 = 1.02;
@@ -127,7 +129,7 @@ fn on_random_scenarios_the_defaults_agree_and_the_mutants_do_not() {
                     .expect("closed loops have the absolute agreement figure");
                 let measured = KNOWN_CLOSED_LOOP_EXCESS;
                 assert!(
-                    (agreement.ratio() / measured - 1.0).abs() < 0.05,
+                    (agreement.ratio() / measured - 1.0).abs() <= EXCESS_BAND,
                     "random-closed-22-0 rapier: agreement at {:.4} of its figure, measured {measured}",
                     agreement.ratio()
                 );
@@ -139,5 +141,7 @@ fn on_random_scenarios_the_defaults_agree_and_the_mutants_do_not() {
 }
 
 /// rapier's closed-loop agreement on random-closed-22-0 (10 s, A = 38) as a
-/// fraction of the figure rapier states (1e-3 × A): beyond it, as measured.
-const KNOWN_CLOSED_LOOP_EXCESS: f64 = 1.25;
+/// fraction of the figure rapier states (1e-3 × A): beyond it, as measured
+/// (4.789e-2 against 3.819e-2), held within [`EXCESS_BAND`] like every
+/// known excess.
+const KNOWN_CLOSED_LOOP_EXCESS: f64 = 1.2542;
