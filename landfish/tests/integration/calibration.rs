@@ -67,9 +67,10 @@ fn the_validation_subset_has_no_false_alarm_and_resumes() {
             .map(|(_, scenario, check)| (scenario.to_string(), check.to_string()))
             .collect();
         assert_eq!(alarms, known, "{name}: {e}");
-        let judged = e["scenarios"].as_u64().unwrap();
-        let inconclusive = e["inconclusive"].as_u64().unwrap();
-        assert!(judged >= 20 && inconclusive <= 2, "{e}");
+        // As measured: the reference integrates all 24, and every engine
+        // has a check it could fail on each.
+        assert_eq!(e["scenarios"], 24, "{e}");
+        assert_eq!(e["inconclusive"], 0, "{e}");
     }
     // --strict turns any false alarm into exit 3.
     let mut strict = args.to_vec();
