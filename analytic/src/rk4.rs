@@ -18,6 +18,7 @@ use crate::reduced::{pack, unpack, Reduced, ReducedSystem};
 /// for over a run's thousands of steps; RK4 itself sits five orders below.
 pub const RK4_ACCURACY: Accuracy = Accuracy {
     stated_dt: Some(models::STATED_DT),
+    measured_on_scenario: false,
     // Absolute: RK4's error is at rounding level (≤ 5e-14 open loop), not a
     // first-order engine's per-step defect.
     agreement_relative: None,

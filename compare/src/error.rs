@@ -23,4 +23,19 @@ pub enum CompareError {
         scenario: String,
         source: EngineError,
     },
+    /// A trajectory is judged like an engine, which needs the scenario at
+    /// twice its step, and the scenario has no such step.
+    #[error("judged like {engine}: the scenario cannot be run at twice its step ({dt} s), which the engine's figures are measured at: {why}")]
+    LikeStep {
+        engine: String,
+        dt: f64,
+        why: String,
+    },
+    /// The engine a trajectory is judged like gave nothing to judge it by.
+    #[error("judged like {engine}: {engine} at twice the step ({dt} s): {why}, so there is no figure to judge the trajectory by")]
+    LikeRun {
+        engine: String,
+        dt: f64,
+        why: String,
+    },
 }

@@ -153,6 +153,20 @@ pub enum Quantity {
 }
 
 impl Quantity {
+    /// Whether the quantity is an error per step: its value is an error
+    /// divided by dt (and by rates and lengths of the reference), so the
+    /// same error reads twice the value at half the step.
+    pub fn per_step(&self) -> bool {
+        matches!(
+            self,
+            Quantity::MomentumHeadingRelative
+                | Quantity::PositionError
+                | Quantity::LateralSlipRelative
+                | Quantity::TorqueError
+                | Quantity::WorkEnergyResidual
+        )
+    }
+
     /// How tables name it.
     pub fn label(&self) -> &'static str {
         match self {
@@ -691,7 +705,13 @@ fn at_dt(limit: f64, accuracy: &Accuracy, scenario: &Scenario, basis: &mut Strin
 fn agreement(g: &Gate, accuracy: &Accuracy, scenario: &Scenario, e: &Evidence) -> Measurement {
     let mut basis = g.bound.basis.to_string();
     let limit = at_dt(g.bound.limit, accuracy, scenario, &mut basis);
-    let limit = amplified(limit, scenario, e, &mut basis);
+    // A figure measured on this scenario already holds the closed loop's
+    // amplification.
+    let limit = if accuracy.measured_on_scenario {
+        limit
+    } else {
+        amplified(limit, scenario, e, &mut basis)
+    };
     Measurement {
         value: e.metrics.max_abs_error.momentum_heading(),
         limit,

@@ -17,7 +17,9 @@
 //!   one policy that turns an engine's measured accuracy into limits
 //!   ("settled" is [`models::Settle`]'s, one rule for the gates, the claims
 //!   and the sweeps); [`verdict`]: what they say of an engine, and the one
-//!   line that states it;
+//!   line that states it; [`like`]: the limits a trajectory made
+//!   elsewhere is judged by when it is judged like an engine, that engine's
+//!   own figures on the scenario at twice the step;
 //! - [`scales`]: the rates and lengths limits are stated in, so that they
 //!   carry over between scenarios;
 //! - [`comparison`]: one scenario on several engines, measured and judged;
@@ -55,6 +57,7 @@ pub mod extrapolation;
 pub mod figures;
 pub mod gait;
 pub mod gates;
+pub mod like;
 pub mod metrics;
 pub mod mutant;
 pub mod power;

@@ -162,20 +162,27 @@ pub fn selected_by(flag: &str, list: Option<&str>) -> Result<Vec<EngineUnderTest
             })
             .collect(),
     };
-    chosen
-        .into_iter()
-        .map(|c| match c.entry.role {
-            Role::Compared(accuracy) => Ok(EngineUnderTest {
-                engine: c.engine,
-                accuracy,
-            }),
-            Role::Reference => Err(CliError::Input(format!(
-                "{flag}: `{}` is the reference every engine is measured against, \
-                 and states no accuracy to judge it or a mutant of it by",
-                c.engine.name()
-            ))),
-        })
-        .collect()
+    chosen.into_iter().map(|c| compared(flag, c)).collect()
+}
+
+/// The engine called `name`, to be measured: refused where it is the
+/// reference (or a mutant of it).
+pub fn under_test(flag: &str, name: &str) -> Result<EngineUnderTest, CliError> {
+    compared(flag, by_name(flag, name)?)
+}
+
+fn compared(flag: &str, c: Chosen) -> Result<EngineUnderTest, CliError> {
+    match c.entry.role {
+        Role::Compared(accuracy) => Ok(EngineUnderTest {
+            engine: c.engine,
+            accuracy,
+        }),
+        Role::Reference => Err(CliError::Input(format!(
+            "{flag}: `{}` is the reference every engine is measured against, \
+             and states no accuracy to judge it or a mutant of it by",
+            c.engine.name()
+        ))),
+    }
 }
 
 /// An engine's plot colour, a mutant's that of its engine; names outside

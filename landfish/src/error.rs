@@ -53,6 +53,8 @@ impl From<CompareError> for CliError {
             CompareError::Scenario(e) => e.into(),
             CompareError::Steps(reason) => CliError::Input(format!("--dts: {reason}")),
             CompareError::Window(reason) => CliError::Input(format!("--window: {reason}")),
+            e @ CompareError::LikeStep { .. } => CliError::Input(format!("--like: {e}")),
+            e @ CompareError::LikeRun { .. } => CliError::Run(format!("--like: {e}")),
             e @ (CompareError::Reference { .. } | CompareError::Storage(_)) => {
                 CliError::Run(e.to_string())
             }

@@ -17,13 +17,13 @@ use models::{Accuracy, Measured, Sample, Scenario, State, Trajectory};
 use crate::engines;
 use crate::error::CliError;
 
-/// What a trajectory is judged by: an engine's stated accuracy, or one
-/// tolerance on the agreement.
-// One per command line: the 230-byte accuracy beside an f64 costs nothing.
-#[allow(clippy::large_enum_variant)]
-#[derive(Debug, Clone, Copy)]
+/// What a trajectory is judged by: what an engine reaches on the same
+/// scenario (`compare::like`), or one tolerance on the agreement.
+#[derive(Debug, Clone, PartialEq)]
 pub enum Judge {
-    Like(Accuracy),
+    /// `--like ENGINE`: the engine's name, checked (a registry engine or a
+    /// mutant of one, not the reference).
+    Like(String),
     Tolerance(f64),
 }
 
@@ -31,12 +31,10 @@ impl Judge {
     /// From `--like ENGINE` or `--tolerance X`, exactly one of them.
     pub fn new(like: Option<&str>, tolerance: Option<f64>) -> Result<Judge, CliError> {
         match (like, tolerance) {
-            (Some(like), None) => match engines::by_name("--like", like)?.entry.role {
-                engines::Role::Compared(accuracy) => Ok(Judge::Like(accuracy)),
-                engines::Role::Reference => Err(CliError::Input(format!(
-                    "--like: `{like}` is the reference, which states no accuracy to judge by"
-                ))),
-            },
+            (Some(like), None) => {
+                engines::under_test("--like", like)?;
+                Ok(Judge::Like(like.to_string()))
+            }
             (None, Some(x)) if x.is_finite() && x > 0.0 => Ok(Judge::Tolerance(x)),
             (None, Some(x)) => Err(CliError::Input(format!(
                 "--tolerance: {} must be a number > 0",
@@ -52,31 +50,44 @@ impl Judge {
         }
     }
 
+    /// The engine a trajectory is judged like, if it is.
+    pub fn like(&self) -> Option<&str> {
+        match self {
+            Judge::Like(name) => Some(name),
+            Judge::Tolerance(_) => None,
+        }
+    }
+
     /// What binds the trajectory's verdict: one judged `--like` an engine is
-    /// held to that engine's stated accuracy (it cannot be refined, so
-    /// that accuracy is all it can be judged by); one judged by a
-    /// tolerance, to that tolerance alone.
+    /// held to that engine's figures on the scenario (it cannot be refined,
+    /// so they are all it can be judged by); one judged by a tolerance, to
+    /// that tolerance alone.
     pub fn policy(&self) -> compare::Policy {
         compare::Policy {
             hold_accuracy: matches!(self, Judge::Like(_)),
         }
     }
 
-    /// The accuracy the trajectory in `path` is judged by: the engine's,
-    /// without the hinge gate where the file has no `hinge_error`; or the
-    /// tolerance on the agreement alone (the settling gate applies to
-    /// every run).
-    pub fn accuracy(&self, path: &Path) -> Accuracy {
-        match *self {
-            Judge::Like(mut accuracy) => {
+    /// The accuracy the trajectory in `path`, a run of `scenario`, is judged
+    /// by: what the engine reaches on `scenario` at twice its step (run
+    /// here), without the hinge check where the file has no `hinge_error`;
+    /// or the tolerance on the agreement alone (the settling check applies
+    /// to every run).
+    pub fn accuracy(&self, path: &Path, scenario: &Scenario) -> Result<Accuracy, CliError> {
+        match self {
+            Judge::Like(name) => {
+                let engine = engines::under_test("--like", name)?;
+                let mut accuracy =
+                    compare::like::accuracy(&engine, scenario, compare::Storage::Auto)?;
                 if !has_column(path, "hinge_error") {
                     accuracy.hinge_error = None;
                 }
-                accuracy
+                Ok(accuracy)
             }
-            Judge::Tolerance(x) => {
-                Accuracy::agreement_only(Measured::new(x, "given by --tolerance"))
-            }
+            Judge::Tolerance(x) => Ok(Accuracy::agreement_only(Measured::new(
+                *x,
+                "given by --tolerance",
+            ))),
         }
     }
 }

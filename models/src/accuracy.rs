@@ -31,6 +31,11 @@ pub struct Accuracy {
     /// another step (those in per-step units carry over); `None` for a
     /// limit that holds at any step (a user's own tolerance).
     pub stated_dt: Option<f64>,
+    /// The figures were measured on the very scenario and dt they judge
+    /// (a trajectory judged like an engine, `compare::like`): applied as
+    /// they are, not scaled by the closed loop's amplification as a figure
+    /// stated on the built-ins is.
+    pub measured_on_scenario: bool,
     /// Largest max |ΔJ_LT| (kg·m/s), |ΔJ_RW| (kg·m²/s), |Δθ| (rad) against
     /// the reference in open loop, at the built-ins' dt and scales: the
     /// project's open-loop target. The agreement gate of an engine that
@@ -80,6 +85,7 @@ impl Accuracy {
     pub const fn agreement_only(agreement: Measured) -> Accuracy {
         Accuracy {
             stated_dt: None,
+            measured_on_scenario: false,
             agreement,
             agreement_relative: None,
             position: None,

@@ -40,6 +40,7 @@ use models::{Accuracy, Convergence, Measured};
 ///   The bound, 1e-4, is 2.4 × the largest.
 pub const ACCURACY: Accuracy = Accuracy {
     stated_dt: Some(models::STATED_DT),
+    measured_on_scenario: false,
     // In units that carry over (max |Δq| / (dt·Ω·V_q), see
     // `Accuracy::agreement_relative`): measured 0.043–0.15 on the open-loop
     // built-ins and up to 0.29 on 8 random locked and sine scenarios (rapier's

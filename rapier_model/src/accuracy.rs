@@ -81,6 +81,7 @@ const WORK: Measured = Measured::new(3.0, "one step's lag of τ behind α: measu
 /// measured ≤ 2.8e-14 (two-step, 60 s).
 pub const MULTIBODY_ACCURACY: Accuracy = Accuracy {
     stated_dt: Some(models::STATED_DT),
+    measured_on_scenario: false,
     agreement: AGREEMENT,
     agreement_relative: Some(AGREEMENT_RELATIVE),
     position: Some(POSITION),
@@ -97,6 +98,7 @@ pub const MULTIBODY_ACCURACY: Accuracy = Accuracy {
 /// (heading-k10), 4e-9 (locked).
 pub const IMPULSE_ACCURACY: Accuracy = Accuracy {
     stated_dt: Some(models::STATED_DT),
+    measured_on_scenario: false,
     agreement: AGREEMENT,
     agreement_relative: Some(AGREEMENT_RELATIVE),
     position: Some(POSITION),

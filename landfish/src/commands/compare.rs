@@ -57,7 +57,9 @@ pub struct TrajectoryArgs {
     /// The trajectory's name in the output (default: the file's stem).
     #[arg(long, requires = "trajectory")]
     pub name: Option<String>,
-    /// Judge the trajectory by this engine's stated accuracy.
+    /// Judge the trajectory by what this engine reaches on the scenario at
+    /// twice the step (run here, and compared beside the trajectory with
+    /// its refinement).
     #[arg(
         long,
         value_name = "ENGINE",
@@ -76,13 +78,20 @@ pub struct TrajectoryArgs {
     pub tolerance: Option<f64>,
 }
 
+/// A trajectory read for judging, with what judges it.
+pub struct External {
+    pub run: Trajectory,
+    pub accuracy: Accuracy,
+    pub policy: Policy,
+    /// The engine it is judged like, which the comparison runs beside it.
+    pub like: Option<String>,
+}
+
 impl TrajectoryArgs {
-    /// The trajectory named and read, with the accuracy it is judged by;
-    /// `None` without --trajectory.
-    pub fn load(
-        &self,
-        scenario: &models::Scenario,
-    ) -> Result<Option<(Trajectory, Accuracy, Policy)>, CliError> {
+    /// The trajectory named and read, with the accuracy it is judged by
+    /// (for `--like`, the engine is run at twice the step here); `None`
+    /// without --trajectory.
+    pub fn load(&self, scenario: &models::Scenario) -> Result<Option<External>, CliError> {
         let Some(path) = &self.trajectory else {
             return Ok(None);
         };
@@ -96,18 +105,29 @@ impl TrajectoryArgs {
         };
         trajectory::check_name("--name", &name)?;
         let run = trajectory::read(path, &name, scenario)?;
-        Ok(Some((run, judge.accuracy(path), judge.policy())))
+        Ok(Some(External {
+            run,
+            accuracy: judge.accuracy(path, scenario)?,
+            policy: judge.policy(),
+            like: judge.like().map(str::to_string),
+        }))
     }
 }
 
 pub fn run(args: &CompareArgs) -> Result<(), CliError> {
     let scenario = args.scenario.load()?;
     let external = args.trajectory.load(&scenario)?;
-    // A trajectory is judged alone unless engines are asked for too.
-    let engines = match (&external, &args.engines) {
+    // A trajectory is judged alone, or beside the engine it is judged like,
+    // unless engines are asked for too.
+    let mut engines = match (&external, &args.engines) {
         (Some(_), None) => Vec::new(),
         _ => engines::selected(args.engines.as_deref())?,
     };
+    if let Some(like) = external.as_ref().and_then(|e| e.like.as_deref()) {
+        if !engines.iter().any(|e| e.engine.name() == like) {
+            engines.push(engines::under_test("--like", like)?);
+        }
+    }
     let settings = Settings {
         window: args.window,
         refine: !args.no_refine,
@@ -117,15 +137,19 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
         },
     };
     let mut result = comparison::run(&scenario, &engines, &settings)?;
-    if let Some((trajectory, accuracy, policy)) = external {
+    if let Some(external) = external {
         let context = comparison::Context::from_comparison(&result);
-        let name = trajectory.engine.clone();
+        let name = external.run.engine.clone();
         let policy = Policy {
-            hold_accuracy: policy.hold_accuracy || args.hold_accuracy,
+            hold_accuracy: external.policy.hold_accuracy || args.hold_accuracy,
         };
-        result
-            .engines
-            .push(context.judge_trajectory(&name, trajectory, &accuracy, &settings, policy)?);
+        result.engines.push(context.judge_trajectory(
+            &name,
+            external.run,
+            &external.accuracy,
+            &settings,
+            policy,
+        )?);
     }
     if args.json {
         output::to_stdout(json::comparison(&result).as_bytes())?;

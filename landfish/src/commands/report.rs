@@ -32,7 +32,8 @@ pub struct ReportArgs {
     /// beside the engines.
     #[arg(long, value_name = "SCENARIO:NAME=FILE")]
     pub trajectory: Vec<String>,
-    /// Judge the trajectories by this engine's stated accuracy.
+    /// Judge the trajectories by what this engine reaches on their
+    /// scenarios at twice the step (as `compare --like`).
     #[arg(long, value_name = "ENGINE", conflicts_with = "tolerance")]
     pub like: Option<String>,
     /// Judge the trajectories by one limit on max |ΔJ_LT|, |ΔJ_RW|, |Δθ|.
@@ -95,7 +96,7 @@ fn externals(args: &ReportArgs) -> Result<Vec<External>, CliError> {
             Ok(External {
                 scenario: scenario.to_string(),
                 run: trajectory::read(path, name, &s)?,
-                accuracy: judge.accuracy(path),
+                accuracy: judge.accuracy(path, &s)?,
                 policy: judge.policy(),
             })
         })

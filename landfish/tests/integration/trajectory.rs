@@ -47,9 +47,23 @@ fn a_correct_trajectory_agrees_and_a_wrong_one_does_not() {
     let engines = v["engines"].as_object().unwrap();
     assert_eq!(
         engines.keys().collect::<Vec<_>>(),
-        ["right"],
-        "judged alone"
+        ["mujoco", "right"],
+        "judged beside the engine it is judged like"
     );
+    // Its limits are MuJoCo's own figures on locked, not the ones MuJoCo
+    // states from the built-ins: the file is MuJoCo's run, so each of its
+    // figures is MuJoCo's at dt, at most half its limit (twice MuJoCo's
+    // figure at dt, or more where MuJoCo at 2·dt is worse).
+    for g in engines["right"]["gates"].as_array().unwrap() {
+        if g["family"] == "accuracy" && g["judged"] == true {
+            assert!(
+                g["basis"].as_str().unwrap().contains("at twice the step"),
+                "{g}"
+            );
+            let (value, limit) = (g["value"].as_f64().unwrap(), g["limit"].as_f64().unwrap());
+            assert!(value <= 0.5 * limit * (1.0 + 1e-12), "{g}");
+        }
+    }
     let gates: Vec<&str> = engines["right"]["gates"]
         .as_array()
         .unwrap()
@@ -66,6 +80,26 @@ fn a_correct_trajectory_agrees_and_a_wrong_one_does_not() {
     ] {
         assert!(gates.contains(&q), "{q} in {gates:?}");
     }
+    // A scenario stepped at its sample interval has no step twice its own
+    // on its grid, so nothing to judge by: one line naming the flag.
+    let fine = dir.path().join("fine.toml");
+    let locked = models::builtin("locked").unwrap();
+    let text = locked.to_toml().replace("dt = 0.001\n", "dt = 0.01\n");
+    assert_ne!(text, locked.to_toml(), "the dt line was rewritten");
+    fs::write(&fine, text).unwrap();
+    let o = landfish(&[
+        "compare",
+        "--scenario",
+        fine.to_str().unwrap(),
+        "--trajectory",
+        right.to_str().unwrap(),
+        "--like",
+        "mujoco",
+    ]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    assert!(e.contains("--like") && e.contains("twice its step"), "{e}");
     let o = compare(&wrong, &["--like", "mujoco", "--name", "suspect"]);
     assert_eq!(o.status.code(), Some(3), "{}", stdout(&o));
     assert!(stdout(&o).contains("suspect"));
