@@ -10,6 +10,7 @@ use std::collections::BTreeMap;
 use models::{Scenario, Trajectory};
 
 use crate::series::{correlation, max_abs_in, window};
+use crate::torque::SERVO_SETTLING;
 use models::Settle;
 
 /// "θ̇ → 0": the final |θ̇| is below this fraction of its largest value.
@@ -245,17 +246,32 @@ fn lyapunov_rate(runs: &Runs) -> Option<(bool, String)> {
     on_locked_runs(runs, |name, _, series| {
         let scale = series.iter().map(|x| x.2.abs()).fold(0.0, f64::max);
         // V̇ measured by central differences of V between samples, against
-        // eq. (12) at the middle sample.
-        let worst = series
-            .windows(3)
-            .map(|w| {
-                let measured = (w[2].1 - w[0].1) / (w[2].0 - w[0].0);
-                (measured - w[1].2).abs() / scale
-            })
-            .fold(0.0, f64::max);
+        // eq. (12) at the middle sample; outside the servos' settling after
+        // the start, as the torque check is. A servo without torque
+        // feed-forward starts from zero torque where a locked head needs
+        // its full torque at once, so the head moves a little in the first
+        // steps and the momenta jump by an amount of order dt (rapier-impulse
+        // on locked-c1-negative: 8.3e-5 in J_RW at dt = 1e-3, 4.3e-5 at
+        // 5e-4, 2.1e-5 at 2.5e-4): a first-order step error, which the
+        // model-error check sees converge, but one made within a step, so
+        // a difference quotient across it reads it as a rate. The settling's
+        // largest difference is reported apart, never dropped.
+        let differences = |settling: bool| {
+            series
+                .windows(3)
+                .filter(|w| (w[0].0 < SERVO_SETTLING) == settling)
+                .map(|w| {
+                    let measured = (w[2].1 - w[0].1) / (w[2].0 - w[0].0);
+                    (measured - w[1].2).abs() / scale
+                })
+                .fold(0.0, f64::max)
+        };
+        let (worst, settling) = (differences(false), differences(true));
         (
             worst <= LYAPUNOV_RATE,
-            format!("{name}: max |V̇ measured − eq. (12)| = {worst:.2e} of max |V̇| {scale:.3e}"),
+            format!(
+                "{name}: max |V̇ measured − eq. (12)| = {worst:.2e} of max |V̇| {scale:.3e} ({settling:.2e} within the servos' settling, the first {SERVO_SETTLING} s)"
+            ),
         )
     })
 }

@@ -9,7 +9,7 @@ use compare::claims::{claim_runs, judge};
 use crate::common::engines;
 
 #[test]
-fn the_lyapunov_claims_hold_on_rapier_and_are_measured_on_rapier_impulse() {
+fn the_lyapunov_claims_hold_on_both_rapier_engines_and_the_start_is_measured_apart() {
     for e in engines() {
         let runs: BTreeMap<_, _> = claim_runs()
             .into_iter()
@@ -21,10 +21,38 @@ fn the_lyapunov_claims_hold_on_rapier_and_are_measured_on_rapier_impulse() {
             .collect();
         for v in judge(&runs).iter().filter(|v| v.id.starts_with("lyapunov")) {
             println!("{}: {} {}: {}", e.engine.name(), v.id, v.holds, v.evidence);
-            // rapier-impulse's V̇ on locked-c1-negative departs from eq. (12)
-            // by 3.2e-2 of max |V̇| (measured), over the 1e-2 allowed.
-            let known = e.engine.name() == "rapier-impulse" && v.id == "lyapunov-rate";
-            assert_eq!(v.holds, !known, "{}: {v:?}", e.engine.name());
+            assert!(v.holds, "{}: {v:?}", e.engine.name());
+        }
+        // The start's jump of rapier-impulse's momenta (its servo building
+        // the locked head's torque from zero) stays measured: within the
+        // servos' settling its V̇ departs from eq. (12) by 3.2e-2 of max |V̇|
+        // (measured), over the 1e-2 the rate claim allows outside it.
+        if e.engine.name() == "rapier-impulse" {
+            let rate = judge(&runs)
+                .into_iter()
+                .find(|v| v.id == "lyapunov-rate")
+                .expect("the rate claim is judged");
+            let settling = settling_departure(&rate.evidence, "locked-c1-negative-120s");
+            assert!(
+                settling > compare::claims::LYAPUNOV_RATE,
+                "{settling} in {}",
+                rate.evidence
+            );
         }
     }
+}
+
+/// The departure within the servos' settling the rate claim reports for
+/// the run `name`.
+fn settling_departure(evidence: &str, name: &str) -> f64 {
+    let part = evidence
+        .split("; ")
+        .find(|p| p.starts_with(&format!("{name}:")))
+        .unwrap_or_else(|| panic!("{name} in {evidence}"));
+    let (_, after) = part.rsplit_once('(').expect("the settling's figure");
+    after
+        .split_whitespace()
+        .next()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("a number in {part}"))
 }
