@@ -1,6 +1,6 @@
 //! The Python package's tests, a stage of `cargo xtask test`: `python/`
 //! installed into the shared virtual environment (`target/python-venv`)
-//! the way the README tells users to, `pip install ./python` (with the
+//! the way docs/python.md tells users to, `pip install ./python` (with the
 //! pinned maturin already there instead of a fresh build environment, so
 //! that nothing but PyPI's pinned files is fetched), then `pytest
 //! python/tests` against the release `landfish` binary.
