@@ -12,7 +12,7 @@
 //!   file and trace (xtask/python/mujoco_trajectory.py) to
 //!   [`REPLAY_TOLERANCE`]: the file means the same to both simulators.
 //!
-//! The agreement is printed for the README's table. `cargo xtask report`
+//! The agreement is printed for docs/mujoco-model.md's MJX table. `cargo xtask report`
 //! puts the same replays into the report ([`report_args`]).
 
 use std::fs;

@@ -1,7 +1,8 @@
 //! The paper's claims on the analytic engines. Every claim must hold except
-//! the ones listed in `KNOWN_NOT_HOLDING`, which the README reports as
-//! findings with these same numbers; if one of them starts to hold, or any
-//! other stops holding, this test fails and the README must be revisited.
+//! the ones listed in `KNOWN_NOT_HOLDING`, which the README's known limits
+//! list and docs/results.md (*The paper's claims*) reports with these same
+//! numbers; if one of them starts to hold, or any other stops holding, this
+//! test fails and both must be revisited.
 
 use std::collections::BTreeMap;
 
