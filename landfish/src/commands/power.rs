@@ -37,6 +37,10 @@ pub fn run(args: &PowerArgs) -> Result<(), CliError> {
     // Validate every name (and refuse the reference) before any work.
     let selected = engines::selected(Some(&names.join(",")))?;
     let context = Context::new(&scenario, compare::Storage::Auto)?;
+    // A search per engine, parameter and sign, minutes in all: the bar
+    // counts the parameters searched.
+    let bar = crate::report::progress_bar("parameters");
+    bar.set_length((selected.len() * compare::mutant::Param::ALL.len()) as u64);
     let mut results = Vec::new();
     for (name, under_test) in names.iter().zip(&selected) {
         let build = || {
@@ -49,9 +53,10 @@ pub fn run(args: &PowerArgs) -> Result<(), CliError> {
             &build,
             &under_test.accuracy,
             &Settings::default(),
-            &|| {},
+            &|| bar.inc(1),
         )?);
     }
+    bar.finish_and_clear();
     let out = if args.json {
         crate::json::pretty(crate::json::stamped_list(
             "power",

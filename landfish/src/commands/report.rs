@@ -159,6 +159,16 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
         dir.join("index.html").display(),
         start.elapsed().as_secs_f64()
     );
+    let stages: Vec<String> = results
+        .stages
+        .iter()
+        .map(|(name, time)| format!("{name} {:.1} s", time.as_secs_f64()))
+        .collect();
+    eprintln!(
+        "stages, side by side on {} threads: {}",
+        rayon::current_num_threads(),
+        stages.join(", ")
+    );
     if args.strict && against > 0 {
         return Err(CliError::GateFailed(format!(
             "{against} engine runs disagree or did not finish"

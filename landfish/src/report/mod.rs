@@ -14,6 +14,7 @@ pub mod target;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
 use compare::claims::{self, Verdict};
 use compare::comparison::Context;
@@ -49,6 +50,16 @@ pub struct Results {
     pub provenance: crate::provenance::Provenance,
     /// The stored calibration study, where there is one ([`stored_studies`]).
     pub calibration: Vec<StoredStudy>,
+    /// How long each stage took, in the order run; stages run side by side,
+    /// so the times overlap.
+    pub stages: Vec<(&'static str, Duration)>,
+}
+
+/// `f`'s result and how long it took.
+fn timed<T>(f: impl FnOnce() -> T) -> (T, Duration) {
+    let start = Instant::now();
+    let out = f();
+    (out, start.elapsed())
 }
 
 /// One seed set's stored calibration study: its table and what made it.
@@ -136,30 +147,42 @@ pub fn collect(
     let (shared_claims, own_claims): (Vec<_>, Vec<_>) = claims::claim_runs()
         .into_iter()
         .partition(|(_, s)| scenarios.contains(s));
+    let power_asked = power.is_some();
     let runs_then_judged = || -> Result<_, CliError> {
-        let (comparisons, own_runs) = rayon::join(
-            || run_comparisons(&scenarios, compared, progress),
-            || run_claims(&judged, &own_claims, progress),
+        let ((comparisons, compared_time), (own_runs, own_time)) = rayon::join(
+            || timed(|| run_comparisons(&scenarios, compared, progress)),
+            || timed(|| run_claims(&judged, &own_claims, progress)),
         );
         let comparisons = comparisons?;
-        let (claims, studies) = rayon::join(
-            || judge_claims(&judged, own_runs, &shared_claims, &comparisons, progress),
-            || run_studies(compared, &comparisons, progress),
+        let ((claims, judged_time), (studies, studies_time)) = rayon::join(
+            || timed(|| judge_claims(&judged, own_runs, &shared_claims, &comparisons, progress)),
+            || timed(|| run_studies(compared, &comparisons, progress)),
         );
-        Ok((comparisons, claims, studies?))
+        let stages = vec![
+            ("comparisons", compared_time),
+            ("claims", own_time + judged_time),
+            ("convergence studies", studies_time),
+        ];
+        Ok((comparisons, claims, studies?, stages))
     };
-    let ((judged_runs, sweeps), power) = rayon::join(
+    let ((judged_runs, (sweeps, sweeps_time)), (power, power_time)) = rayon::join(
         || {
             rayon::join(runs_then_judged, || {
-                sweeps::run(&sweep_engines, &|| progress.inc(1))
+                timed(|| sweeps::run(&sweep_engines, &|| progress.inc(1)))
             })
         },
-        || match power {
-            Some(names) => run_power(&scenarios, names, progress),
-            None => Ok(Vec::new()),
+        || {
+            timed(|| match power {
+                Some(names) => run_power(&scenarios, names, progress),
+                None => Ok(Vec::new()),
+            })
         },
     );
-    let (comparisons, claims, studies) = judged_runs?;
+    let (comparisons, claims, studies, mut stages) = judged_runs?;
+    stages.push(("sweeps", sweeps_time));
+    if power_asked {
+        stages.push(("power", power_time));
+    }
     Ok(Results {
         comparisons,
         claims,
@@ -168,6 +191,7 @@ pub fn collect(
         sweeps: sweeps?,
         provenance,
         calibration: Vec::new(),
+        stages,
     })
 }
 
