@@ -33,6 +33,10 @@ pub enum Control {
     TwoStep { stages: Vec<Stage> },
 }
 
+/// The most stages a two-step controller may have: the paper's has two;
+/// 100,000 took 11 s to validate.
+pub const MAX_STAGES: usize = 1000;
+
 /// One stage of a [`Control::TwoStep`] controller: active from the end of
 /// the previous stage (or t = 0) to its own `until`; the last stage has
 /// none.
@@ -296,13 +300,13 @@ fn validate_stages(stages: &[Stage]) -> Result<(), ModelError> {
             "two_step needs at least one [[control.stages]] table",
         ));
     }
-    if stages.len() > crate::scenario::MAX_STAGES {
+    if stages.len() > MAX_STAGES {
         return Err(ModelError::invalid(
             "control.stages",
             format!(
                 "{} stages, more than the limit of {}",
                 stages.len(),
-                crate::scenario::MAX_STAGES
+                MAX_STAGES
             ),
         ));
     }

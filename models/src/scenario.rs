@@ -29,9 +29,6 @@ pub const MAX_STEPS: u64 = 100_000_000;
 pub const MAX_SAMPLES: u64 = 10_000_000;
 /// The largest scenario file read (bytes). The built-ins are under 700.
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
-/// The most stages a two-step controller may have: the paper's has two;
-/// 100,000 took 11 s to validate.
-pub const MAX_STAGES: usize = 1000;
 
 /// A complete, runnable scenario. Times in s.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
