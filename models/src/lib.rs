@@ -20,9 +20,10 @@
 //! - [`keys`]: dotted keys into a scenario's TOML, for sweeps' axes and
 //!   the Python package's edits;
 //! - [`Engine`] and [`run`]: the interface every engine implements and the
-//!   loop that samples it; [`Recorded`]: a finished run's samples wherever
-//!   they are kept; [`Accuracy`]: what an engine states of its own
-//!   measured accuracy, for the comparison to judge it by.
+//!   loop that samples it; [`Sample`]: one output row and its columns;
+//!   [`Recorded`]: a finished run's samples wherever they are kept;
+//!   [`Accuracy`]: what an engine states of its own measured accuracy, for
+//!   the comparison to judge it by.
 //!
 //! Engines depend on this crate and on nothing of each other.
 
@@ -36,6 +37,7 @@ pub mod keys;
 pub mod momentum;
 pub mod params;
 pub mod recorded;
+pub mod sample;
 pub mod scenario;
 pub mod schedule;
 pub mod settle;
@@ -46,7 +48,7 @@ pub mod torque;
 pub use accuracy::{Accuracy, Convergence, Measured, STATED_DT};
 pub use control::{Control, Law, Stage, Until};
 pub use engine::{
-    check_limits, run, run_each, run_until, Engine, EngineError, Sample, Simulation, Trajectory,
+    check_limits, run, run_each, run_until, Engine, EngineError, Simulation, Trajectory,
     HINGE_LIMIT, SLIP_LIMIT,
 };
 pub use error::ModelError;
@@ -54,6 +56,7 @@ pub use hinge::{CommandStep, HingeCommand};
 pub use momentum::{Momenta, TailVelocity};
 pub use params::Params;
 pub use recorded::Recorded;
+pub use sample::Sample;
 pub use scenario::{builtin, builtin_names, Initial, Scenario};
 pub use schedule::{Schedule, Switch, SwitchCause};
 pub use settle::{Settle, SettleClock};

@@ -2,7 +2,8 @@
 //! [`Trajectory`]) or elsewhere, for runs too long to hold (the
 //! comparison's store keeps those in a temporary file).
 
-use crate::engine::{Sample, Trajectory};
+use crate::engine::Trajectory;
+use crate::sample::Sample;
 use crate::schedule::Switch;
 
 /// A finished run: its samples in time order, read as often as needed.

@@ -8,7 +8,7 @@
 
 use std::borrow::Borrow;
 
-use crate::engine::Sample;
+use crate::sample::Sample;
 use crate::state::State;
 
 /// The rule: |θ − θ_d| < `band` (rad) and |θ̇| < `rate` (rad/s), for `hold`
