@@ -37,6 +37,7 @@ pub mod keys;
 pub mod momentum;
 pub mod params;
 pub mod recorded;
+mod resolve;
 pub mod sample;
 pub mod scenario;
 pub mod schedule;

@@ -151,31 +151,6 @@ impl Scenario {
         Scenario::from_toml(&text, &path.display().to_string())
     }
 
-    /// A built-in name, or else a path to a TOML file.
-    pub fn resolve(name_or_path: &str) -> Result<Scenario, ModelError> {
-        let path = Path::new(name_or_path);
-        if let Some(scenario) = builtin(name_or_path).or_else(|| crate::family::named(name_or_path))
-        {
-            if path.exists() {
-                return Err(ModelError::invalid(
-                    "scenario",
-                    format!(
-                        "`{name_or_path}` is both a built-in and a file here; \
-                         write ./{name_or_path} for the file"
-                    ),
-                ));
-            }
-            return Ok(scenario);
-        }
-        if path.exists() {
-            return Scenario::from_file(path);
-        }
-        Err(ModelError::UnknownScenario(
-            name_or_path.to_string(),
-            builtin_names().join(", "),
-        ))
-    }
-
     /// Serializes back to the shared TOML schema.
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("a scenario always serializes")
