@@ -18,7 +18,6 @@ use crate::reference;
 use crate::scales::{motion_rate, path_length, variation};
 use crate::shadow::{self, Shadow};
 use crate::store::{Kept, Storage};
-use crate::verdict::Verdict;
 
 /// An engine to be measured, with the accuracy it states of itself.
 pub struct EngineUnderTest {
@@ -50,13 +49,6 @@ pub struct EngineOutcome {
     /// a comparison's memory stays that of the runs it is measuring.
     #[serde(skip)]
     pub finer: Vec<FinerRun>,
-}
-
-impl EngineOutcome {
-    /// What the run's checks say, derived from them.
-    pub fn verdict(&self) -> Verdict {
-        Verdict::of(&self.gates, self.failure.is_some())
-    }
 }
 
 /// One of an engine's runs at a finer step than the scenario's.

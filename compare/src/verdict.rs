@@ -43,6 +43,14 @@ impl Verdict {
     }
 }
 
+impl EngineOutcome {
+    /// What the run's checks say, derived from them. Defined here, beside
+    /// [`Verdict::of`], so that `comparison` need not know verdicts.
+    pub fn verdict(&self) -> Verdict {
+        Verdict::of(&self.gates, self.failure.is_some())
+    }
+}
+
 /// How many checks were judged and how many were not.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 pub struct Counts {
