@@ -58,7 +58,7 @@ pub fn animation(title: &str, params: &Params, runs: &[&Trajectory]) -> String {
         svg,
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{WIDTH}\" height=\"{HEIGHT}\" viewBox=\"0 0 {WIDTH} {HEIGHT}\" class=\"animation\">"
     );
-    let _ = writeln!(svg, "<title>{}</title>", super::html::escape(title));
+    let _ = writeln!(svg, "<title>{}</title>", super::markup::escape(title));
     let _ = writeln!(
         svg,
         "<rect width=\"{WIDTH}\" height=\"{HEIGHT}\" fill=\"white\"/>"
@@ -66,7 +66,7 @@ pub fn animation(title: &str, params: &Params, runs: &[&Trajectory]) -> String {
     let _ = writeln!(
         svg,
         "<text x=\"10\" y=\"20\" font-family=\"sans-serif\" font-size=\"15\">{}</text>",
-        super::html::escape(title)
+        super::markup::escape(title)
     );
     let duration = runs.first().map_or(0.0, |t| t.last().state.t);
     for (i, run) in runs.iter().enumerate() {
@@ -143,7 +143,7 @@ pub fn animation(title: &str, params: &Params, runs: &[&Trajectory]) -> String {
             "<text x=\"{:.0}\" y=\"{}\" font-family=\"sans-serif\" font-size=\"13\" fill=\"{color}\">{}</text>",
             WIDTH - 170.0,
             20 + 16 * i,
-            super::html::escape(&run.engine),
+            super::markup::escape(&run.engine),
         );
     }
     // The time readout: one text a slot, visible in its slot only; the

@@ -5,6 +5,7 @@ use std::fmt::Write;
 
 use models::Trajectory;
 
+use super::markup::{escape, figure};
 use super::plots;
 use super::Results;
 use crate::table::sci;
@@ -94,20 +95,6 @@ fn runs_of(c: &Comparison) -> Vec<&Trajectory> {
     let mut runs = vec![super::reference_of(c)];
     runs.extend(c.engines.iter().filter_map(|e| e.trajectory.as_ref()));
     runs
-}
-
-pub(super) fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
-
-pub(super) fn figure<'a>(figures: &'a [(String, String)], name: &str) -> &'a str {
-    figures
-        .iter()
-        .find(|(n, _)| n == name)
-        .map(|(_, svg)| svg.trim_start_matches(|c| c != '<'))
-        .unwrap_or("")
 }
 
 const STYLE: &str = "body{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;color:#222}

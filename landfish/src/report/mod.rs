@@ -8,6 +8,7 @@
 
 mod animation;
 mod html;
+mod markup;
 mod plots;
 pub mod sweeps;
 pub mod target;

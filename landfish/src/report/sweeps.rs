@@ -8,7 +8,7 @@ use std::fmt::Write;
 use models::Sweep;
 use rayon::prelude::*;
 
-use super::html::escape;
+use super::markup::escape;
 use super::plots::{self, Heatmap};
 use crate::error::CliError;
 use crate::sweep::cells::{Header, Row, Status};
@@ -255,7 +255,7 @@ fn gaits_section(h: &mut String, result: &SweepResult, figures: &[(String, Strin
         let _ = writeln!(
             h,
             "<figure>{}<figcaption>{} on the reference over Φ and ω: brighter is larger.</figcaption></figure>",
-            super::html::figure(figures, &format!("{}-{name}", s.name)),
+            super::markup::figure(figures, &format!("{}-{name}", s.name)),
             name
         );
     }
@@ -265,7 +265,7 @@ fn gaits_section(h: &mut String, result: &SweepResult, figures: &[(String, Strin
             let _ = writeln!(
                 h,
                 "<figure>{}<figcaption>{}'s error on {name}: brighter is a larger error; a bright corner is where the engine departs.</figcaption></figure>",
-                super::html::figure(figures, &format!("{}-{name}-{engine}", s.name)),
+                super::markup::figure(figures, &format!("{}-{name}-{engine}", s.name)),
                 escape(engine)
             );
         }
@@ -354,7 +354,7 @@ fn design_section(h: &mut String, result: &SweepResult, figures: &[(String, Stri
         let _ = writeln!(
             h,
             "<figure>{}<figcaption>Where {} succeeds, and how soon it settles (darker is sooner); grey does not succeed.</figcaption></figure>",
-            super::html::figure(figures, &format!("{}-settling-{engine}", s.name)),
+            super::markup::figure(figures, &format!("{}-settling-{engine}", s.name)),
             escape(engine)
         );
     }
