@@ -1,0 +1,7 @@
+//! xtask's integration tests, in one binary: the workspace's architecture
+//! rules (ARCHITECTURE.md), checked from its sources and `cargo metadata`
+//! without compiling any engine.
+
+mod module_cycles;
+mod rust_source;
+mod workspace;
