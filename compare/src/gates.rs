@@ -45,9 +45,10 @@
 //!
 //! A check that cannot be made is *not judged* and says why
 //! ([`GateResult::not_judged`]): an extrapolation outside the asymptotic
-//! range, no runs at dt/2 and dt/4 (a trajectory made elsewhere, or
-//! `--no-refine`), a column the run lacks, a limit wider than the range the
-//! reference sweeps (it could not fail). It never counts as a pass.
+//! range, no runs at dt/2 and dt/4 (a trajectory made elsewhere, or a
+//! comparison made without them), a column the run lacks, a limit wider
+//! than the range the reference sweeps (it could not fail). It never counts
+//! as a pass.
 
 use models::{Accuracy, Measured, Scenario};
 use serde::{Deserialize, Serialize};
@@ -489,7 +490,7 @@ fn belongs(g: &Gate, scenario: &Scenario, relative_agreement: bool) -> bool {
 fn why_not(g: &Gate, scenario: &Scenario, e: &Evidence, accuracy: &Accuracy) -> Option<String> {
     let no_refinement = || {
         e.refinement.is_none().then(|| {
-            "no runs at dt/2 and dt/4 (a trajectory made elsewhere, --no-refine, or a run judged at dt alone)".to_string()
+            "no runs at dt/2 and dt/4 (a trajectory made elsewhere, a comparison made without them, or a run judged at dt alone)".to_string()
         })
     };
     match g.quantity {
