@@ -2,6 +2,8 @@
 //! rules (ARCHITECTURE.md), checked from its sources and `cargo metadata`
 //! without compiling any engine.
 
+mod compare_flags;
+mod crate_dependencies;
 mod module_cycles;
 mod rust_source;
 mod workspace;
