@@ -29,9 +29,6 @@ pub const MAX_STEPS: u64 = 100_000_000;
 pub const MAX_SAMPLES: u64 = 10_000_000;
 /// The largest scenario file read (bytes). The built-ins are under 700.
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
-/// The most stages a two-step controller may have: the paper's has two;
-/// 100,000 took 11 s to validate.
-pub const MAX_STAGES: usize = 1000;
 
 /// A complete, runnable scenario. Times in s.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -152,31 +149,6 @@ impl Scenario {
             reason,
         })?;
         Scenario::from_toml(&text, &path.display().to_string())
-    }
-
-    /// A built-in name, or else a path to a TOML file.
-    pub fn resolve(name_or_path: &str) -> Result<Scenario, ModelError> {
-        let path = Path::new(name_or_path);
-        if let Some(scenario) = builtin(name_or_path).or_else(|| crate::family::named(name_or_path))
-        {
-            if path.exists() {
-                return Err(ModelError::invalid(
-                    "scenario",
-                    format!(
-                        "`{name_or_path}` is both a built-in and a file here; \
-                         write ./{name_or_path} for the file"
-                    ),
-                ));
-            }
-            return Ok(scenario);
-        }
-        if path.exists() {
-            return Scenario::from_file(path);
-        }
-        Err(ModelError::UnknownScenario(
-            name_or_path.to_string(),
-            builtin_names().join(", "),
-        ))
     }
 
     /// Serializes back to the shared TOML schema.
