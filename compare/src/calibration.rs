@@ -33,7 +33,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::comparison::{Context, EngineOutcome, EngineUnderTest, Settings};
+use crate::comparison::{Context, EngineOutcome, EngineUnderTest, Settings, Steps};
 use crate::error::CompareError;
 use crate::gates::Quantity;
 use crate::mutant::{Mutant, Param};
@@ -64,6 +64,10 @@ pub struct Record {
     /// not; then `engines` is empty.
     pub reference_failure: Option<String>,
     pub engines: Vec<EngineRecord>,
+    /// The steps every comparison was refined with (records written before
+    /// the choice existed were refined by halving).
+    #[serde(default)]
+    pub steps: Steps,
     /// Wall time of the scenario's whole evaluation (s).
     pub wall_time: f64,
 }
@@ -125,6 +129,8 @@ pub struct MutantRecord {
 pub struct Plan {
     /// Judge the mutants too (else only the engines at their defaults).
     pub mutants: bool,
+    /// The steps every comparison of the study refines with.
+    pub steps: Steps,
 }
 
 /// The scenario of `seed`, every subject at its defaults and, where
@@ -140,6 +146,7 @@ pub fn study(seed: u64, subjects: &[Subject], plan: Plan) -> Result<Record, Comp
         duration: scenario.duration,
         reference_failure: None,
         engines: Vec::new(),
+        steps: plan.steps,
         wall_time: 0.0,
     };
     let context = match Context::new(&scenario, Storage::Auto) {
@@ -151,7 +158,10 @@ pub fn study(seed: u64, subjects: &[Subject], plan: Plan) -> Result<Record, Comp
         }
         Err(e) => return Err(e),
     };
-    let settings = Settings::default();
+    let settings = Settings {
+        steps: plan.steps,
+        ..Settings::default()
+    };
     for (index, subject) in subjects.iter().enumerate() {
         let outcome = context.judge(
             &EngineUnderTest {
@@ -162,7 +172,7 @@ pub fn study(seed: u64, subjects: &[Subject], plan: Plan) -> Result<Record, Comp
         )?;
         let mut engine = engine_record(&subject.name, &outcome);
         if matches!(engine.verdict, Verdict::Disagrees | Verdict::RunFailed) {
-            engine.persists = persists(&scenario, subject, &outcome)?;
+            engine.persists = persists(&scenario, subject, &outcome, &settings)?;
         }
         if plan.mutants {
             for (size_index, &size) in SIZES.iter().enumerate() {
@@ -243,6 +253,7 @@ fn persists(
     scenario: &models::Scenario,
     subject: &Subject,
     at_dt: &EngineOutcome,
+    settings: &Settings,
 ) -> Result<Option<bool>, CompareError> {
     let mut finer = scenario.clone();
     finer.dt /= 4.0;
@@ -257,7 +268,7 @@ fn persists(
             engine: (subject.build)(),
             accuracy: subject.accuracy,
         },
-        &Settings::default(),
+        settings,
     )?;
     // A run that fails at dt fails at dt/4 too, or the step made it fail.
     if at_dt.failure.is_some() || outcome.failure.is_some() {

@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use crate::amplification::amplification;
 use crate::error::CompareError;
-use crate::extrapolation::{self, Scalar};
+use crate::extrapolation::{self, Levels, Scalar};
 use crate::gates::{
     self, Evidence, GateResult, Kind, OutcomeConvergence, Policy, ReferenceFacts, Refinement,
 };
@@ -60,14 +60,31 @@ pub struct FinerRun {
     pub wall_time: Duration,
 }
 
+/// Which steps a refinement runs beside the scenario's dt.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Steps {
+    /// dt/2 and dt/4: six runs' cost on top of the run at dt.
+    #[default]
+    Halving,
+    /// Two coarser multiples of dt on the sample grid
+    /// ([`Levels::coarse`]: 5·dt and 2·dt on the built-ins' grid), 0.7 of a
+    /// run; where they are not in the asymptotic range, a run fails or the
+    /// grid has none, dt/2 and dt/4 as well, and the refinement says why.
+    Coarse,
+}
+
 /// How a comparison is made.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Settings {
     /// Shadow window length (s); a whole number of the scenario's samples.
     pub window: f64,
-    /// Also run each engine that states its convergence at dt/2 and dt/4,
-    /// for the model-error gates (7× the engine's run time).
+    /// Also run each engine that states its convergence at two more steps,
+    /// for the model-error gates.
     pub refine: bool,
+    /// Which two steps: dt/2 and dt/4 (7× the engine's run time), or
+    /// coarser ones where they serve.
+    pub steps: Steps,
     /// Where the runs are kept while they are measured.
     pub storage: Storage,
     /// Which checks decide the verdict beyond the correctness checks.
@@ -79,6 +96,7 @@ impl Default for Settings {
         Settings {
             window: crate::shadow::DEFAULT_WINDOW,
             refine: true,
+            steps: Steps::Halving,
             storage: Storage::Auto,
             policy: Policy::default(),
         }
@@ -346,9 +364,12 @@ fn failed(engine: &dyn Engine, failure: String) -> EngineOutcome {
     }
 }
 
-/// Runs the engine at dt/2 and dt/4 beside its run at dt, for the model
-/// error of its trajectory and of its shadow windows; the two runs are
-/// returned too where they are in memory.
+/// Runs the engine at the refinement's other two steps beside its run at
+/// dt, for the model error of its trajectory and of its shadow windows:
+/// dt/2 and dt/4, or, with [`Steps::Coarse`], two coarser steps on the
+/// sample grid, falling back to dt/2 and dt/4 (and saying why) where those
+/// are not in the asymptotic range, fail, or do not exist. The halving
+/// runs are returned too where they are in memory.
 fn refine(
     engine: &dyn Engine,
     scenario: &Scenario,
@@ -358,26 +379,85 @@ fn refine(
     order: u32,
     settings: &Settings,
 ) -> Result<Result<(Refinement, Vec<FinerRun>), models::EngineError>, CompareError> {
-    let half = extrapolation::at(scenario, scenario.dt / 2.0)?;
-    let quarter = extrapolation::at(scenario, scenario.dt / 4.0)?;
+    let at = |levels| {
+        refine_at(
+            levels,
+            engine,
+            scenario,
+            base,
+            reference,
+            base_shadow,
+            order,
+            settings,
+        )
+    };
+    let fallback = match settings.steps {
+        Steps::Halving => None,
+        Steps::Coarse => match Levels::coarse(scenario) {
+            None => Some(format!(
+                "the sample grid ({} steps a sample) has no two coarser steps on it",
+                scenario.steps_per_sample()
+            )),
+            Some(levels) => match at(levels)? {
+                Ok((r, _)) if r.trajectory.asymptotic => return Ok(Ok((r, Vec::new()))),
+                Ok((r, _)) => Some(format!(
+                    "the runs at {} are not in the asymptotic range (ratio {:.2})",
+                    levels.names(),
+                    r.trajectory.ratio
+                )),
+                Err(e) => Some(format!("a run at {} failed: {e}", levels.names())),
+            },
+        },
+    };
+    Ok(at(Levels::HALVING)?.map(|(mut r, finer)| {
+        r.fallback = fallback;
+        (r, finer)
+    }))
+}
+
+/// The refinement from runs at `levels`, dt's being `base`.
+#[allow(clippy::too_many_arguments)]
+fn refine_at(
+    levels: Levels,
+    engine: &dyn Engine,
+    scenario: &Scenario,
+    base: &dyn Recorded,
+    reference: &dyn Recorded,
+    base_shadow: &Shadow,
+    order: u32,
+    settings: &Settings,
+) -> Result<Result<(Refinement, Vec<FinerRun>), models::EngineError>, CompareError> {
+    let scenarios = levels.scenarios(scenario)?;
+    // The two levels other than dt, in order.
+    let others: Vec<usize> = (0..3).filter(|&i| levels.steps[i] != 1.0).collect();
+    let (first, second) = (&scenarios[others[0]], &scenarios[others[1]]);
     let run = |s: &Scenario| metrics::timed_run(engine, s, settings.storage);
     // Side by side in memory; one after the other on disk, so that no more
     // runs are on disk at once than there are cores.
-    let (h_run, q_run) = if settings.storage.on_disk(&quarter) {
-        (run(&half), run(&quarter))
+    let finest = if first.dt < second.dt { first } else { second };
+    let (a_run, b_run) = if settings.storage.on_disk(finest) {
+        (run(first), run(second))
     } else {
-        rayon::join(|| run(&half), || run(&quarter))
+        rayon::join(|| run(first), || run(second))
     };
-    let (h_run, q_run) = (h_run?, q_run?);
-    let (h, q) = match (h_run.result, q_run.result) {
-        (Ok(h), Ok(q)) => (h, q),
+    let (a_run, b_run) = (a_run?, b_run?);
+    let (a, b) = match (a_run.result, b_run.result) {
+        (Ok(a), Ok(b)) => (a, b),
         (Err(e), _) | (_, Err(e)) => return Ok(Err(e)),
     };
-    let shadow_h = shadow::shadow(&half, &h, settings.window)?;
-    let shadow_q = shadow::shadow(&quarter, &q, settings.window)?;
+    let shadow_a = shadow::shadow(first, &a, settings.window)?;
+    let shadow_b = shadow::shadow(second, &b, settings.window)?;
+    // The runs and their shadows in the levels' order, coarse to fine.
+    let mut runs: [&dyn Recorded; 3] = [base; 3];
+    let mut shadows: [&Shadow; 3] = [base_shadow; 3];
+    runs[others[0]] = &a;
+    runs[others[1]] = &b;
+    shadows[others[0]] = &shadow_a;
+    shadows[others[1]] = &shadow_b;
     let each =
         |run: &dyn Recorded| metrics::outcomes(scenario, run).map_or_else(Vec::new, |o| o.each());
-    let (r, o1, o2, o4) = (each(reference), each(base), each(&h), each(&q));
+    let r = each(reference);
+    let per_level = runs.map(each);
     let outcomes = r
         .iter()
         .filter_map(|&(name, reference)| {
@@ -385,40 +465,44 @@ fn refine(
             Some(OutcomeConvergence {
                 name,
                 reference,
-                convergence: Scalar::new([value(&o1)?, value(&o2)?, value(&o4)?], order),
+                convergence: Scalar::new(
+                    levels,
+                    [
+                        value(&per_level[0])?,
+                        value(&per_level[1])?,
+                        value(&per_level[2])?,
+                    ],
+                    order,
+                ),
             })
         })
         .collect();
-    let trajectory = extrapolation::model_error([base, &h, &q], reference, order);
-    h.check()?;
-    q.check()?;
-    let finer = match (settings.storage, h, q) {
-        (Storage::Memory, Kept::Memory(h), Kept::Memory(q)) => vec![
+    let trajectory = extrapolation::model_error(levels, runs, reference, order);
+    let refinement = Refinement {
+        trajectory,
+        shadow: Scalar::new(levels, shadows.map(|s| s.max), order),
+        shadow_median: Scalar::new(levels, shadows.map(|s| s.median), order),
+        outcomes,
+        fallback: None,
+    };
+    a.check()?;
+    b.check()?;
+    let finer = match (levels == Levels::HALVING, settings.storage, a, b) {
+        (true, Storage::Memory, Kept::Memory(h), Kept::Memory(q)) => vec![
             FinerRun {
-                scenario: half,
+                scenario: scenarios[1].clone(),
                 trajectory: h,
-                wall_time: h_run.wall_time,
+                wall_time: a_run.wall_time,
             },
             FinerRun {
-                scenario: quarter,
+                scenario: scenarios[2].clone(),
                 trajectory: q,
-                wall_time: q_run.wall_time,
+                wall_time: b_run.wall_time,
             },
         ],
         _ => Vec::new(),
     };
-    Ok(Ok((
-        Refinement {
-            trajectory,
-            shadow: Scalar::new([base_shadow.max, shadow_h.max, shadow_q.max], order),
-            shadow_median: Scalar::new(
-                [base_shadow.median, shadow_h.median, shadow_q.median],
-                order,
-            ),
-            outcomes,
-        },
-        finer,
-    )))
+    Ok(Ok((refinement, finer)))
 }
 
 /// Whether the reference ends settled on the final θ_d

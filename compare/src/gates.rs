@@ -53,7 +53,7 @@
 use models::{Accuracy, Measured, Scenario};
 use serde::{Deserialize, Serialize};
 
-use crate::extrapolation::{ModelError, Scalar};
+use crate::extrapolation::{Levels, ModelError, Scalar};
 use crate::metrics::{EngineMetrics, Outcome};
 
 /// How many times the extrapolation's own uncertainty (its change when the
@@ -464,6 +464,9 @@ pub struct Refinement {
     /// The closed-loop outcomes, where the engine and the reference have
     /// them (settling time only where all settle).
     pub outcomes: Vec<OutcomeConvergence>,
+    /// Why coarser steps were asked for and dt/2 and dt/4 run instead;
+    /// `None` where the refinement is from the steps asked for.
+    pub fallback: Option<String>,
 }
 
 /// What a run offers the gates beyond its metrics.
@@ -783,6 +786,9 @@ fn model_error(g: &Gate, scenario: &Scenario, e: &Evidence) -> Measurement {
     ));
     let limit =
         stated + EXTRAPOLATION_MARGIN * m.uncertainty + EXTRAPOLATION_RESOLUTION * m.step_error;
+    if let Some(why) = &e.refinement.expect("checked above").fallback {
+        basis.push_str(&format!("; refined at dt/2 and dt/4: {why}"));
+    }
     match m.model_error {
         Some(v) => Measurement {
             value: v,
@@ -794,7 +800,7 @@ fn model_error(g: &Gate, scenario: &Scenario, e: &Evidence) -> Measurement {
             value: m.step_error,
             limit,
             basis,
-            not_judged: Some(not_asymptotic(m.ratio, m.order)),
+            not_judged: Some(not_asymptotic(m)),
         },
     }
 }
@@ -807,10 +813,12 @@ fn shadow_model_error(g: &Gate, e: &Evidence) -> Measurement {
     };
     let mut basis = format!(
         "{} + {EXTRAPOLATION_MARGIN} × the extrapolation's uncertainty {:.2e} + {WINDOW_RESOLUTION} × the window error {:.2e}",
-        g.bound.basis, s.uncertainty, s.values[0]
+        g.bound.basis,
+        s.uncertainty,
+        s.at_dt()
     );
     let limit =
-        g.bound.limit + EXTRAPOLATION_MARGIN * s.uncertainty + WINDOW_RESOLUTION * s.values[0];
+        g.bound.limit + EXTRAPOLATION_MARGIN * s.uncertainty + WINDOW_RESOLUTION * s.at_dt();
     // A model error shows as a window error that stops falling with the
     // step, never as one that grows: where it grows at each halving the
     // runs at dt, dt/2 and dt/4 have parted (a chaotic loop) and the
@@ -822,7 +830,8 @@ fn shadow_model_error(g: &Gate, e: &Evidence) -> Measurement {
             limit,
             basis,
             not_judged: Some(format!(
-                "the window errors grow as the step falls ({v1:.2e}, {v2:.2e}, {v4:.2e} at dt, dt/2, dt/4): the runs part, and the windows compare different motions"
+                "the window errors grow as the step falls ({v1:.2e}, {v2:.2e}, {v4:.2e} at {}): the runs part, and the windows compare different motions",
+                Levels { steps: s.steps }.names()
             )),
         };
     }
@@ -850,18 +859,19 @@ fn outcome(g: &Gate, q: Quantity, e: &Evidence) -> Measurement {
         .and_then(|r| r.outcomes.iter().find(|o| o.name == outcome_of(q)))
         .expect("judged only where the outcome was measured");
     let c = &o.convergence;
-    let estimate = (c.values[0] - c.extrapolated).abs();
+    let estimate = (c.at_dt() - c.extrapolated).abs();
+    let levels = Levels { steps: c.steps }.names();
     let not_judged = (!c.asymptotic).then(|| {
         format!(
-            "does not converge steadily: the differences at dt, dt/2, dt/4 fall by {:.2}",
+            "does not converge steadily: the differences at {levels} fall by {:.2}",
             c.ratio
         )
     });
     Measurement {
-        value: (c.values[0] - o.reference).abs(),
+        value: (c.at_dt() - o.reference).abs(),
         limit: g.bound.limit * estimate,
         basis: format!(
-            "{OUTCOME_MARGIN} × the Richardson estimate {estimate:.2e} of its step error (values at dt, dt/2, dt/4: {:.4e}, {:.4e}, {:.4e})",
+            "{OUTCOME_MARGIN} × the Richardson estimate {estimate:.2e} of its step error (values at {levels}: {:.4e}, {:.4e}, {:.4e})",
             c.values[0], c.values[1], c.values[2]
         ),
         not_judged,
@@ -913,10 +923,13 @@ fn relative_scales(scenario: &Scenario, reference: &ReferenceFacts) -> [f64; 3] 
 /// changes no measured value.
 const STILL_QUANTITY: f64 = 1e-2;
 
-fn not_asymptotic(ratio: f64, order: u32) -> String {
+fn not_asymptotic(m: &ModelError) -> String {
+    let levels = Levels { steps: m.steps };
     format!(
-        "not in the asymptotic range: the differences at dt, dt/2, dt/4 fall by {ratio:.2}, not {} ± 30 %, so no model error is given",
-        2u32.pow(order)
+        "not in the asymptotic range: the differences at {} fall by {:.2}, not {} ± 30 %, so no model error is given",
+        levels.names(),
+        m.ratio,
+        levels.expected_ratio(m.order)
     )
 }
 

@@ -69,7 +69,7 @@ pub mod store;
 pub mod torque;
 pub mod verdict;
 
-pub use comparison::{Comparison, EngineUnderTest, Settings};
+pub use comparison::{Comparison, EngineUnderTest, Settings, Steps};
 pub use error::CompareError;
 pub use gates::Policy;
 pub use store::Storage;

@@ -76,6 +76,13 @@ def outputs(cli, tmp_path_factory) -> dict:
 
     out["compare-closed"] = ("comparison.schema.json", compare_json(cli, "--scenario", "heading-k5", "--duration", "10", "--engines", "rapier,mujoco"))
     out["compare-open"] = ("comparison.schema.json", compare_json(cli, "--scenario", "sine", "--duration", "5", "--engines", "analytic,rapier-impulse", "--no-refine"))
+    # Refined from coarser steps, and falling back to dt/2 and dt/4 where the
+    # sample grid has no coarser steps.
+    out["compare-coarse"] = ("comparison.schema.json", compare_json(cli, "--scenario", "sine", "--duration", "5", "--engines", "rapier", "--refinement", "coarse"))
+    out["compare-coarse-fallback"] = (
+        "comparison.schema.json",
+        compare_json(cli, "--scenario", "sine", "--duration", "2", "--sample", "0.001", "--engines", "rapier", "--refinement", "coarse"),
+    )
     # MuJoCo cannot rest the wheel on the ground at a 50 ms step: a failed
     # engine run beside one that finished.
     out["compare-failed"] = (

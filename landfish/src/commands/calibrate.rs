@@ -17,6 +17,7 @@ use compare::calibration::{self, Plan, Record, Subject, Summary};
 use models::family::SeedSet;
 use rayon::prelude::*;
 
+use crate::commands::compare::RefinementArg;
 use crate::engines::{self, Role};
 use crate::error::CliError;
 use crate::sweep::Shard;
@@ -57,6 +58,10 @@ pub struct CalibrateArgs {
     /// Judge the engines at their defaults only, without mutants.
     #[arg(long)]
     pub no_mutants: bool,
+    /// The steps every comparison refines with, as `compare --refinement`;
+    /// one per directory.
+    #[arg(long, value_enum, default_value_t = RefinementArg::Halving)]
+    pub refinement: RefinementArg,
     /// Run only the seeds whose index ≡ I (mod N), for a cluster's array
     /// job; the summary pools whatever shards the directory holds.
     #[arg(long, value_name = "I/N")]
@@ -105,6 +110,15 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
             .collect::<Result<_, _>>()?;
         fs::create_dir_all(&dir)
             .map_err(|e| CliError::Run(format!("--out: cannot create {}: {e}", dir.display())))?;
+        let steps = args.refinement.steps();
+        if let Some(other) = all_records(&dir)?.iter().find(|r| r.steps != steps) {
+            return Err(CliError::Input(format!(
+                "--refinement: {} holds records refined with {:?} steps (seed {}), not {steps:?}; keep one --refinement per directory",
+                dir.display(),
+                other.steps,
+                other.seed
+            )));
+        }
         let shard = shard.unwrap_or(Shard { index: 0, count: 1 });
         let journal = dir.join(format!("records-{}-of-{}.jsonl", shard.index, shard.count));
         let done: Vec<u64> = read_records(&journal)?.iter().map(|r| r.seed).collect();
@@ -137,6 +151,7 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
             .collect();
         let plan = Plan {
             mutants: !args.no_mutants,
+            steps: args.refinement.steps(),
         };
         let bar = crate::report::progress_bar("scenarios");
         bar.set_length(pending.len() as u64);
@@ -174,6 +189,15 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         );
     }
     let records = all_records(&dir)?;
+    if let Some(other) = records.iter().find(|r| r.steps != records[0].steps) {
+        return Err(CliError::Input(format!(
+            "--out: {} holds records refined with {:?} and with {:?} steps (seed {}); keep one --refinement per directory",
+            dir.display(),
+            records[0].steps,
+            other.steps,
+            other.seed
+        )));
+    }
     if records.is_empty() {
         return Err(CliError::Input(format!(
             "--out: {} holds no calibration records",

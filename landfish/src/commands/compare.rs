@@ -32,6 +32,13 @@ pub struct CompareArgs {
     /// inconclusive).
     #[arg(long)]
     pub no_refine: bool,
+    /// The two steps the refinement runs beside dt: `halving` (dt/2 and
+    /// dt/4, six runs' cost) or `coarse` (two coarser multiples of dt on
+    /// the sample grid, 5·dt and 2·dt on the built-ins', under one run's
+    /// cost, falling back to halving where they are not in the asymptotic
+    /// range, and saying so).
+    #[arg(long, value_enum, default_value_t = RefinementArg::Halving)]
+    pub refinement: RefinementArg,
     /// Hold each engine to the accuracy it states at this dt (agreement,
     /// position, slip, hinge, torque, work–energy, measured on the
     /// built-ins): exceeding it fails the comparison. Without it those are
@@ -43,6 +50,22 @@ pub struct CompareArgs {
     pub json: bool,
     #[command(flatten)]
     pub trajectory: TrajectoryArgs,
+}
+
+/// `--refinement`: which steps the refinement runs beside dt.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum RefinementArg {
+    Halving,
+    Coarse,
+}
+
+impl RefinementArg {
+    pub fn steps(self) -> compare::Steps {
+        match self {
+            RefinementArg::Halving => compare::Steps::Halving,
+            RefinementArg::Coarse => compare::Steps::Coarse,
+        }
+    }
 }
 
 /// A trajectory made elsewhere, judged like an engine's run.
@@ -131,6 +154,7 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
     let settings = Settings {
         window: args.window,
         refine: !args.no_refine,
+        steps: args.refinement.steps(),
         storage: compare::Storage::Auto,
         policy: Policy {
             hold_accuracy: args.hold_accuracy,

@@ -291,6 +291,7 @@ fn model_error(args: &ModelErrorArgs) -> Result<(), CliError> {
                 runs.push(run);
             }
             let m = compare::extrapolation::model_error(
+                compare::extrapolation::Levels::HALVING,
                 [&runs[0], &runs[1], &runs[2]],
                 &reference,
                 args.order,

@@ -12,6 +12,7 @@ mod memory;
 mod mujoco_closed_loop;
 mod outputs;
 mod position;
+mod refinement;
 mod settled_switch;
 mod sweep;
 mod symmetry;
