@@ -6,7 +6,7 @@ use std::fmt::Write;
 use models::Trajectory;
 
 use super::markup::{escape, figure};
-use super::plots;
+use super::plots::{self, PlotError};
 use super::Results;
 use crate::table::sci;
 use compare::claims;
@@ -19,7 +19,7 @@ use compare::verdict::{Counts, Verdict};
 const SNAPSHOTS: usize = 8;
 
 /// Every figure of the report as (file stem, SVG text).
-pub fn figures(results: &Results) -> Result<Vec<(String, String)>, String> {
+pub fn figures(results: &Results) -> Result<Vec<(String, String)>, PlotError> {
     let mut out = Vec::new();
     for c in &results.comparisons {
         let name = &c.scenario.name;

@@ -402,8 +402,8 @@ pub fn write(dir: &Path, results: &Results) -> Result<(), CliError> {
         create_dir(&sweep_dir)?;
         crate::sweep::write(&sweep_dir, &result.header, &result.rows)?;
     }
-    let mut figures = html::figures(results).map_err(CliError::Run)?;
-    figures.extend(sweeps::figures(&results.sweeps).map_err(CliError::Run)?);
+    let mut figures = html::figures(results)?;
+    figures.extend(sweeps::figures(&results.sweeps)?);
     let plots_dir = dir.join("plots");
     create_dir(&plots_dir)?;
     for (name, svg) in &figures {

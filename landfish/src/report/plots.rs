@@ -52,8 +52,22 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-fn draw_err(e: impl std::fmt::Debug) -> String {
-    format!("plotting failed: {e:?}")
+/// A figure plotters could not draw: its backend's error, as plotters
+/// reports it (its error types are generic over the backend, so the text
+/// is what can be kept).
+#[derive(Debug, thiserror::Error)]
+#[error("plotting failed: {0}")]
+pub struct PlotError(String);
+
+/// A report whose figure cannot be drawn is a run that could not finish.
+impl From<PlotError> for crate::error::CliError {
+    fn from(e: PlotError) -> Self {
+        crate::error::CliError::Run(e.to_string())
+    }
+}
+
+fn draw_err(e: impl std::fmt::Debug) -> PlotError {
+    PlotError(format!("{e:?}"))
 }
 
 /// The tail's path for every engine, and the landfish drawn from the
@@ -62,7 +76,7 @@ pub fn trajectory(
     params: &Params,
     runs: &[&Trajectory],
     snapshots: usize,
-) -> Result<String, String> {
+) -> Result<String, PlotError> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (WIDTH, WIDTH * 2 / 3)).into_drawing_area();
@@ -115,7 +129,7 @@ fn engine_line<'a, DB, CT>(
     chart: &mut ChartContext<'a, DB, CT>,
     engine: &str,
     points: impl IntoIterator<Item = (f64, f64)>,
-) -> Result<(), String>
+) -> Result<(), PlotError>
 where
     DB: DrawingBackend + 'a,
     CT: CoordTranslate<From = (f64, f64)>,
@@ -133,7 +147,7 @@ where
 fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
     position: SeriesLabelPosition,
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     chart
         .configure_series_labels()
         .position(position)
@@ -148,7 +162,7 @@ fn draw_snapshots(
     params: &Params,
     run: &Trajectory,
     count: usize,
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     let n = run.samples.len();
     for k in 0..count {
         let s = &run.samples[(k * (n - 1)) / (count - 1).max(1)].state;
@@ -185,7 +199,7 @@ pub fn against_time(
     y_label: &str,
     runs: &[&Trajectory],
     value: impl Fn(&Sample) -> Option<f64> + Copy,
-) -> Result<String, String> {
+) -> Result<String, PlotError> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
@@ -220,7 +234,10 @@ pub fn against_time(
 
 /// Error against the reference over time, on a log axis: max of |ΔJ_LT|,
 /// |ΔJ_RW|, |Δθ| at each sample.
-pub fn error_against_time(reference: &Trajectory, runs: &[&Trajectory]) -> Result<String, String> {
+pub fn error_against_time(
+    reference: &Trajectory,
+    runs: &[&Trajectory],
+) -> Result<String, PlotError> {
     let series: Vec<(String, Vec<(f64, f64)>)> = runs
         .iter()
         .map(|t| {
@@ -244,7 +261,7 @@ pub fn error_against_time(reference: &Trajectory, runs: &[&Trajectory]) -> Resul
 
 /// Each engine's shadow-window errors against the window's start, on a log
 /// axis.
-pub fn shadow_windows(t_end: f64, shadows: &[(&str, &Shadow)]) -> Result<String, String> {
+pub fn shadow_windows(t_end: f64, shadows: &[(&str, &Shadow)]) -> Result<String, PlotError> {
     let series: Vec<(String, Vec<(f64, f64)>)> = shadows
         .iter()
         .map(|(engine, s)| {
@@ -267,7 +284,7 @@ fn log_against_time(
     y_desc: &str,
     t_end: f64,
     series: &[(String, Vec<(f64, f64)>)],
-) -> Result<String, String> {
+) -> Result<String, PlotError> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
@@ -323,7 +340,7 @@ pub fn log_log(
     x_label: &str,
     studies: &[Study],
     point: impl Fn(&Point) -> Option<(f64, f64)> + Copy,
-) -> Result<String, String> {
+) -> Result<String, PlotError> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
@@ -392,7 +409,7 @@ const MISSING: RGBColor = RGBColor(215, 215, 215);
 
 /// `map` as an SVG heatmap (viridis, the colour bar at the right, cells
 /// without a value grey).
-pub fn heatmap(map: &Heatmap) -> Result<String, String> {
+pub fn heatmap(map: &Heatmap) -> Result<String, PlotError> {
     let (columns, rows) = (map.x.1.len(), map.y.1.len());
     let (lo, hi) = {
         let present = map.values.iter().flatten().copied();

@@ -9,7 +9,7 @@ use models::Sweep;
 use rayon::prelude::*;
 
 use super::markup::escape;
-use super::plots::{self, Heatmap};
+use super::plots::{self, Heatmap, PlotError};
 use crate::error::CliError;
 use crate::sweep::cells::{Header, Row, Status};
 use crate::sweep::{self, SweepEngines};
@@ -110,7 +110,7 @@ pub fn succeeded(r: &Row) -> Option<bool> {
 }
 
 /// The figures (file stem, SVG) of every sweep.
-pub fn figures(results: &[SweepResult]) -> Result<Vec<(String, String)>, String> {
+pub fn figures(results: &[SweepResult]) -> Result<Vec<(String, String)>, PlotError> {
     let mut out = Vec::new();
     for result in results {
         let [y_axis, x_axis] = &result.sweep.axes[..] else {
@@ -128,7 +128,7 @@ pub fn figures(results: &[SweepResult]) -> Result<Vec<(String, String)>, String>
                 scale,
             })?;
             out.push((stem, svg));
-            Ok::<(), String>(())
+            Ok::<(), PlotError>(())
         };
         if result.header.periodic {
             for (figure_name, scale) in GAIT_FIGURES {
