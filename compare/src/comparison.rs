@@ -279,15 +279,15 @@ fn outcome(
     let (refinement, finer) = match (settings.refine, under_test.accuracy.convergence) {
         (true, Some(_)) if at_dt_alone() => (None, Vec::new()),
         (true, Some(c)) => {
-            match refine(
+            match refine(&Refining {
                 engine,
                 scenario,
-                &trajectory,
+                base: &trajectory,
                 reference,
-                &shadow,
-                c.order,
+                base_shadow: &shadow,
+                order: c.order,
                 settings,
-            )? {
+            })? {
                 Ok((r, finer)) => (Some(r), finer),
                 Err(e) => return Ok(failed(engine, format!("at a finer step: {e}"))),
             }
@@ -371,26 +371,10 @@ fn failed(engine: &dyn Engine, failure: String) -> EngineOutcome {
 /// are not in the asymptotic range, fail, or do not exist. The halving
 /// runs are returned too where they are in memory.
 fn refine(
-    engine: &dyn Engine,
-    scenario: &Scenario,
-    base: &dyn Recorded,
-    reference: &dyn Recorded,
-    base_shadow: &Shadow,
-    order: u32,
-    settings: &Settings,
+    run: &Refining,
 ) -> Result<Result<(Refinement, Vec<FinerRun>), models::EngineError>, CompareError> {
-    let at = |levels| {
-        refine_at(
-            levels,
-            engine,
-            scenario,
-            base,
-            reference,
-            base_shadow,
-            order,
-            settings,
-        )
-    };
+    let (scenario, settings) = (run.scenario, run.settings);
+    let at = |levels| refine_at(levels, run);
     let fallback = match settings.steps {
         Steps::Halving => None,
         Steps::Coarse => match Levels::coarse(scenario) {
@@ -415,18 +399,31 @@ fn refine(
     }))
 }
 
-/// The refinement from runs at `levels`, dt's being `base`.
-#[allow(clippy::too_many_arguments)]
+/// An engine's run at dt, to be refined.
+struct Refining<'a> {
+    engine: &'a dyn Engine,
+    scenario: &'a Scenario,
+    base: &'a dyn Recorded,
+    reference: &'a dyn Recorded,
+    base_shadow: &'a Shadow,
+    order: u32,
+    settings: &'a Settings,
+}
+
+/// The refinement from runs at `levels`, dt's being the run's `base`.
 fn refine_at(
     levels: Levels,
-    engine: &dyn Engine,
-    scenario: &Scenario,
-    base: &dyn Recorded,
-    reference: &dyn Recorded,
-    base_shadow: &Shadow,
-    order: u32,
-    settings: &Settings,
+    run: &Refining,
 ) -> Result<Result<(Refinement, Vec<FinerRun>), models::EngineError>, CompareError> {
+    let Refining {
+        engine,
+        scenario,
+        base,
+        reference,
+        base_shadow,
+        order,
+        settings,
+    } = *run;
     let scenarios = levels.scenarios(scenario)?;
     // The two levels other than dt, in order.
     let others: Vec<usize> = (0..3).filter(|&i| levels.steps[i] != 1.0).collect();

@@ -9,7 +9,6 @@
 //! `analytic` for the reference its switch-time target checks against.
 
 use std::collections::BTreeSet;
-use std::process::Command;
 
 use serde_json::Value;
 
@@ -126,26 +125,7 @@ fn each_crate_depends_only_on_the_crates_architecture_allows() {
 
 #[test]
 fn the_fuzz_crate_depends_on_models_and_analytic_only() {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let manifest = workspace::root().join("fuzz").join("Cargo.toml");
-    let output = Command::new(cargo)
-        .args([
-            "metadata",
-            "--format-version",
-            "1",
-            "--no-deps",
-            "--offline",
-        ])
-        .arg("--manifest-path")
-        .arg(&manifest)
-        .output()
-        .expect("cargo metadata runs");
-    assert!(
-        output.status.success(),
-        "cargo metadata of fuzz/ failed: {}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let metadata: Value = serde_json::from_slice(&output.stdout).expect("JSON");
+    let metadata = workspace::metadata_of(&workspace::root().join("fuzz").join("Cargo.toml"));
     let members: BTreeSet<&str> = workspace::members()
         .iter()
         .map(|p| workspace::name(p))
