@@ -368,7 +368,8 @@ fn failed(engine: &dyn Engine, failure: String) -> EngineOutcome {
 /// dt, for the model error of its trajectory and of its shadow windows:
 /// dt/2 and dt/4, or, with [`Steps::Coarse`], two coarser steps on the
 /// sample grid, falling back to dt/2 and dt/4 (and saying why) where those
-/// are not in the asymptotic range, fail, or do not exist. The halving
+/// are not in the asymptotic range, fail, cannot be run (a two-step switch
+/// off their grid) or do not exist. The halving
 /// runs are returned too where they are in memory.
 fn refine(
     run: &Refining,
@@ -382,14 +383,21 @@ fn refine(
                 "the sample grid ({} steps a sample) has no two coarser steps on it",
                 scenario.steps_per_sample()
             )),
-            Some(levels) => match at(levels)? {
-                Ok((r, _)) if r.trajectory.asymptotic => return Ok(Ok((r, Vec::new()))),
-                Ok((r, _)) => Some(format!(
-                    "the runs at {} are not in the asymptotic range (ratio {:.2})",
-                    levels.names(),
-                    r.trajectory.ratio
+            // A two-step switch need not fall on a coarser step.
+            Some(levels) => match levels.scenarios(scenario) {
+                Err(e) => Some(format!(
+                    "the scenario cannot be run at {}: {e}",
+                    levels.names()
                 )),
-                Err(e) => Some(format!("a run at {} failed: {e}", levels.names())),
+                Ok(_) => match at(levels)? {
+                    Ok((r, _)) if r.trajectory.asymptotic => return Ok(Ok((r, Vec::new()))),
+                    Ok((r, _)) => Some(format!(
+                        "the runs at {} are not in the asymptotic range (ratio {:.2})",
+                        levels.names(),
+                        r.trajectory.ratio
+                    )),
+                    Err(e) => Some(format!("a run at {} failed: {e}", levels.names())),
+                },
             },
         },
     };

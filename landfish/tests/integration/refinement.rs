@@ -98,3 +98,23 @@ fn in_a_fast_closed_loop_the_coarse_steps_raise_false_alarms() {
     assert_eq!(failed("rapier"), ["shadow_median_model_error"]);
     assert_eq!(failed("mujoco"), ["final_hinge_rate"]);
 }
+
+#[test]
+fn a_switch_off_the_coarse_steps_falls_back_and_says_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("switch.toml");
+    let s = models::builtin("two-step-20s").unwrap();
+    let text = s.to_toml().replace("until = 20.0\n", "until = 1.003\n");
+    assert_ne!(text, s.to_toml(), "the switch was moved");
+    std::fs::write(&path, text).unwrap();
+    let v = compare(
+        path.to_str().unwrap(),
+        "rapier",
+        "coarse",
+        &["--duration", "3"],
+    );
+    let why = v["engines"]["rapier"]["model_error"]["fallback"]
+        .as_str()
+        .unwrap();
+    assert!(why.contains("cannot be run at 5·dt, 2·dt, dt"), "{why}");
+}
