@@ -67,10 +67,11 @@ pub enum Steps {
     /// dt/2 and dt/4: six runs' cost on top of the run at dt.
     #[default]
     Halving,
-    /// Two coarser multiples of dt on the sample grid
+    /// In open loop, two coarser multiples of dt on the sample grid
     /// ([`Levels::coarse`]: 5·dt and 2·dt on the built-ins' grid), 0.7 of a
-    /// run; where they are not in the asymptotic range, a run fails or the
-    /// grid has none, dt/2 and dt/4 as well, and the refinement says why.
+    /// run; in closed loop, and where they are not in the asymptotic range,
+    /// a run fails or the grid has none, dt/2 and dt/4, and the refinement
+    /// says why.
     Coarse,
 }
 
@@ -367,9 +368,9 @@ fn failed(engine: &dyn Engine, failure: String) -> EngineOutcome {
 /// Runs the engine at the refinement's other two steps beside its run at
 /// dt, for the model error of its trajectory and of its shadow windows:
 /// dt/2 and dt/4, or, with [`Steps::Coarse`], two coarser steps on the
-/// sample grid, falling back to dt/2 and dt/4 (and saying why) where those
-/// are not in the asymptotic range, fail, cannot be run (a two-step switch
-/// off their grid) or do not exist. The halving
+/// sample grid in open loop, falling back to dt/2 and dt/4 (and saying
+/// why) in closed loop and where those are not in the asymptotic range,
+/// fail, or do not exist. The halving
 /// runs are returned too where they are in memory.
 fn refine(
     run: &Refining,
@@ -378,26 +379,27 @@ fn refine(
     let at = |levels| refine_at(levels, run);
     let fallback = match settings.steps {
         Steps::Halving => None,
+        // Measured on the calibration set (docs/results.md, "Cheaper
+        // refinement"): with coarser steps every open loop kept its verdict
+        // and every mutant its detection, while correct engines disagreed on
+        // closed-loop scenarios (heading and the settled two-step), where
+        // the runs at 5·dt pass the asymptotic test yet extrapolate wrong.
+        Steps::Coarse if Kind::of(scenario) == Kind::ClosedLoop => Some(
+            "a closed loop: its runs at coarser steps extrapolate wrong while passing the asymptotic test (measured on the calibration set)".to_string(),
+        ),
         Steps::Coarse => match Levels::coarse(scenario) {
             None => Some(format!(
                 "the sample grid ({} steps a sample) has no two coarser steps on it",
                 scenario.steps_per_sample()
             )),
-            // A two-step switch need not fall on a coarser step.
-            Some(levels) => match levels.scenarios(scenario) {
-                Err(e) => Some(format!(
-                    "the scenario cannot be run at {}: {e}",
-                    levels.names()
+            Some(levels) => match at(levels)? {
+                Ok((r, _)) if r.trajectory.asymptotic => return Ok(Ok((r, Vec::new()))),
+                Ok((r, _)) => Some(format!(
+                    "the runs at {} are not in the asymptotic range (ratio {:.2})",
+                    levels.names(),
+                    r.trajectory.ratio
                 )),
-                Ok(_) => match at(levels)? {
-                    Ok((r, _)) if r.trajectory.asymptotic => return Ok(Ok((r, Vec::new()))),
-                    Ok((r, _)) => Some(format!(
-                        "the runs at {} are not in the asymptotic range (ratio {:.2})",
-                        levels.names(),
-                        r.trajectory.ratio
-                    )),
-                    Err(e) => Some(format!("a run at {} failed: {e}", levels.names())),
-                },
+                Err(e) => Some(format!("a run at {} failed: {e}", levels.names())),
             },
         },
     };

@@ -73,48 +73,27 @@ fn a_grid_without_coarser_steps_falls_back_and_says_why() {
     assert!(why.contains("no two coarser steps"), "{why}");
 }
 
-/// Where the coarse steps do not stand: on heading-k10 (amplification
-/// 2.8e4) the runs at 5·dt pass the asymptotic test yet extrapolate wrong,
-/// and correct engines disagree. Measured: rapier's median shadow-window
-/// error at 1.71 of its limit, MuJoCo's final hinge rate at 1.22 (MuJoCo's
-/// contact is softer at a coarser step); both agree with dt/2 and dt/4.
-/// If this stops failing, the coarse plan may be worth measuring again.
+/// Where the coarse steps do not stand: in a closed loop the runs at 5·dt
+/// can pass the asymptotic test yet extrapolate wrong. Measured before
+/// closed loops were left to dt/2 and dt/4: on heading-k10 (amplification
+/// 2.8e4) rapier's median shadow-window error at 1.71 of its limit and
+/// MuJoCo's final hinge rate at 1.22 (its contact is softer at a coarser
+/// step), and false alarms on the calibration set's heading and settled
+/// two-step scenarios, where halving has none (docs/results.md). So a closed loop refines by
+/// halving, says so, and keeps the halving verdicts.
 #[test]
-fn in_a_fast_closed_loop_the_coarse_steps_raise_false_alarms() {
+fn a_closed_loop_refines_by_halving_and_says_why() {
     let halving = compare("heading-k10", "rapier,mujoco", "halving", &[]);
     let coarse = compare("heading-k10", "rapier,mujoco", "coarse", &[]);
-    for (_, verdict) in verdicts(&halving) {
-        assert_eq!(verdict, "agrees");
+    assert_eq!(verdicts(&halving), verdicts(&coarse));
+    for (name, e) in coarse["engines"].as_object().unwrap() {
+        let refinement = &e["model_error"];
+        assert_eq!(
+            refinement["trajectory"]["steps"],
+            serde_json::json!([1.0, 0.5, 0.25]),
+            "{name}"
+        );
+        let why = refinement["fallback"].as_str().unwrap();
+        assert!(why.contains("a closed loop"), "{name}: {why}");
     }
-    let failed = |engine: &str| -> Vec<String> {
-        coarse["engines"][engine]["gates"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .filter(|g| g["binding"] == true && g["passed"] == false)
-            .map(|g| g["quantity"].as_str().unwrap().to_string())
-            .collect()
-    };
-    assert_eq!(failed("rapier"), ["shadow_median_model_error"]);
-    assert_eq!(failed("mujoco"), ["final_hinge_rate"]);
-}
-
-#[test]
-fn a_switch_off_the_coarse_steps_falls_back_and_says_why() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("switch.toml");
-    let s = models::builtin("two-step-20s").unwrap();
-    let text = s.to_toml().replace("until = 20.0\n", "until = 1.003\n");
-    assert_ne!(text, s.to_toml(), "the switch was moved");
-    std::fs::write(&path, text).unwrap();
-    let v = compare(
-        path.to_str().unwrap(),
-        "rapier",
-        "coarse",
-        &["--duration", "3"],
-    );
-    let why = v["engines"]["rapier"]["model_error"]["fallback"]
-        .as_str()
-        .unwrap();
-    assert!(why.contains("cannot be run at 5·dt, 2·dt, dt"), "{why}");
 }
