@@ -50,7 +50,13 @@ pub fn export_mjcf(scenario: &Scenario) -> Result<String, MjcfError> {
 
 /// The scenario's MJCF for `target` (see [`Target`]).
 pub fn export_mjcf_for(scenario: &Scenario, target: Target) -> Result<String, MjcfError> {
-    build(scenario, &target.settings()).map(|built| built.mjcf)
+    export_mjcf_with(scenario, &target.settings())
+}
+
+/// The scenario's MJCF under `settings` (`landfish export-mjcf --engine
+/// 'mujoco[…]'`); its bytes depend on the scenario and the settings alone.
+pub fn export_mjcf_with(scenario: &Scenario, settings: &Settings) -> Result<String, MjcfError> {
+    build(scenario, settings).map(|built| built.mjcf)
 }
 
 fn load(text: &str) -> Result<MjModel, MjcfError> {

@@ -30,23 +30,30 @@ pub struct Settings {
     pub load_per_wheel_mass: f64,
     /// Contact friction coefficient μ (both tangent directions).
     pub friction: f64,
-    /// solref time constant as a multiple of dt: 2 is MuJoCo's smallest
-    /// safe value and dead-beat; MuJoCo's default 0.02 s leaves a slip floor
-    /// of ~3e-3 in J whatever dt (docs: *The friction time constant*).
-    pub timeconst_steps: f64,
-    /// solimp (d0, d_width, width) of the contact: MuJoCo's default (docs:
-    /// *Noslip*).
-    pub solimp: [f64; 3],
-    /// impratio: MuJoCo's default (docs: *Noslip*).
+    /// The contact's solref time constant: 2 physics steps, MuJoCo's
+    /// smallest safe value and dead-beat; MuJoCo's default 0.02 s leaves a
+    /// slip floor of ~3e-3 in J whatever dt (docs: *The friction time
+    /// constant*).
+    pub timeconst: TimeConstant,
+    /// The contact's solref damping ratio (dimensionless): 1, critical
+    /// damping, MuJoCo's default.
+    pub dampratio: f64,
+    /// solimp of the contact, MuJoCo's five numbers (d0, d_width, width in
+    /// m, midpoint, power): MuJoCo's default (docs: *Noslip*).
+    pub solimp: [f64; 5],
+    /// impratio (dimensionless): MuJoCo's default (docs: *Noslip*).
     pub impratio: f64,
+    /// The friction cone: elliptic, friction in both tangent directions
+    /// alike (MuJoCo's default is pyramidal).
+    pub cone: Cone,
     /// Noslip iterations and tolerance (docs: *Noslip*).
     pub noslip_iterations: u32,
     pub noslip_tolerance: f64,
     /// Main solver tolerance and iteration cap.
     pub tolerance: f64,
     pub iterations: u32,
-    /// MuJoCo's integrator, as written in the MJCF: "Euler" (docs: *The
-    /// integrator*).
+    /// MuJoCo's integrator, as written in the MJCF, one of [`INTEGRATORS`]:
+    /// "Euler" (docs: *The integrator*).
     pub integrator: &'static str,
     /// Hinge servo gains, kv = kv_steps·I_φ/dt and kp = kp_steps·I_φ/dt²,
     /// with I_φ the hinge's effective inertia when x, y, θ are free,
@@ -73,6 +80,37 @@ pub struct Settings {
     pub command: SubstepCommand,
 }
 
+/// The integrators MuJoCo's MJCF names that this model can run under (the
+/// `integrator` attribute of `<option>`).
+pub const INTEGRATORS: [&str; 4] = ["Euler", "implicitfast", "RK4", "implicit"];
+
+/// The contact's solref time constant, in physics steps (so that it
+/// follows dt and the substeps) or in seconds (as MuJoCo's own default).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TimeConstant {
+    /// A multiple of the physics step dt/substeps.
+    Steps(f64),
+    /// Seconds, whatever the step.
+    Seconds(f64),
+}
+
+/// MuJoCo's friction cone (`<option cone>`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cone {
+    Elliptic,
+    Pyramidal,
+}
+
+impl Cone {
+    /// The MJCF keyword.
+    pub fn name(self) -> &'static str {
+        match self {
+            Cone::Elliptic => "elliptic",
+            Cone::Pyramidal => "pyramidal",
+        }
+    }
+}
+
 /// The servos' ctrl over the substeps of one harness step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SubstepCommand {
@@ -95,9 +133,11 @@ impl Default for Settings {
             wheel_inertia_fraction: 1e-5,
             load_per_wheel_mass: 1e4,
             friction: 1.0,
-            timeconst_steps: 2.0,
-            solimp: [0.9, 0.95, 0.001],
+            timeconst: TimeConstant::Steps(2.0),
+            dampratio: 1.0,
+            solimp: MUJOCO_SOLIMP,
             impratio: 1.0,
+            cone: Cone::Elliptic,
             noslip_iterations: 30,
             noslip_tolerance: 1e-10,
             tolerance: 1e-12,
@@ -107,6 +147,41 @@ impl Default for Settings {
             kp_steps: 0.5,
             substeps: 4,
             command: SubstepCommand::Interpolate,
+        }
+    }
+}
+
+/// MuJoCo's default solimp (d0, d_width, width in m, midpoint, power).
+const MUJOCO_SOLIMP: [f64; 5] = [0.9, 0.95, 0.001, 0.5, 2.0];
+
+impl Settings {
+    /// These settings with MuJoCo's own defaults for every option the MJCF
+    /// writes, as MuJoCo 3.17.0 compiles a file that leaves them out
+    /// (`mj_defaultOption` and `mj_defaultSolRefImp`; the test
+    /// `mujoco_defaults_are_what_mujoco_compiles_without_them` holds them to
+    /// the library): solref 0.02 s and damping ratio 1, solimp 0.9 0.95
+    /// 0.001 0.5 2, impratio 1, the pyramidal cone, no noslip pass (tolerance
+    /// 1e-6), the Euler integrator, solver tolerance 1e-8 and 100
+    /// iterations. What is not a MuJoCo option stays (the wheel, the
+    /// servos, the substeps, the Newton solver, MuJoCo's default too) but
+    /// the preload: under the soft default contact the wheel's depth grows
+    /// with load/m_w, and 1e4 m/s² sinks it beyond half its radius (3e3 is
+    /// the most carried, measured on `locked`), so it is 1e3 m/s² here,
+    /// where |f_t|/f_n stays ≤ 0.2 with μ = 1 (docs: *Settings*).
+    pub fn mujoco_defaults(self) -> Settings {
+        Settings {
+            load_per_wheel_mass: 1e3,
+            timeconst: TimeConstant::Seconds(0.02),
+            dampratio: 1.0,
+            solimp: MUJOCO_SOLIMP,
+            impratio: 1.0,
+            cone: Cone::Pyramidal,
+            noslip_iterations: 0,
+            noslip_tolerance: 1e-6,
+            tolerance: 1e-8,
+            iterations: 100,
+            integrator: "Euler",
+            ..self
         }
     }
 }
@@ -181,7 +256,10 @@ impl Layout {
             tail_inertia,
             kp: s.kp_steps * i_hinge / (dt * dt),
             kv: s.kv_steps * i_hinge / dt,
-            timeconst: s.timeconst_steps * dt,
+            timeconst: match s.timeconst {
+                TimeConstant::Steps(n) => n * dt,
+                TimeConstant::Seconds(t) => t,
+            },
             timestep: dt,
         })
     }
@@ -226,7 +304,13 @@ mod tests {
         assert!((fine.kv / coarse.kv - 2.0).abs() < 1e-12);
         let h = 1e-3 / f64::from(s.substeps);
         assert_eq!(fine.timestep, h);
-        assert_eq!(fine.timeconst, s.timeconst_steps * h);
+        assert_eq!(s.timeconst, TimeConstant::Steps(2.0));
+        assert_eq!(fine.timeconst, 2.0 * h);
+        let seconds = Settings {
+            timeconst: TimeConstant::Seconds(0.02),
+            ..s
+        };
+        assert_eq!(Layout::new(&p, 1e-3, &seconds).unwrap().timeconst, 0.02);
         let one = Settings { substeps: 1, ..s };
         let single = Layout::new(&p, 1e-3, &one).unwrap();
         let n = f64::from(s.substeps);

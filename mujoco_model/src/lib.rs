@@ -32,8 +32,8 @@ pub mod mjcf;
 pub mod target;
 
 pub use accuracy::ACCURACY;
-pub use compile::{export_mjcf, export_mjcf_for, library_version};
+pub use compile::{export_mjcf, export_mjcf_for, export_mjcf_with, library_version};
 pub use engine::{ctrl_trace, MujocoEngine, MujocoSimulation};
 pub use error::MjcfError;
-pub use layout::{Settings, SubstepCommand};
+pub use layout::{Cone, Settings, SubstepCommand, TimeConstant, INTEGRATORS};
 pub use target::Target;

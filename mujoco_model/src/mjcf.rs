@@ -16,7 +16,7 @@
 //! - `wheel`: a child body of the tail at (−a, 0, 0) with a preloaded
 //!   vertical slide `wheel_z` and a spin hinge `wheel_spin` about the
 //!   tail's lateral axis, carrying a sphere. One explicit contact `<pair>`
-//!   (condim 3, elliptic cone) between the sphere and the ground is the
+//!   (condim 3, the elliptic cone by default) between the sphere and the ground is the
 //!   only collision: the sphere rolls forward but its friction forbids
 //!   sideways sliding, which is the paper's no-slip constraint, enforced by
 //!   MuJoCo's own constraint solver.
@@ -34,7 +34,7 @@ use std::fmt::Write as _;
 
 use models::Scenario;
 
-use crate::layout::{Layout, Settings, SubstepCommand};
+use crate::layout::{Layout, Settings, SubstepCommand, TimeConstant};
 
 /// The keyframe's values: qpos (x, y, θ, φ, wheel_z, wheel_spin), qvel
 /// (ẋ, ẏ, θ̇, α, wheel_z rate, spin rate), ctrl (φ, α commanded).
@@ -90,15 +90,25 @@ pub fn generate(
     // the file should not have to find it in the docs.
     let _ = writeln!(
         w,
-        "<!-- written by landfish {}; its dynamics rely on: {}, the elliptic friction cone, the {} integrator (the servos' gains are explicit under it), the contact's solref time constant of {} physics steps, and the tail body's mass and inertia reduced by the wheel's share so that tail and wheel together are the paper's tail -->",
+        "<!-- written by landfish {}; its dynamics rely on: {}, the {} friction cone, the {} integrator{}, the contact's solref time constant of {}, and the tail body's mass and inertia reduced by the wheel's share so that tail and wheel together are the paper's tail -->",
         env!("CARGO_PKG_VERSION"),
         if s.noslip_iterations > 0 {
             format!("the noslip pass (noslip_iterations {}: it removes the soft contact's sideways leak; a simulator that ignores it lets the wheel slip)", s.noslip_iterations)
         } else {
             "no noslip pass (for simulators without one, such as MJX: the soft contact's sideways leak stays)".to_string()
         },
+        s.cone.name(),
         s.integrator,
-        n(s.timeconst_steps)
+        // The servos' gains are derived for Euler's explicit update.
+        if s.integrator == "Euler" {
+            " (the servos' gains are explicit under it)"
+        } else {
+            ""
+        },
+        match s.timeconst {
+            TimeConstant::Steps(steps) => format!("{} physics steps", n(steps)),
+            TimeConstant::Seconds(seconds) => format!("{} s", n(seconds)),
+        }
     );
     if s.substeps > 1 {
         let _ = writeln!(
@@ -119,11 +129,12 @@ pub fn generate(
     );
     let _ = writeln!(
         w,
-        "  <option timestep=\"{}\" integrator=\"{}\" cone=\"elliptic\" impratio=\"{}\" \
+        "  <option timestep=\"{}\" integrator=\"{}\" cone=\"{}\" impratio=\"{}\" \
          noslip_iterations=\"{}\" noslip_tolerance=\"{}\" solver=\"Newton\" tolerance=\"{}\" \
          iterations=\"{}\" gravity=\"0 0 0\"/>",
         n(l.timestep),
         s.integrator,
+        s.cone.name(),
         n(s.impratio),
         s.noslip_iterations,
         n(s.noslip_tolerance),
@@ -213,8 +224,9 @@ pub fn generate(
     let _ = writeln!(w, "  <contact>");
     let _ = writeln!(
         w,
-        "    <pair name=\"wheel_ground\" geom1=\"wheel\" geom2=\"ground\" condim=\"3\" friction=\"{mu} {mu} 0 0 0\" solref=\"{} 1\" solimp=\"{}\"/>",
+        "    <pair name=\"wheel_ground\" geom1=\"wheel\" geom2=\"ground\" condim=\"3\" friction=\"{mu} {mu} 0 0 0\" solref=\"{} {}\" solimp=\"{}\"/>",
         n(l.timeconst),
+        n(s.dampratio),
         list(&s.solimp),
         mu = n(s.friction)
     );
@@ -359,8 +371,40 @@ mod tests {
             numbers(attribute(&text, pair, "solref")),
             [layout.timeconst, 1.0]
         );
-        assert_eq!(layout.timeconst, settings.timeconst_steps * physics_step);
+        assert_eq!(settings.timeconst, TimeConstant::Steps(2.0));
+        assert_eq!(layout.timeconst, 2.0 * physics_step);
         assert_eq!(numbers(attribute(&text, pair, "solimp")), settings.solimp);
+    }
+
+    #[test]
+    fn other_settings_are_written_as_given() {
+        let s = scenario("locked");
+        let settings = Settings {
+            timeconst: TimeConstant::Seconds(0.02),
+            dampratio: 0.7,
+            solimp: [0.8, 0.9, 0.002, 0.4, 3.0],
+            impratio: 3.0,
+            cone: crate::Cone::Pyramidal,
+            integrator: "implicitfast",
+            ..Settings::default()
+        };
+        let layout = Layout::new(&s.params, s.dt, &settings).unwrap();
+        let key = keyframe(&s, &layout, -1e-5);
+        let text = generate(&s, &settings, &layout, &key);
+        let option = "<option ";
+        assert_eq!(attribute(&text, option, "cone"), "pyramidal");
+        assert_eq!(attribute(&text, option, "impratio"), "3.0");
+        assert_eq!(attribute(&text, option, "integrator"), "implicitfast");
+        let pair = "<pair name=\"wheel_ground\"";
+        assert_eq!(numbers(attribute(&text, pair, "solref")), [0.02, 0.7]);
+        assert_eq!(
+            numbers(attribute(&text, pair, "solimp")),
+            [0.8, 0.9, 0.002, 0.4, 3.0]
+        );
+        let opening = text.lines().nth(1).unwrap();
+        assert!(opening.contains("the pyramidal friction cone"), "{opening}");
+        assert!(opening.contains("time constant of 0.02 s"), "{opening}");
+        assert!(!opening.contains("explicit under it"), "{opening}");
     }
 
     #[test]

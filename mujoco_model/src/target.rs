@@ -32,14 +32,18 @@ impl Target {
         }
     }
 
-    /// The settings of a file for this target.
+    /// The settings of a file for this target, from the defaults.
     pub fn settings(self) -> Settings {
-        let mujoco = Settings::default();
+        self.settings_from(Settings::default())
+    }
+
+    /// `settings` as this target can use them.
+    pub fn settings_from(self, settings: Settings) -> Settings {
         match self {
-            Target::Mujoco => mujoco,
+            Target::Mujoco => settings,
             Target::Mjx => Settings {
                 noslip_iterations: 0,
-                ..mujoco
+                ..settings
             },
         }
     }

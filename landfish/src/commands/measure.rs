@@ -54,7 +54,7 @@ pub struct MujocoVariantsArgs {
     /// The command over the substeps: `hold` or `interpolate`.
     #[arg(long, default_value = "hold")]
     pub command: String,
-    /// MuJoCo's integrator: `Euler`, `implicitfast` or `RK4`.
+    /// MuJoCo's integrator: `Euler`, `implicitfast`, `RK4` or `implicit`.
     #[arg(long, default_value = "Euler")]
     pub integrator: String,
     /// Noslip iterations (0: no noslip pass, as in the `mjx` export).
@@ -136,16 +136,16 @@ fn mujoco_variants(args: &MujocoVariantsArgs) -> Result<(), CliError> {
             )))
         }
     };
-    settings.integrator = match args.integrator.as_str() {
-        "Euler" => "Euler",
-        "implicitfast" => "implicitfast",
-        "RK4" => "RK4",
-        other => {
-            return Err(CliError::Input(format!(
-                "--integrator: `{other}` is not `Euler`, `implicitfast` or `RK4`"
-            )))
-        }
-    };
+    settings.integrator = mujoco_model::INTEGRATORS
+        .into_iter()
+        .find(|i| *i == args.integrator)
+        .ok_or_else(|| {
+            CliError::Input(format!(
+                "--integrator: `{}` is not one of {}",
+                args.integrator,
+                mujoco_model::INTEGRATORS.join(", ")
+            ))
+        })?;
     if let Some(n) = args.noslip {
         settings.noslip_iterations = n;
     }

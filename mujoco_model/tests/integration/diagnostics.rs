@@ -135,10 +135,8 @@ fn the_floor_is_set_by_the_friction_timeconst_not_by_dt() {
         let mut s = builtin("locked");
         s.dt = dt;
         let settings = mujoco_model::Settings {
-            // The time constant in physics steps (dt over the substeps).
-            timeconst_steps: timeconst
-                / (dt / f64::from(mujoco_model::Settings::default().substeps)),
-            solimp: [0.99, 0.999, 0.001],
+            timeconst: mujoco_model::TimeConstant::Seconds(timeconst),
+            solimp: [0.99, 0.999, 0.001, 0.5, 2.0],
             ..Default::default()
         };
         let engine = mujoco_model::MujocoEngine { settings };

@@ -8,3 +8,4 @@ mod common;
 mod diagnostics;
 mod errors;
 mod export;
+mod settings;
