@@ -6,7 +6,8 @@
 //!
 //! - [`cli`] parses arguments, [`commands`] holds one module per command;
 //! - [`engines`]: every engine, described once (name, builder, reference or
-//!   accuracy, plot colour);
+//!   accuracy, settings, plot colour); [`engine_name`]: the syntax of
+//!   engine names (`mujoco[impratio=10]+m_h*1.02`) and of their lists;
 //! - [`report`]: the HTML report with its plots, `metrics.json` and CSVs;
 //! - [`sweep`]: grids of scenarios on several engines, sharded, resumed
 //!   and merged, written as `cells.csv` and `cells.json`;
@@ -19,6 +20,7 @@ pub mod cleanup;
 pub mod cli;
 pub mod commands;
 pub mod csv;
+pub mod engine_name;
 pub mod engines;
 pub mod error;
 pub mod json;

@@ -21,8 +21,8 @@ use crate::error::CliError;
 /// scenario (`compare::like`), or one tolerance on the agreement.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Judge {
-    /// `--like ENGINE`: the engine's name, checked (a registry engine or a
-    /// mutant of one, not the reference).
+    /// `--like ENGINE`: the engine's canonical name, checked (a registry
+    /// engine, under settings or as a mutant, not the reference).
     Like(String),
     Tolerance(f64),
 }
@@ -32,8 +32,8 @@ impl Judge {
     pub fn new(like: Option<&str>, tolerance: Option<f64>) -> Result<Judge, CliError> {
         match (like, tolerance) {
             (Some(like), None) => {
-                engines::under_test("--like", like)?;
-                Ok(Judge::Like(like.to_string()))
+                let engine = engines::under_test("--like", like)?;
+                Ok(Judge::Like(engine.engine.name().to_string()))
             }
             (None, Some(x)) if x.is_finite() && x > 0.0 => Ok(Judge::Tolerance(x)),
             (None, Some(x)) => Err(CliError::Input(format!(
@@ -103,7 +103,7 @@ pub fn check_name(flag: &str, name: &str) -> Result<(), CliError> {
             name.escape_debug()
         )));
     }
-    if engines::entry(name.split('+').next().unwrap_or_default()).is_some() {
+    if engines::entry(crate::engine_name::base(name)).is_some() {
         return Err(CliError::Input(format!(
             "{flag}: `{name}` is an engine's name; name the trajectory something else"
         )));

@@ -151,7 +151,9 @@ fn compare_engines(
                 "engines: the list is empty (None compares every engine but the reference)",
             ));
         }
-        if let Some(name) = names.iter().find(|n| n.contains(',')) {
+        let is_list =
+            |n: &str| landfish::engine_name::split_list(n).is_ok_and(|names| names.len() > 1);
+        if let Some(name) = names.iter().find(|n| is_list(n)) {
             return Err(errors::input(format!(
                 "engines: `{name}` is not an engine's name; give a list of names"
             )));
@@ -163,16 +165,16 @@ fn compare_engines(
         storage: ::compare::Storage::Auto,
         policy: ::compare::Policy { hold_accuracy },
     };
-    let list = engines.map(|names| names.join(","));
     let cancel = Arc::new(AtomicBool::new(false));
-    let under_test: Vec<EngineUnderTest> = engines::selected_by("engines", list.as_deref())
-        .map_err(errors::to_py)?
-        .into_iter()
-        .map(|e| EngineUnderTest {
-            engine: Box::new(cancel::Cancellable::new(e.engine, Arc::clone(&cancel))),
-            accuracy: e.accuracy,
-        })
-        .collect();
+    let under_test: Vec<EngineUnderTest> =
+        engines::selected_names("engines", &engines.unwrap_or_default())
+            .map_err(errors::to_py)?
+            .into_iter()
+            .map(|e| EngineUnderTest {
+                engine: Box::new(cancel::Cancellable::new(e.engine, Arc::clone(&cancel))),
+                accuracy: e.accuracy,
+            })
+            .collect();
     // The comparison runs on a thread of its own; this one watches for
     // Ctrl-C meanwhile, which Python delivers to the main thread only.
     let outcome = py.detach(|| {

@@ -86,23 +86,26 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     }
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     if !args.summarize {
-        let names: Vec<String> = args
-            .engines
-            .as_deref()
-            .unwrap_or(DEFAULT_ENGINES)
-            .split(',')
-            .map(|n| n.trim().to_string())
-            .collect();
-        // Every name checked (and the reference refused) before any work.
-        let accuracies: Vec<models::Accuracy> = names
+        let names = engines::split(
+            "--engines",
+            args.engines.as_deref().unwrap_or(DEFAULT_ENGINES),
+        )?;
+        // Every name checked (and the reference refused) before any work;
+        // each kept in its canonical spelling.
+        let (names, accuracies): (Vec<String>, Vec<models::Accuracy>) = names
             .iter()
-            .map(|n| match engines::by_name("--engines", n)?.entry.role {
-                Role::Compared(a) => Ok(a),
-                Role::Reference => Err(CliError::Input(format!(
-                    "--engines: `{n}` is the reference, which is not judged"
-                ))),
+            .map(|n| {
+                let chosen = engines::by_name("--engines", n)?;
+                match chosen.entry.role {
+                    Role::Compared(a) => Ok((chosen.engine.name().to_string(), a)),
+                    Role::Reference => Err(CliError::Input(format!(
+                        "--engines: `{n}` is the reference, which is not judged"
+                    ))),
+                }
             })
-            .collect::<Result<_, _>>()?;
+            .collect::<Result<Vec<_>, CliError>>()?
+            .into_iter()
+            .unzip();
         fs::create_dir_all(&dir)
             .map_err(|e| CliError::Run(format!("--out: cannot create {}: {e}", dir.display())))?;
         let shard = shard.unwrap_or(Shard { index: 0, count: 1 });

@@ -8,6 +8,7 @@ use clap::Args;
 use mujoco_model::Target;
 
 use super::scenario_args::ScenarioArgs;
+use crate::engines;
 use crate::error::CliError;
 use crate::output::AtomicFile;
 
@@ -22,6 +23,10 @@ pub struct ExportArgs {
     /// `mjx` (without the noslip pass MJX does not implement).
     #[arg(long, default_value = "mujoco")]
     pub target: String,
+    /// The MuJoCo engine whose model to write: `mujoco`, or `mujoco[KEY=VALUE,…]`
+    /// with its settings (docs/mujoco-model.md).
+    #[arg(long, default_value = "mujoco")]
+    pub engine: String,
     /// Also write the servos' ctrl of every MuJoCo step of the run as CSV
     /// (`ctrl_phi,ctrl_alpha`), for a replay elsewhere.
     #[arg(long, value_name = "FILE")]
@@ -38,6 +43,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
     }
     let target = Target::from_name(&args.target)
         .map_err(|reason| CliError::Input(format!("--target: {reason}")))?;
+    let settings = target.settings_from(engines::mujoco_settings("--engine", &args.engine)?);
     let out = AtomicFile::create(&args.out)?;
     let trace_out = args
         .ctrl_trace
@@ -47,10 +53,10 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
     // The model is data of the scenario: a scenario MuJoCo cannot represent
     // (e.g. no mass left for the tail once the wheel's share is taken out) is
     // the user's input at fault.
-    let mjcf = mujoco_model::export_mjcf_for(&scenario, target)
+    let mjcf = mujoco_model::export_mjcf_with(&scenario, &settings)
         .map_err(|e| CliError::Input(e.to_string()))?;
     if let Some(trace_out) = trace_out {
-        let trace = mujoco_model::ctrl_trace(&scenario, &target.settings())
+        let trace = mujoco_model::ctrl_trace(&scenario, &settings)
             .map_err(|e| CliError::Run(e.to_string()))?;
         let mut text = String::with_capacity(16 + 50 * trace.len());
         text.push_str("ctrl_phi,ctrl_alpha\n");

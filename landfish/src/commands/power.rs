@@ -8,7 +8,7 @@ use compare::power::{self, Power};
 use compare::Settings;
 
 use super::scenario_args::ScenarioArgs;
-use crate::engines::{self, Role};
+use crate::engines;
 use crate::error::CliError;
 use crate::table::render;
 
@@ -26,16 +26,14 @@ pub struct PowerArgs {
 
 pub fn run(args: &PowerArgs) -> Result<(), CliError> {
     let scenario = args.scenario.load()?;
-    let names: Vec<String> = match &args.engines {
-        Some(list) => list.split(',').map(|n| n.trim().to_string()).collect(),
-        None => engines::ENGINES
-            .iter()
-            .filter(|e| e.role != Role::Reference)
-            .map(|e| e.name.to_string())
-            .collect(),
-    };
-    // Validate every name (and refuse the reference) before any work.
-    let selected = engines::selected(Some(&names.join(",")))?;
+    // Every name checked (and the reference refused) before any work.
+    let selected = engines::selected(args.engines.as_deref())?;
+    // Each engine is built again for every mutant the search makes, by its
+    // canonical name.
+    let names: Vec<String> = selected
+        .iter()
+        .map(|e| e.engine.name().to_string())
+        .collect();
     let context = Context::new(&scenario, compare::Storage::Auto)?;
     // A search per engine, parameter and sign, minutes in all: the bar
     // counts the parameters searched.

@@ -105,10 +105,10 @@ type Engines = (Box<dyn models::Engine>, Vec<Box<dyn models::Engine>>);
 fn sweep_engines(list: Option<&str>) -> Result<Engines, CliError> {
     let reference = (engines::reference().build)();
     let others = match list {
-        Some(list) => list
-            .split(',')
+        Some(list) => engines::split("--engines", list)?
+            .iter()
             .map(|name| {
-                let chosen = engines::by_name("--engines", name.trim())?;
+                let chosen = engines::by_name("--engines", name)?;
                 if chosen.entry.role == Role::Reference {
                     return Err(CliError::Input(format!(
                         "--engines: `{}` is the reference, which every sweep runs first",

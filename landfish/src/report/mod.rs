@@ -27,6 +27,7 @@ use models::{Engine, Scenario, Trajectory};
 use rayon::prelude::*;
 use serde_json::json;
 
+use crate::engine_name::file_stem;
 use crate::error::CliError;
 use crate::output::write_atomic;
 use crate::{csv, json};
@@ -390,7 +391,7 @@ pub fn write(dir: &Path, results: &Results) -> Result<(), CliError> {
         for e in &c.engines {
             if let Some(t) = &e.trajectory {
                 write_atomic(
-                    &runs_dir.join(format!("{}.csv", e.engine)),
+                    &runs_dir.join(format!("{}.csv", file_stem(&e.engine))),
                     csv::to_csv(t).as_bytes(),
                 )?;
             }
@@ -405,8 +406,13 @@ pub fn write(dir: &Path, results: &Results) -> Result<(), CliError> {
     figures.extend(sweeps::figures(&results.sweeps).map_err(CliError::Run)?);
     let plots_dir = dir.join("plots");
     create_dir(&plots_dir)?;
+    // Sweep figures are named after engines, whose names may carry
+    // brackets and operators.
     for (name, svg) in &figures {
-        write_atomic(&plots_dir.join(format!("{name}.svg")), svg.as_bytes())?;
+        write_atomic(
+            &plots_dir.join(format!("{}.svg", file_stem(name))),
+            svg.as_bytes(),
+        )?;
     }
     write_atomic(&dir.join("metrics.json"), metrics_json(results).as_bytes())?;
     write_atomic(
