@@ -85,6 +85,25 @@ def test_runs_are_the_clis_runs_to_the_bit(cli, tmp_path, engine):
         run.j_lt[0] = 1.0  # results are read-only
 
 
+def test_engine_names_with_settings_are_the_clis(cli, tmp_path):
+    out = tmp_path / "run.csv"
+    name = "mujoco[impratio=10]"
+    cli("run", "--engine", name, "--scenario", "sine", "--duration", "1", "--out", out)
+    expected = read_csv(out)
+    run = landfish.run("sine", engine=name, duration=1.0)
+    assert run.engine == name
+    for column in run.columns:
+        np.testing.assert_array_equal(run[column], expected[column], err_msg=column)
+    default = landfish.run("sine", engine="mujoco", duration=1.0)
+    assert not np.array_equal(run.j_lt, default.j_lt)
+    result = landfish.compare("locked", engines=["mujoco[cone=pyramidal,impratio=10.0]", "rapier+m_h*1e+0"], refine=False)
+    assert set(result["engines"]) == {"mujoco[impratio=10,cone=pyramidal]", "rapier+m_h*1e+0"}
+    with pytest.raises(landfish.InputError, match="rapier has no setting `impratio`"):
+        landfish.run("sine", engine="rapier[impratio=1]")
+    with pytest.raises(landfish.InputError, match="not an engine's name"):
+        landfish.compare("locked", engines=["mujoco[impratio=10],rapier"])
+
+
 def test_a_two_step_run_says_where_it_switched(cli):
     run = landfish.run("two-step", engine="analytic")
     [switch] = run.switches
