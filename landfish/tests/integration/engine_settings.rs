@@ -295,3 +295,43 @@ fn a_sweep_runs_engines_with_settings_by_their_names() {
     );
     assert!(csv.contains(",rapier[pgs_iterations=2],"), "{csv}");
 }
+
+#[test]
+fn a_trajectory_is_judged_like_an_engine_with_settings_shown_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("elsewhere.csv");
+    let o = landfish(&[
+        "run",
+        "--engine",
+        "mujoco",
+        "--scenario",
+        "locked",
+        "--duration",
+        "1",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = landfish(&[
+        "compare",
+        "--scenario",
+        "locked",
+        "--duration",
+        "1",
+        "--trajectory",
+        csv.to_str().unwrap(),
+        "--like",
+        "mujoco[impratio=10.0]",
+        "--engines",
+        "mujoco[impratio=1e1]",
+    ]);
+    assert!(matches!(o.status.code(), Some(0 | 3 | 4)), "{}", stderr(&o));
+    let out = stdout(&o);
+    // The engine of --like and of --engines are one engine, one row.
+    let rows = out
+        .lines()
+        .filter(|l| l.starts_with("mujoco[impratio=10] "))
+        .count();
+    assert_eq!(rows, 1, "{out}");
+    assert!(out.lines().any(|l| l.starts_with("elsewhere ")), "{out}");
+}
