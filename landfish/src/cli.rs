@@ -4,9 +4,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use crate::commands::{
-    self, calibrate, compare, converge, export, measure, power, report, run, sweep,
-};
+use crate::commands::{self, calibrate, compare, converge, export, power, report, run, sweep};
 
 /// Cross-validation of the landfish's reduced model against rapier and MuJoCo.
 #[derive(Debug, Parser)]
@@ -47,10 +45,6 @@ enum Command {
     /// and 0.5 % mutants on random scenarios of the paper's family, with
     /// false-alarm and detection rates; sharded and resumable.
     Calibrate(calibrate::CalibrateArgs),
-    /// Lab measurements behind numbers the docs quote (`cargo xtask
-    /// measure NAME`).
-    #[command(hide = true)]
-    Measure(measure::MeasureArgs),
 }
 
 /// Parses the command line, runs the command, and turns any failure into a
@@ -72,7 +66,6 @@ pub fn main() -> ExitCode {
         Command::ExportMjcf(args) => export::run(&args),
         Command::Power(args) => power::run(&args),
         Command::Calibrate(args) => calibrate::run(&args),
-        Command::Measure(args) => measure::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

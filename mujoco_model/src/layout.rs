@@ -73,7 +73,7 @@ pub struct Settings {
     /// 0.27, 0.13, 0.067 at 1, 2, 4, 8 substeps (rapier 0.045), on `sine`
     /// 4.8e-4, 2.4e-4, 1.2e-4, 6.0e-5 (rapier 1.9e-4); shadow windows at 4:
     /// 3.5e-3 (rapier 4.0e-3) and 4.9e-3 on heading-k10 (rapier 5.8e-3).
-    /// `landfish measure mujoco-variants --substeps N`.
+    /// `cargo xtask measure mujoco-variants --substeps N`.
     pub substeps: u32,
     /// How the hinge command of one harness step is written to the servos
     /// over its substeps.

@@ -15,7 +15,7 @@
 //!   calibrate` on 60 calibration and 360 validation seeds) into
 //!   `target/landfish-calibration/`, which the report reads;
 //! - `measure NAME [ARGS]`: setup, then one of the lab measurements behind
-//!   the documented numbers (`landfish measure`, run as a subprocess so
+//!   the documented numbers (the `landfish-lab` binary, run as a subprocess so
 //!   that xtask itself compiles no engine);
 //! - `fuzz [SECONDS]`: each fuzz target (scenario parsing; two-step switch
 //!   times against the reference) for SECONDS (default 60);
@@ -80,7 +80,7 @@ fn run() -> Result<()> {
             setup(&root)?;
             cargo(
                 &root,
-                &["run", "--release", "--bin", "landfish", "--", "measure"],
+                &["run", "--release", "--bin", "landfish-lab", "--"],
                 &rest,
             )
         }

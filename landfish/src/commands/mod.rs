@@ -4,7 +4,6 @@ pub mod calibrate;
 pub mod compare;
 pub mod converge;
 pub mod export;
-pub mod measure;
 pub mod power;
 pub mod report;
 pub mod run;

@@ -51,6 +51,7 @@ const RULES: &[(&str, Allowed)] = &[
         },
     ),
     ("landfish", Allowed::AnyButTheEnds),
+    ("landfish-lab", Allowed::AnyButTheEnds),
     ("benches", Allowed::AnyButTheEnds),
     ("landfish-python", Allowed::AnyButTheEnds),
     (
@@ -63,7 +64,7 @@ const RULES: &[(&str, Allowed)] = &[
 ];
 
 /// The crates at the ends of the diagram, which no crate depends on.
-const ENDS: &[&str] = &["benches", "landfish-python", "xtask"];
+const ENDS: &[&str] = &["landfish-lab", "benches", "landfish-python", "xtask"];
 
 /// A package's dependencies on `crates`: (name, kind), kind `normal`,
 /// `build` or `dev`.

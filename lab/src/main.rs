@@ -1,6 +1,8 @@
-//! `landfish measure NAME`: the lab measurements behind numbers the docs
-//! quote that no user-facing command prints. Hidden from `--help`; run as
-//! `cargo xtask measure NAME`.
+//! `landfish-lab NAME`: the lab measurements behind numbers the docs quote
+//! that no user-facing command prints, run as `cargo xtask measure NAME`.
+//! Apart from the `landfish` binary, so that the product ships none of them
+//! and only this binary reaches into rapier_model's and mujoco_model's
+//! variants (the multibody workarounds, substep commands).
 //!
 //! - `sensitivity`: how a change of each initial value grows on the
 //!   reference (the closed loop's amplification in all five directions);
@@ -15,13 +17,27 @@ use compare::amplification::{growth, Direction};
 use compare::EngineUnderTest;
 use rapier_model::{MultibodyFixes, MultibodyRoot, RapierEngine, RapierImpulseEngine};
 
-use super::compare as compare_command;
-use crate::error::CliError;
+use landfish::commands::compare as compare_command;
+use landfish::error::CliError;
 
-#[derive(Debug, Args)]
+/// The lab measurements behind numbers the docs quote.
+#[derive(Debug, clap::Parser)]
+#[command(name = "landfish-lab")]
 pub struct MeasureArgs {
     #[command(subcommand)]
     pub measurement: Measurement,
+}
+
+/// One line on stderr and the CLI's exit codes, as `landfish` fails.
+fn main() -> std::process::ExitCode {
+    use clap::Parser;
+    match run(&MeasureArgs::parse()) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("landfish-lab: {e}");
+            std::process::ExitCode::from(e.exit_code())
+        }
+    }
 }
 
 #[derive(Debug, Subcommand)]
@@ -199,7 +215,7 @@ fn scenarios(names: &[String]) -> Result<Vec<models::Scenario>, CliError> {
 }
 
 fn sensitivity(args: &SensitivityArgs) -> Result<(), CliError> {
-    let deltas = super::positive_list("--deltas", &args.deltas, "")?;
+    let deltas = landfish::commands::positive_list("--deltas", &args.deltas, "")?;
     println!("scenario direction delta G_J_LT G_J_RW G_theta");
     for scenario in scenarios(&args.scenarios)? {
         let reference = compare::reference::run(&scenario)?;
@@ -273,7 +289,7 @@ fn rapier_variants(args: &RapierVariantsArgs) -> Result<(), CliError> {
 }
 
 fn model_error(args: &ModelErrorArgs) -> Result<(), CliError> {
-    let engines = crate::engines::selected(args.engines.as_deref())?;
+    let engines = landfish::engines::selected(args.engines.as_deref())?;
     println!(
         "scenario engine ratio asymptotic step_error model_error uncertainty shadow(dt) shadow(dt/2) shadow(dt/4)"
     );
