@@ -4,7 +4,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use crate::commands::{self, calibrate, compare, converge, export, power, report, run, sweep};
+use crate::commands::{
+    self, calibrate, compare, converge, export, limits, power, report, run, sweep,
+};
 
 /// Cross-validation of the landfish's reduced model against rapier and MuJoCo.
 #[derive(Debug, Parser)]
@@ -45,6 +47,10 @@ enum Command {
     /// and 0.5 % mutants on random scenarios of the paper's family, with
     /// false-alarm and detection rates; sharded and resumable.
     Calibrate(calibrate::CalibrateArgs),
+    /// Every figure each engine states of its own accuracy and the
+    /// constants of the policy that turns them into limits (Markdown; the
+    /// page docs/limits.md).
+    Limits,
 }
 
 /// Parses the command line, runs the command, and turns any failure into a
@@ -59,6 +65,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(args) => run::run(&args),
         Command::Scenarios => commands::scenarios::list(),
+        Command::Limits => limits::print(),
         Command::Compare(args) => compare::run(&args),
         Command::Converge(args) => converge::run(&args),
         Command::Report(args) => report::run(&args),

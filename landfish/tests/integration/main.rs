@@ -8,6 +8,7 @@ mod commands;
 mod common;
 mod determinism;
 mod edges;
+mod limits;
 mod engine_settings;
 mod memory;
 mod mujoco_closed_loop;
