@@ -8,4 +8,5 @@ mod common;
 mod diagnostics;
 mod errors;
 mod export;
+mod known_misses;
 mod settings;

@@ -84,6 +84,29 @@ fn two_percent_mutants_fail_on_every_builtin() {
     }
 }
 
+/// The 2 % error of one sign rapier-impulse's correctness checks do not
+/// see on two-step-20s, pinned as measured (docs/results.md, "Detection
+/// power", and the known limits): b × 0.98 (caught from 2.3 %), whose
+/// other sign is caught at 0.03 %. The runs at dt, dt/2, dt/4 part after the
+/// switch. If one of them starts to be caught, the known limit is to be
+/// revisited.
+#[test]
+fn the_known_two_step_misses_still_agree() {
+    let s = builtins()
+        .into_iter()
+        .find(|s| s.name == "two-step-20s")
+        .expect("a built-in");
+    let known = [EngineUnderTest {
+        engine: Box::new(Mutant::new(
+            Box::new(RapierImpulseEngine::default()),
+            vec![(Param::B, 0.98)],
+            None,
+        )),
+        accuracy: IMPULSE_ACCURACY,
+    }];
+    assert_eq!(passing(&s, &known).len(), 1);
+}
+
 /// On random scenarios of every control kind (locked, sine, heading,
 /// two-step) both engines agree at their defaults (every binding check
 /// passes) and every 2 % mutant disagrees. The accuracy figures decide
