@@ -166,7 +166,7 @@ pub struct ModelError {
     /// How much the extrapolation moves when the steps are halved: max
     /// |q* − q*'|, q*' from the other pair (for the halving levels, the
     /// halved pair itself; otherwise scaled to a halving by the next term
-    /// of the error, [`Levels::uncertainty_factor`]).
+    /// of the error, `Levels::uncertainty_factor`).
     pub uncertainty: f64,
 }
 
