@@ -17,7 +17,7 @@
 //! engine's error at 2·dt fails, on any scenario, with no constant measured
 //! elsewhere.
 
-use models::{Accuracy, Measured, Scenario};
+use models::{Accuracy, Measured};
 
 use crate::comparison::{Context, EngineOutcome, EngineUnderTest, Settings};
 use crate::error::CompareError;
@@ -28,15 +28,18 @@ use crate::store::Storage;
 /// The basis every limit of a trajectory judged like an engine carries.
 const BASIS: &str = "what the engine it is judged like reaches on this scenario at twice the step (at least twice its figure at dt)";
 
-/// The accuracy a trajectory of `scenario` is judged by when it is judged
-/// like `engine`: the engine run at dt and at 2·dt (no refinement), each
-/// accuracy check's limit the larger of its value at 2·dt and twice its
-/// value at dt, in the units of a run at dt.
+/// The accuracy a trajectory of the scenario of `context` is judged by
+/// when it is judged like `engine`: the engine's run at dt (`at_dt`, its
+/// outcome in a comparison already made, or judged here in `context`) and
+/// at 2·dt (no refinement), each accuracy check's limit the larger of its
+/// value at 2·dt and twice its value at dt, in the units of a run at dt.
 pub fn accuracy(
     engine: &EngineUnderTest,
-    scenario: &Scenario,
+    context: &Context,
+    at_dt: Option<&EngineOutcome>,
     storage: Storage,
 ) -> Result<Accuracy, CompareError> {
+    let scenario = &context.scenario;
     let twice = scenario.dt * 2.0;
     let engine_name = || engine.engine.name().to_string();
     let at_twice = extrapolation::at(scenario, twice).map_err(|e| CompareError::LikeStep {
@@ -49,15 +52,21 @@ pub fn accuracy(
         storage,
         ..Settings::default()
     };
-    let run = |s: &Scenario| Context::new(s, storage)?.judge(engine, &settings);
-    let (at_dt, at_2dt) = rayon::join(|| run(scenario), || run(&at_twice));
-    let (at_dt, at_2dt) = (at_dt?, at_2dt?);
+    let judged_here;
+    let at_dt = match at_dt {
+        Some(outcome) => outcome,
+        None => {
+            judged_here = context.judge(engine, &settings)?;
+            &judged_here
+        }
+    };
+    let at_2dt = Context::new(&at_twice, storage)?.judge(engine, &settings)?;
     let failed = |dt: f64, why: String| CompareError::LikeRun {
         engine: engine_name(),
         dt,
         why,
     };
-    let at_dt = Figures::of(&at_dt, 1.0).map_err(|why| failed(scenario.dt, why))?;
+    let at_dt = Figures::of(at_dt, 1.0).map_err(|why| failed(scenario.dt, why))?;
     let at_2dt = Figures::of(&at_2dt, 2.0).map_err(|why| failed(twice, why))?;
     Ok(derived(&engine.accuracy, &at_dt, &at_2dt))
 }

@@ -68,17 +68,23 @@ impl Judge {
         }
     }
 
-    /// The accuracy the trajectory in `path`, a run of `scenario`, is judged
-    /// by: what the engine reaches on `scenario` at twice its step (run
-    /// here), without the hinge check where the file has no `hinge_error`;
-    /// or the tolerance on the agreement alone (the settling check applies
-    /// to every run).
-    pub fn accuracy(&self, path: &Path, scenario: &Scenario) -> Result<Accuracy, CliError> {
+    /// The accuracy the trajectory in `path`, a run of the scenario of
+    /// `context`, is judged by: what the engine reaches there at dt
+    /// (`at_dt`, its outcome in the comparison beside the trajectory where
+    /// there is one) and at twice the step (run here), without the hinge
+    /// check where the file has no `hinge_error`; or the tolerance on the
+    /// agreement alone (the settling check applies to every run).
+    pub fn accuracy(
+        &self,
+        path: &Path,
+        context: &compare::comparison::Context,
+        at_dt: Option<&compare::comparison::EngineOutcome>,
+    ) -> Result<Accuracy, CliError> {
         match self {
             Judge::Like(name) => {
                 let engine = engines::under_test("--like", name)?;
                 let mut accuracy =
-                    compare::like::accuracy(&engine, scenario, compare::Storage::Auto)?;
+                    compare::like::accuracy(&engine, context, at_dt, compare::Storage::Auto)?;
                 if !has_column(path, "hinge_error") {
                     accuracy.hinge_error = None;
                 }

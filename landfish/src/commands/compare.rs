@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use clap::Args;
 use compare::gates::Family;
 use compare::{comparison, Comparison, Policy, Settings, Verdict};
-use models::{Accuracy, Trajectory};
+use models::Trajectory;
 
 use super::scenario_args::ScenarioArgs;
 use crate::error::CliError;
@@ -104,16 +104,14 @@ pub struct TrajectoryArgs {
 /// A trajectory read for judging, with what judges it.
 pub struct External {
     pub run: Trajectory,
-    pub accuracy: Accuracy,
-    pub policy: Policy,
-    /// The engine it is judged like, which the comparison runs beside it.
-    pub like: Option<String>,
+    /// Its file, for the columns it has.
+    pub path: PathBuf,
+    pub judge: trajectory::Judge,
 }
 
 impl TrajectoryArgs {
-    /// The trajectory named and read, with the accuracy it is judged by
-    /// (for `--like`, the engine is run at twice the step here); `None`
-    /// without --trajectory.
+    /// The trajectory named and read, with what judges it; `None` without
+    /// --trajectory.
     pub fn load(&self, scenario: &models::Scenario) -> Result<Option<External>, CliError> {
         let Some(path) = &self.trajectory else {
             return Ok(None);
@@ -130,9 +128,8 @@ impl TrajectoryArgs {
         let run = trajectory::read(path, &name, scenario)?;
         Ok(Some(External {
             run,
-            accuracy: judge.accuracy(path, scenario)?,
-            policy: judge.policy(),
-            like: judge.like().map(str::to_string),
+            path: path.clone(),
+            judge,
         }))
     }
 }
@@ -146,7 +143,7 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
         (Some(_), None) => Vec::new(),
         _ => engines::selected(args.engines.as_deref())?,
     };
-    if let Some(like) = external.as_ref().and_then(|e| e.like.as_deref()) {
+    if let Some(like) = external.as_ref().and_then(|e| e.judge.like()) {
         if !engines.iter().any(|e| e.engine.name() == like) {
             engines.push(engines::under_test("--like", like)?);
         }
@@ -163,14 +160,21 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
     let mut result = comparison::run(&scenario, &engines, &settings)?;
     if let Some(external) = external {
         let context = comparison::Context::from_comparison(&result);
+        // The engine it is judged like is in the comparison: its run at dt
+        // is that one.
+        let at_dt = result
+            .engines
+            .iter()
+            .find(|e| Some(e.engine.as_str()) == external.judge.like());
+        let accuracy = external.judge.accuracy(&external.path, &context, at_dt)?;
         let name = external.run.engine.clone();
         let policy = Policy {
-            hold_accuracy: external.policy.hold_accuracy || args.hold_accuracy,
+            hold_accuracy: external.judge.policy().hold_accuracy || args.hold_accuracy,
         };
         result.engines.push(context.judge_trajectory(
             &name,
             external.run,
-            &external.accuracy,
+            &accuracy,
             &settings,
             policy,
         )?);

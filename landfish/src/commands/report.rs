@@ -54,8 +54,9 @@ pub struct ReportArgs {
 struct External {
     scenario: String,
     run: models::Trajectory,
-    accuracy: models::Accuracy,
-    policy: compare::Policy,
+    /// Its file, for the columns it has.
+    path: std::path::PathBuf,
+    judge: trajectory::Judge,
 }
 
 /// Reads every `--trajectory` before anything runs, so a bad one costs
@@ -96,8 +97,8 @@ fn externals(args: &ReportArgs) -> Result<Vec<External>, CliError> {
             Ok(External {
                 scenario: scenario.to_string(),
                 run: trajectory::read(path, name, &s)?,
-                accuracy: judge.accuracy(path, &s)?,
-                policy: judge.policy(),
+                path: path.to_path_buf(),
+                judge: judge.clone(),
             })
         })
         .collect()
@@ -127,13 +128,20 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
             .find(|c| c.scenario.name == e.scenario)
             .expect("every built-in is in the report");
         let context = compare::comparison::Context::from_comparison(c);
+        // Where the engine it is judged like is among the report's, its run
+        // at dt is that one.
+        let at_dt = c
+            .engines
+            .iter()
+            .find(|o| Some(o.engine.as_str()) == e.judge.like());
+        let accuracy = e.judge.accuracy(&e.path, &context, at_dt)?;
         let name = e.run.engine.clone();
         let judged = context.judge_trajectory(
             &name,
             e.run,
-            &e.accuracy,
+            &accuracy,
             &compare::Settings::default(),
-            e.policy,
+            e.judge.policy(),
         )?;
         c.engines.push(judged);
     }
