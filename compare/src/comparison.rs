@@ -384,6 +384,8 @@ fn refine(
         // and every mutant its detection, while correct engines disagreed on
         // closed-loop scenarios (heading and the settled two-step), where
         // the runs at 5·dt pass the asymptotic test yet extrapolate wrong.
+        // (On validation seeds two open-loop verdicts changed too, which is
+        // why this plan is not the default.)
         Steps::Coarse if Kind::of(scenario) == Kind::ClosedLoop => Some(
             "a closed loop: its runs at coarser steps extrapolate wrong while passing the asymptotic test (measured on the calibration set)".to_string(),
         ),
