@@ -11,6 +11,9 @@ pub enum CompareError {
     /// A study's list of steps cannot be used.
     #[error("{0}")]
     Steps(String),
+    /// A fit that cannot be made or did not converge ([`crate::fit`]).
+    #[error("{0}")]
+    Fit(String),
     /// A shadow window that is not a whole number of samples.
     #[error("{0}")]
     Window(String),

@@ -42,6 +42,8 @@
 //! - [`power`]: the smallest parameter error each engine's gates detect;
 //!   [`calibration`]: false alarms and detection on random scenarios of
 //!   the paper's family, with their confidence bounds;
+//! - [`fit`]: which landfish a run is: the reduced model's parameters that
+//!   explain it, what the run can identify, and what they leave unexplained;
 //! - [`convergence`]: error against dt, observed order and floor;
 //! - [`claims`]: the paper's qualitative claims, judged on one engine's
 //!   runs; [`series`]: the small statistics they use.
@@ -55,6 +57,7 @@ pub mod difference;
 pub mod error;
 pub mod extrapolation;
 pub mod figures;
+pub mod fit;
 pub mod gait;
 pub mod gates;
 pub mod like;

@@ -11,7 +11,7 @@
 use models::{Engine, EngineError, Params, Scenario, Simulation};
 
 /// A parameter of [`Params`] a mutant can scale.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Param {
     MT,
     MH,
@@ -47,6 +47,17 @@ impl Param {
         Param::ALL.into_iter().find(|p| p.name() == name)
     }
 
+    /// The parameter's value in `p`.
+    pub fn value(&self, p: &Params) -> f64 {
+        let mut p = *p;
+        *self.value_mut(&mut p)
+    }
+
+    /// Scales the parameter in `p` by `factor`.
+    pub fn scale(&self, p: &mut Params, factor: f64) {
+        *self.value_mut(p) *= factor;
+    }
+
     fn value_mut<'a>(&self, p: &'a mut Params) -> &'a mut f64 {
         match self {
             Param::MT => &mut p.m_t,
@@ -56,6 +67,13 @@ impl Param {
             Param::A => &mut p.a,
             Param::B => &mut p.b,
         }
+    }
+}
+
+/// A parameter is written by its scenario file's name.
+impl serde::Serialize for Param {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
     }
 }
 
@@ -89,7 +107,7 @@ impl Mutant {
     pub fn scaled(&self, params: &Params) -> Params {
         let mut p = *params;
         for (param, factor) in &self.scales {
-            *param.value_mut(&mut p) *= factor;
+            param.scale(&mut p, *factor);
         }
         p
     }

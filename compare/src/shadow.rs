@@ -15,7 +15,7 @@
 //! with the engine's momenta; the engine's lateral slip at each window start
 //! is recorded ([`Shadow::dropped_slip`]).
 
-use models::{Initial, Recorded, Sample, Scenario};
+use models::{Initial, Momenta, Recorded, Sample, Scenario, State};
 use serde::Serialize;
 
 use crate::difference::{PerQuantity, Summary};
@@ -81,21 +81,7 @@ pub fn shadow(
         let end = inside[inside.len() - 1];
         dropped_slip = dropped_slip.max(s0.lateral_slip.abs());
         let t0 = s0.state.t;
-        let restarted = Scenario {
-            name: format!("{} from {t0} s", scenario.name),
-            duration: end.state.t - t0,
-            initial: Initial {
-                x: s0.state.x,
-                y: s0.state.y,
-                theta: s0.state.theta,
-                phi: s0.state.phi,
-                alpha: s0.state.alpha,
-                j_lt: s0.momenta.j_lt,
-                j_rw: s0.momenta.j_rw,
-            },
-            control: scenario.control.after(t0),
-            ..scenario.clone()
-        };
+        let restarted = restart(scenario, &s0.state, s0.momenta, end.state.t);
         // Not validated: a locked head's α is zero only to the engine's
         // accuracy, and the reference integrates the locked law (α̇ = 0)
         // from any α.
@@ -134,6 +120,30 @@ pub fn shadow(
     })
 }
 
+/// `scenario` restarted at `start`'s time from its configuration and hinge
+/// rate with momenta `momenta`, up to `end` (s), the controller seen from
+/// that time on; the clock of the restarted scenario starts at 0.
+/// `scenario` must already replay the run's switches
+/// ([`Scenario::replaying`]).
+pub(crate) fn restart(scenario: &Scenario, start: &State, momenta: Momenta, end: f64) -> Scenario {
+    let t0 = start.t;
+    Scenario {
+        name: format!("{} from {t0} s", scenario.name),
+        duration: end - t0,
+        initial: Initial {
+            x: start.x,
+            y: start.y,
+            theta: start.theta,
+            phi: start.phi,
+            alpha: start.alpha,
+            j_lt: momenta.j_lt,
+            j_rw: momenta.j_rw,
+        },
+        control: scenario.control.after(t0),
+        ..scenario.clone()
+    }
+}
+
 fn median(sorted: &[f64]) -> f64 {
     match sorted.len() {
         0 => 0.0,
@@ -143,7 +153,7 @@ fn median(sorted: &[f64]) -> f64 {
 }
 
 /// `window` as a whole number (≥ 1) of the scenario's samples.
-fn samples_per_window(scenario: &Scenario, window: f64) -> Result<usize, CompareError> {
+pub(crate) fn samples_per_window(scenario: &Scenario, window: f64) -> Result<usize, CompareError> {
     let ratio = window / scenario.sample;
     let n = ratio.round();
     if !(window.is_finite() && window > 0.0) || n < 1.0 || (ratio - n).abs() > 1e-9 * ratio {

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use crate::commands::{
-    self, calibrate, compare, converge, export, limits, power, report, run, sweep,
+    self, calibrate, compare, converge, export, fit, limits, power, report, run, sweep,
 };
 
 /// Cross-validation of the landfish's reduced model against rapier and MuJoCo.
@@ -47,6 +47,10 @@ enum Command {
     /// and 0.5 % mutants on random scenarios of the paper's family, with
     /// false-alarm and detection rates; sharded and resumable.
     Calibrate(calibrate::CalibrateArgs),
+    /// Which landfish a run is: the reduced model's parameters that best
+    /// explain an engine's run (extrapolated to dt → 0) or a trajectory
+    /// made elsewhere, with what the run can and cannot identify.
+    Fit(fit::FitArgs),
     /// Every figure each engine states of its own accuracy and the
     /// constants of the policy that turns them into limits (Markdown; the
     /// page docs/limits.md).
@@ -73,6 +77,7 @@ pub fn main() -> ExitCode {
         Command::ExportMjcf(args) => export::run(&args),
         Command::Power(args) => power::run(&args),
         Command::Calibrate(args) => calibrate::run(&args),
+        Command::Fit(args) => fit::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -55,9 +55,9 @@ impl From<CompareError> for CliError {
             CompareError::Window(reason) => CliError::Input(format!("--window: {reason}")),
             e @ CompareError::LikeStep { .. } => CliError::Input(format!("--like: {e}")),
             e @ CompareError::LikeRun { .. } => CliError::Run(format!("--like: {e}")),
-            e @ (CompareError::Reference { .. } | CompareError::Storage(_)) => {
-                CliError::Run(e.to_string())
-            }
+            e @ (CompareError::Reference { .. }
+            | CompareError::Storage(_)
+            | CompareError::Fit(_)) => CliError::Run(e.to_string()),
         }
     }
 }

@@ -4,6 +4,7 @@ pub mod calibrate;
 pub mod compare;
 pub mod converge;
 pub mod export;
+pub mod fit;
 pub mod limits;
 pub mod power;
 pub mod report;

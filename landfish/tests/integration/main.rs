@@ -9,6 +9,7 @@ mod common;
 mod determinism;
 mod edges;
 mod engine_settings;
+mod fit;
 mod limits;
 mod memory;
 mod mujoco_closed_loop;
