@@ -10,7 +10,11 @@
 //!   without the two workarounds of rapier's multibody defects, compared
 //!   with the reference like `landfish compare`;
 //! - `mujoco-variants`: the MuJoCo engine with other substeps, command rule
-//!   or integrator, beside rapier.
+//!   or integrator, beside rapier;
+//! - `fit-coverage`: whether `landfish fit` recovers known mutants at
+//!   dt → 0 and its intervals cover them.
+
+mod fit_coverage;
 
 use clap::{Args, Subcommand};
 use compare::amplification::{growth, Direction};
@@ -54,6 +58,9 @@ pub enum Measurement {
     /// The MuJoCo engine with other substeps, command rule or integrator,
     /// beside rapier, against the reference.
     MujocoVariants(MujocoVariantsArgs),
+    /// Whether `landfish fit` recovers known mutants at dt → 0 within 1e-3
+    /// and inside its 95 % intervals, per control kind.
+    FitCoverage(fit_coverage::FitCoverageArgs),
 }
 
 #[derive(Debug, Args)]
@@ -135,6 +142,7 @@ pub fn run(args: &MeasureArgs) -> Result<(), CliError> {
         Measurement::RapierVariants(a) => rapier_variants(a),
         Measurement::ModelError(a) => model_error(a),
         Measurement::MujocoVariants(a) => mujoco_variants(a),
+        Measurement::FitCoverage(a) => fit_coverage::run(a),
     }
 }
 

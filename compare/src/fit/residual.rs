@@ -25,6 +25,8 @@ use crate::error::CompareError;
 use crate::mutant::Param;
 use crate::shadow;
 
+use super::symmetry;
+
 /// One quantity the residual compares, sample by sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -91,6 +93,8 @@ pub(crate) struct Problem {
     pub scales: Vec<f64>,
     /// The run's samples of each window, its start sample first.
     windows: Vec<Vec<Sample>>,
+    /// The control keeps the head locked ([`symmetry::head_locked`]).
+    head_locked: bool,
 }
 
 /// The residual of one evaluation, window by window: for each window its
@@ -194,6 +198,7 @@ impl Problem {
         Ok((
             Problem {
                 scenario: scenario.replaying(run.switches()),
+                head_locked: symmetry::head_locked(scenario),
                 free,
                 columns,
                 scales,
@@ -248,12 +253,14 @@ impl Problem {
     fn window(&self, params: &Params, window: &[Sample]) -> Result<Vec<f64>, CompareError> {
         let start = &window[0];
         let end = window[window.len() - 1].state.t;
-        let mut restarted = shadow::restart(
-            &self.scenario,
-            &start.state,
-            params.momenta(&start.state),
-            end,
-        );
+        let mut state = start.state;
+        // A locked head's α is zero but for the engine's hinge error; the
+        // model restarted with that α would turn its head at a constant
+        // rate and no longer be the locked landfish the run is.
+        if self.head_locked {
+            state.alpha = 0.0;
+        }
+        let mut restarted = shadow::restart(&self.scenario, &state, params.momenta(&state), end);
         restarted.params = *params;
         let model = models::run(&analytic::Rk4Engine, &restarted).map_err(|e| {
             CompareError::Fit(format!(

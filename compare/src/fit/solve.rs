@@ -116,6 +116,19 @@ pub(crate) fn solve(problem: &Problem, mut q: Vec<f64>) -> Result<Solution, Comp
         let sigma = &svd.singular_values;
         let order = sorted_desc(sigma);
         let r = DVector::from_vec(residual.flat());
+        // What a full Gauss–Newton step would gain, ‖U_sᵀr‖²: once it is
+        // at the sum of squares' rounding level the minimum is reached, even
+        // where a weakly seen direction would still let steps wander.
+        let gain: f64 = order
+            .iter()
+            .take(seen_count)
+            .map(|&k| u.column(k).dot(&r).powi(2))
+            .sum();
+        if gain <= COST_TOLERANCE * cost {
+            converged = true;
+            last_step = 0.0;
+            break;
+        }
         let lambda_now = *lambda.get_or_insert(1e-3 * sigma[order[0]].powi(2));
         let mut step = DVector::zeros(n);
         for &k in order.iter().take(seen_count) {

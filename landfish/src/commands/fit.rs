@@ -9,6 +9,7 @@ use clap::Args;
 use compare::extrapolation::Levels;
 use compare::fit::{self, Fit, Options, Refined};
 use compare::mutant::Param;
+use compare::EngineUnderTest;
 use models::Scenario;
 use serde_json::json;
 
@@ -67,33 +68,10 @@ pub fn run(args: &FitArgs) -> Result<(), CliError> {
         (Some(name), _) => {
             let engine = engines::under_test("--engine", name)?;
             let subject = engine.engine.name().to_string();
-            // An engine that states no convergence (the analytic RK4 path,
-            // converged to rounding) has no step error to extrapolate.
-            let order = engine
-                .accuracy
-                .convergence
-                .map(|c| c.order)
-                .filter(|_| !args.no_refine);
-            if let Some(order) = order {
-                let levels = Levels::HALVING;
-                let scenarios = levels.scenarios(&scenario)?;
-                let mut fits = Vec::with_capacity(3);
-                for s in &scenarios {
-                    let run = models::run(engine.engine.as_ref(), s)?;
-                    fits.push(fit::fit(s, &run, &options)?);
-                }
-                let fits: [Fit; 3] = fits.try_into().expect("three levels");
-                (
-                    subject,
-                    Outcome::Refined(Box::new(fit::refine(levels, fits, order))),
-                )
-            } else {
-                let run = models::run(engine.engine.as_ref(), &scenario)?;
-                (
-                    subject,
-                    Outcome::Single(Box::new(fit::fit(&scenario, &run, &options)?)),
-                )
-            }
+            (
+                subject,
+                of_engine(&engine, &scenario, &options, !args.no_refine)?,
+            )
         }
         (None, Some(path)) => {
             let name = args.name.clone().unwrap_or_else(|| {
@@ -123,15 +101,46 @@ pub fn run(args: &FitArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The fit of `engine`'s landfish on `scenario`: at dt, dt/2 and dt/4,
+/// extrapolated, where `refine` and the engine states its order of
+/// convergence; else at dt alone (an engine that states none, the analytic
+/// RK4 path, is converged to rounding: no step error to extrapolate).
+pub fn of_engine(
+    engine: &EngineUnderTest,
+    scenario: &Scenario,
+    options: &Options,
+    refine: bool,
+) -> Result<Outcome, CliError> {
+    let order = engine
+        .accuracy
+        .convergence
+        .map(|c| c.order)
+        .filter(|_| refine);
+    let Some(order) = order else {
+        let run = models::run(engine.engine.as_ref(), scenario)?;
+        return Ok(Outcome::Single(Box::new(fit::fit(
+            scenario, &run, options,
+        )?)));
+    };
+    let levels = Levels::HALVING;
+    let mut fits = Vec::with_capacity(3);
+    for s in &levels.scenarios(scenario)? {
+        let run = models::run(engine.engine.as_ref(), s)?;
+        fits.push(fit::fit(s, &run, options)?);
+    }
+    let fits: [Fit; 3] = fits.try_into().expect("three levels");
+    Ok(Outcome::Refined(Box::new(fit::refine(levels, fits, order))))
+}
+
 /// A fit at one step, or three extrapolated.
-enum Outcome {
+pub enum Outcome {
     Single(Box<Fit>),
     Refined(Box<Refined>),
 }
 
 impl Outcome {
     /// The fit whose identification is reported: the finest.
-    fn finest(&self) -> &Fit {
+    pub fn finest(&self) -> &Fit {
         match self {
             Outcome::Single(f) => f,
             Outcome::Refined(r) => &r.fits[2],
@@ -140,7 +149,7 @@ impl Outcome {
 }
 
 /// `--params`: names from [`Param::ALL`] or `all`.
-fn params(list: &str) -> Result<Vec<Param>, CliError> {
+pub fn params(list: &str) -> Result<Vec<Param>, CliError> {
     if list.trim() == "all" {
         return Ok(Param::ALL.to_vec());
     }
