@@ -8,6 +8,7 @@ against the reference.
     run = landfish.run(sc, engine="mujoco")
     run.t, run.j_lt                     # NumPy arrays, one per column
     metrics = landfish.compare(sc)      # the metrics and gates of metrics.json
+    which = landfish.fit(sc, engine="rapier")  # which landfish it is (fit --json)
     xml = landfish.export_mjcf(sc)      # the MJCF MuJoCo runs
 
 Runs, comparisons and exports release the GIL. Errors raise InputError (bad
@@ -29,6 +30,7 @@ from ._landfish import (
     ctrl_trace,
     engines,
     export_mjcf,
+    fit,
     load,
     run,
     scenarios,
@@ -46,6 +48,7 @@ __all__ = [
     "ctrl_trace",
     "engines",
     "export_mjcf",
+    "fit",
     "load",
     "run",
     "scenarios",

@@ -176,13 +176,37 @@ fn compare_engines(
                 accuracy: e.accuracy,
             })
             .collect();
-    // The comparison runs on a thread of its own; this one watches for
-    // Ctrl-C meanwhile, which Python delivers to the main thread only.
-    let outcome = py.detach(|| {
+    let outcome = watching_signals(py, &cancel, || {
+        comparison::run(&scenario, &under_test, &settings)
+    });
+    let result = match outcome {
+        (_, Some(interrupt)) => return Err(interrupt),
+        (result, None) => result.map_err(|e| {
+            errors::to_py(match e {
+                CompareError::Window(reason) => CliError::Input(format!("window: {reason}")),
+                other => other.into(),
+            })
+        })?,
+    };
+    let text = json::comparison(&result);
+    let loads = py.import("json")?.getattr("loads")?;
+    Ok(loads.call1((text,))?.unbind())
+}
+
+/// Runs `work` on a thread of its own while this one watches for Ctrl-C,
+/// which Python delivers to the main thread only: on an interrupt `cancel`
+/// is set (the engines wrapped in [`cancel::Cancellable`] stop at their
+/// next sample) and the interrupt is returned beside the work's result.
+fn watching_signals<T: Send>(
+    py: Python<'_>,
+    cancel: &AtomicBool,
+    work: impl FnOnce() -> T + Send,
+) -> (T, Option<PyErr>) {
+    py.detach(|| {
         std::thread::scope(|scope| {
             let (done, finished) = mpsc::channel();
             let worker = scope.spawn(move || {
-                let result = comparison::run(&scenario, &under_test, &settings);
+                let result = work();
                 // The receiver waits until this is sent.
                 let _ = done.send(());
                 result
@@ -202,17 +226,93 @@ fn compare_engines(
                 .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
             (result, interrupt)
         })
-    });
-    let result = match outcome {
-        (_, Some(interrupt)) => return Err(interrupt),
-        (result, None) => result.map_err(|e| {
-            errors::to_py(match e {
-                CompareError::Window(reason) => CliError::Input(format!("window: {reason}")),
-                other => other.into(),
-            })
-        })?,
+    })
+}
+
+/// Which landfish a run is: the structure `landfish fit --json` prints, as
+/// a dict. Give `engine` (a name, settings and mutants allowed: fitted at
+/// dt, dt/2 and dt/4 and extrapolated unless `refine=False`) or
+/// `trajectory` (a CSV of a run made elsewhere, named `name` or by its
+/// file's stem). `params` is a list of parameter names (default: all six),
+/// `window` the shooting window (s), `torque=False` leaves τ out. The GIL
+/// is released; Ctrl-C stops the engine's runs at their next sample and
+/// raises KeyboardInterrupt.
+#[pyfunction]
+#[pyo3(signature = (scenario, engine = None, trajectory = None, name = None, params = None, window = None, torque = true, refine = true))]
+#[allow(clippy::too_many_arguments)]
+fn fit(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyAny>,
+    engine: Option<&str>,
+    trajectory: Option<PathBuf>,
+    name: Option<String>,
+    params: Option<Vec<String>>,
+    window: Option<f64>,
+    torque: bool,
+    refine: bool,
+) -> PyResult<Py<PyAny>> {
+    use landfish::commands::fit as fit_command;
+    let scenario = scenario_of(scenario)?;
+    let options = ::compare::fit::Options {
+        params: fit_command::params(&params.map_or("all".to_string(), |p| p.join(","))).map_err(
+            |e| {
+                errors::to_py(CliError::Input(
+                    e.to_string().replacen("--params", "params", 1),
+                ))
+            },
+        )?,
+        window: window.unwrap_or(::compare::shadow::DEFAULT_WINDOW),
+        torque,
     };
-    let text = json::comparison(&result);
+    let cancel = Arc::new(AtomicBool::new(false));
+    let fitted = match (engine, trajectory) {
+        (Some(engine), None) => {
+            let e = engines::under_test("engine", engine).map_err(errors::to_py)?;
+            let subject = e.engine.name().to_string();
+            let engine = EngineUnderTest {
+                engine: Box::new(cancel::Cancellable::new(e.engine, Arc::clone(&cancel))),
+                accuracy: e.accuracy,
+            };
+            let (result, interrupt) = watching_signals(py, &cancel, || {
+                fit_command::of_engine(&engine, &scenario, &options, refine)
+            });
+            if let Some(interrupt) = interrupt {
+                return Err(interrupt);
+            }
+            (subject, result)
+        }
+        (None, Some(path)) => {
+            let subject = name.unwrap_or_else(|| {
+                path.file_stem().map_or("trajectory".to_string(), |s| {
+                    s.to_string_lossy().into_owned()
+                })
+            });
+            let result = py.detach(|| -> Result<_, CliError> {
+                landfish::trajectory::check_name("name", &subject)?;
+                let run = landfish::trajectory::read(&path, &subject, &scenario)?;
+                Ok(fit_command::Outcome::Single(Box::new(::compare::fit::fit(
+                    &scenario, &run, &options,
+                )?)))
+            });
+            (subject, result)
+        }
+        _ => {
+            return Err(errors::input(
+                "fit: give engine= or trajectory=, one of them".to_string(),
+            ))
+        }
+    };
+    let (subject, result) = fitted;
+    let text = result
+        .map_err(|e| {
+            errors::to_py(match e {
+                CliError::Input(reason) => {
+                    CliError::Input(reason.replacen("--window", "window", 1))
+                }
+                other => other,
+            })
+        })?
+        .json(&subject);
     let loads = py.import("json")?.getattr("loads")?;
     Ok(loads.call1((text,))?.unbind())
 }
@@ -273,6 +373,7 @@ fn _landfish(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(load, m)?)?;
     m.add_function(wrap_pyfunction!(run_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(compare_engines, m)?)?;
+    m.add_function(wrap_pyfunction!(fit, m)?)?;
     m.add_function(wrap_pyfunction!(export_mjcf, m)?)?;
     m.add_function(wrap_pyfunction!(ctrl_trace, m)?)?;
     Ok(())

@@ -159,6 +159,39 @@ def test_compare_gives_the_clis_metrics_and_gates(cli, schema_validator):
     assert all(g["passed"] is None for g in gates if not g["judged"])
 
 
+def without_times(value):
+    """A fit's JSON without what differs between two identical fits: the
+    provenance record and wall-clock times."""
+    if isinstance(value, dict):
+        return {k: without_times(v) for k, v in value.items() if k not in ("provenance", "seconds", "seconds_per_window")}
+    if isinstance(value, list):
+        return [without_times(v) for v in value]
+    return value
+
+
+def test_fit_gives_the_clis_fit(cli, schema_validator, tmp_path):
+    engine = "rapier-impulse+m_h*1.02"
+    done = cli("fit", "--scenario", "sine", "--duration", "3", "--engine", engine, "--json")
+    expected = json.loads(done.stdout)
+    sc = landfish.load("sine")
+    sc.duration = 3.0
+    got = landfish.fit(sc, engine=engine)
+    assert without_times(got) == without_times(expected)
+    schema_validator("fit.schema.json").validate(got)
+    factors = {e["param"]: e["factor"] for e in got["refined"]["estimates"]}
+    assert abs(factors["m_h"] - 1.02) < 1e-3, factors
+    # A trajectory made elsewhere, with a subset of the parameters.
+    path = tmp_path / "heavy.csv"
+    cli("run", "--scenario", "sine", "--duration", "3", "--engine", "analytic+m_h*1.05", "--out", path)
+    one = landfish.fit(sc, trajectory=path, params=["m_h"])
+    assert one["subject"] == "heavy"
+    assert abs(one["fit"]["identification"]["estimates"][0]["factor"] - 1.05) < 1e-6
+    with pytest.raises(landfish.InputError, match="params: `m_x` is not a parameter"):
+        landfish.fit(sc, engine="rapier", params=["m_x"])
+    with pytest.raises(landfish.InputError, match="engine= or trajectory="):
+        landfish.fit(sc)
+
+
 def test_without_refinement_a_step_error_engine_is_inconclusive_unless_held(cli):
     # rapier states a step error: without its runs at dt/2 and dt/4 no
     # correctness check can be made; held to its stated accuracy, the

@@ -105,6 +105,14 @@ def outputs(cli, tmp_path_factory) -> dict:
     power = cli("power", "--scenario", "locked", "--duration", "2", "--engines", "analytic", "--json")
     out["power"] = ("power.schema.json", json.loads(power.stdout))
 
+    # An engine's fit at three steps, and a trajectory's at its own.
+    fit = cli("fit", "--scenario", "sine", "--duration", "2", "--engine", "rapier-impulse+m_h*1.02", "--json")
+    out["fit-refined"] = ("fit.schema.json", json.loads(fit.stdout))
+    trajectory = tmp / "fit-run.csv"
+    cli("run", "--scenario", "locked", "--duration", "2", "--engine", "analytic", "--out", trajectory)
+    fit = cli("fit", "--scenario", "locked", "--duration", "2", "--trajectory", trajectory, "--no-torque", "--json")
+    out["fit-trajectory"] = ("fit.schema.json", json.loads(fit.stdout))
+
     spec = tmp / "mini.toml"
     spec.write_text(MINI_SPEC, encoding="utf-8")
     for name, args in {
@@ -130,6 +138,8 @@ OUTPUTS = [
     "metrics-power",
     "converge",
     "power",
+    "fit-refined",
+    "fit-trajectory",
     "cells-gaits-small",
     "cells-two-step-design-small",
     "cells-mini",
@@ -287,6 +297,16 @@ TARGETS = {
         "drop": ["provenance", "time"],
         "rename": ["power", 0, "params", 2, "not_separable_from"],
         "string": ["power", 0, "params", 0, "threshold"],
+    },
+    "fit-refined": {
+        "drop": ["refined", "remaining", "falls_like_step_error"],
+        "rename": ["refined", "fits", 2, "identification", "unseen", 0, "derived"],
+        "string": ["refined", "estimates", 0, "factor"],
+    },
+    "fit-trajectory": {
+        "drop": ["fit", "identification", "held"],
+        "rename": ["fit", "residual", "rms"],
+        "string": ["fit", "identification", "coefficients", 0, "value"],
     },
     "cells-gaits-small": {
         "drop": ["rows", 0, "figures", "gait", "cycles"],

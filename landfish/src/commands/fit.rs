@@ -89,11 +89,7 @@ pub fn run(args: &FitArgs) -> Result<(), CliError> {
         (None, None) => unreachable!("clap requires --engine or --trajectory"),
     };
     let out = if args.json {
-        let value = match &result {
-            Outcome::Single(f) => json!({ "subject": subject, "fit": f }),
-            Outcome::Refined(r) => json!({ "subject": subject, "refined": r }),
-        };
-        crate::json::pretty(crate::json::stamped(value))
+        result.json(&subject)
     } else {
         text(&scenario, &subject, &result)
     };
@@ -139,6 +135,17 @@ pub enum Outcome {
 }
 
 impl Outcome {
+    /// What `fit --json` prints (and the Python package's `fit` returns):
+    /// `subject` (the engine's name or the trajectory's) and the fit, under
+    /// `fit` at one step or `refined` at three, with the provenance.
+    pub fn json(&self, subject: &str) -> String {
+        let value = match self {
+            Outcome::Single(f) => json!({ "subject": subject, "fit": f }),
+            Outcome::Refined(r) => json!({ "subject": subject, "refined": r }),
+        };
+        crate::json::pretty(crate::json::stamped(value))
+    }
+
     /// The fit whose identification is reported: the finest.
     pub fn finest(&self) -> &Fit {
         match self {
