@@ -14,6 +14,8 @@
 //! - `calibrate [ARGS]`: setup, then the full calibration study (`landfish
 //!   calibrate` on 60 calibration and 360 validation seeds) into
 //!   `target/landfish-calibration/`, which the report reads;
+//! - `fit`: setup, then `landfish fit` of each engine on each open-loop
+//!   built-in into `target/landfish-fits/`, which the report reads;
 //! - `measure NAME [ARGS]`: setup, then one of the lab measurements behind
 //!   the documented numbers (the `landfish-lab` binary, run as a subprocess so
 //!   that xtask itself compiles no engine);
@@ -50,7 +52,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 
 const USAGE: &str =
-    "usage: cargo xtask <setup | test | report | calibrate | measure NAME | fuzz [SECONDS] | test-trajectory | test-mjx | test-slurm | test-browser | test-python | test-fresh-build> \
+    "usage: cargo xtask <setup | test | report | calibrate | fit | measure NAME | fuzz [SECONDS] | test-trajectory | test-mjx | test-slurm | test-browser | test-python | test-fresh-build> \
                      [args passed on to the command]";
 
 fn main() -> ExitCode {
@@ -73,6 +75,7 @@ fn run() -> Result<()> {
         Some("test") => test(&root, &rest),
         Some("report") => report(&root, rest),
         Some("calibrate") => calibrate(&root, &rest),
+        Some("fit") => fit(&root),
         Some("measure") => {
             if rest.is_empty() {
                 bail!("measure: name a measurement; `cargo xtask measure help` lists them");
@@ -166,6 +169,56 @@ fn calibrate(root: &Path, rest: &[String]) -> Result<()> {
             start.elapsed().as_secs_f64()
         );
     }
+    Ok(())
+}
+
+/// The engines and scenarios of the report's "which landfish each engine
+/// is": every engine but the reference on each open-loop built-in, where
+/// the fit needs no shooting through a feedback to be read.
+const FITS: ([&str; 3], [&str; 3]) = (
+    ["rapier", "rapier-impulse", "mujoco"],
+    ["sine", "locked", "locked-c1-negative"],
+);
+
+/// `landfish fit --json` of each engine on each scenario of [`FITS`] into
+/// `target/landfish-fits/SCENARIO-ENGINE.json`, timed.
+fn fit(root: &Path) -> Result<()> {
+    setup(root)?;
+    let start = Instant::now();
+    let dir = root.join("target/landfish-fits");
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let (engines, scenarios) = FITS;
+    for scenario in scenarios {
+        for engine in engines {
+            let out = dir
+                .join(format!("{scenario}-{engine}.json"))
+                .display()
+                .to_string();
+            cargo(
+                root,
+                &[
+                    "run",
+                    "--release",
+                    "--bin",
+                    "landfish",
+                    "--",
+                    "fit",
+                    "--json",
+                    "--scenario",
+                    scenario,
+                    "--engine",
+                    engine,
+                    "--out",
+                    &out,
+                ],
+                &[],
+            )?;
+        }
+    }
+    eprintln!(
+        "xtask: the fits took {:.0} s",
+        start.elapsed().as_secs_f64()
+    );
     Ok(())
 }
 

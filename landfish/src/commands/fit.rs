@@ -55,10 +55,22 @@ pub struct FitArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Write the output here instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
 }
 
 pub fn run(args: &FitArgs) -> Result<(), CliError> {
     let scenario = args.scenario.load()?;
+    // Open the output first, so an unwritable path fails before the fit.
+    let out_file = args
+        .out
+        .as_deref()
+        .map(crate::output::AtomicFile::create)
+        .transpose()?;
+    if out_file.is_none() {
+        crate::output::check_stdout()?;
+    }
     let options = Options {
         params: params(&args.params)?,
         window: args.window,
@@ -93,8 +105,10 @@ pub fn run(args: &FitArgs) -> Result<(), CliError> {
     } else {
         text(&scenario, &subject, &result)
     };
-    crate::output::to_stdout(out.as_bytes())?;
-    Ok(())
+    match out_file {
+        Some(file) => file.commit(out.as_bytes()),
+        None => crate::output::to_stdout(out.as_bytes()),
+    }
 }
 
 /// The fit of `engine`'s landfish on `scenario`: at dt, dt/2 and dt/4,

@@ -48,6 +48,11 @@ pub struct ReportArgs {
         default_value = "target/landfish-calibration"
     )]
     pub calibration: PathBuf,
+    /// Where the stored fits are read from (`landfish fit --json` outputs,
+    /// as `cargo xtask fit` writes them); the report shows them, it does
+    /// not run them.
+    #[arg(long, value_name = "DIR", default_value = "target/landfish-fits")]
+    pub fits: PathBuf,
 }
 
 /// One `--trajectory SCENARIO:NAME=FILE`, read and ready to be judged.
@@ -118,8 +123,10 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
             .collect()
     });
     let calibration = report::stored_studies(&args.calibration)?;
+    let fits = report::fits::stored_fits(&args.fits)?;
     let mut results = report::collect(&compared, power_names.as_deref(), &bar)?;
     results.calibration = calibration;
+    results.fits = fits;
     bar.finish_and_clear();
     for e in externals {
         let c = results

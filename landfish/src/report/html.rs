@@ -124,6 +124,7 @@ pub fn page(results: &Results, figures: &[(String, String)]) -> String {
         power_section(&mut h, &results.power);
     }
     calibration_section(&mut h, &results.calibration);
+    fits_section(&mut h, &results.fits);
     for c in &results.comparisons {
         scenario_section(&mut h, c, figures);
     }
@@ -306,6 +307,57 @@ fn calibration_section(h: &mut String, studies: &[super::StoredStudy]) {
             escape(&s.set),
             escape(&s.provenance),
             escape(&s.table)
+        );
+    }
+}
+
+/// Which landfish each engine is: the stored fits' identified combinations
+/// at dt → 0, with their intervals and what the runs cannot see.
+fn fits_section(h: &mut String, fits: &[super::fits::StoredFit]) {
+    h.push_str("<h2 id=\"fits\">Which landfish each engine is</h2>\n");
+    if fits.is_empty() {
+        h.push_str("<p class=\"none\">No stored fits: <code>cargo xtask fit</code> makes them \
+                    (<code>landfish fit</code> per engine on the open-loop built-ins, see docs/fit.md); the report \
+                    reads them, it does not run them.</p>\n");
+        return;
+    }
+    h.push_str("<p>The combinations of parameters each run identifies (docs/fit.md's table), as factors over the \
+                paper's values at dt → 0 with their 95 % intervals (an asterisk: not extrapolated, the finest \
+                step's), read from the stored fits (<code>landfish fit --json</code>).</p>\n\
+                <table><tr><th>scenario</th><th>engine</th><th>identified</th><th>unseen</th><th>residual</th></tr>\n");
+    for f in fits {
+        let identified: Vec<String> = f
+            .coefficients
+            .iter()
+            .map(|(name, factor, interval, extrapolated)| {
+                let i = interval.map_or("-".to_string(), |[lo, hi]| format!("[{lo:.6}, {hi:.6}]"));
+                format!(
+                    "{}: {factor:.6}{} {i}",
+                    escape(name),
+                    if *extrapolated { "" } else { "*" }
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            h,
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            escape(&f.scenario),
+            escape(&f.subject),
+            identified.join("<br>"),
+            f.unseen
+                .iter()
+                .map(|u| escape(u))
+                .collect::<Vec<_>>()
+                .join("<br>"),
+            escape(&f.remaining)
+        );
+    }
+    h.push_str("</table>\n");
+    if let Some(first) = fits.first() {
+        let _ = writeln!(
+            h,
+            "<p class=\"provenance\">Made by {}.</p>",
+            escape(&first.provenance)
         );
     }
 }

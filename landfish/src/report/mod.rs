@@ -7,6 +7,7 @@
 //! [`write()`] lays the results out on disk; `plots` draws, `html` composes.
 
 mod animation;
+pub mod fits;
 mod html;
 mod markup;
 mod plots;
@@ -52,6 +53,8 @@ pub struct Results {
     pub provenance: crate::provenance::Provenance,
     /// The stored calibration study, where there is one ([`stored_studies`]).
     pub calibration: Vec<StoredStudy>,
+    /// The stored fits, where there are ([`fits::stored_fits`]).
+    pub fits: Vec<fits::StoredFit>,
     /// How long each stage took, in the order run; stages run side by side,
     /// so the times overlap.
     pub stages: Vec<(&'static str, Duration)>,
@@ -193,6 +196,7 @@ pub fn collect(
         sweeps: sweeps?,
         provenance,
         calibration: Vec::new(),
+        fits: Vec::new(),
         stages,
     })
 }
