@@ -28,6 +28,12 @@
 //! the law α̇ = −Φω²·sin(ωt) and a duration of `cycles` whole periods 2π/ω
 //! (rounded to the step grid). Cells are numbered row-major: the first
 //! axis varies slowest.
+//!
+//! `base` may also be a list of built-in scenarios' names, an axis `base`
+//! (the slowest); and `engines = ["mujoco", "mujoco[impratio=10]", …]`
+//! makes the engines an axis `engine` (the fastest): each cell is then one
+//! engine on one scenario, a settings map. The names are kept as written;
+//! the caller, which knows the engines, parses them.
 
 use std::path::Path;
 
@@ -62,6 +68,14 @@ const BUILTINS: &[(&str, &str)] = &[
         "two-step-design-small",
         include_str!("../sweeps/two-step-design-small.toml"),
     ),
+    (
+        "mujoco-settings",
+        include_str!("../sweeps/mujoco-settings.toml"),
+    ),
+    (
+        "rapier-settings",
+        include_str!("../sweeps/rapier-settings.toml"),
+    ),
 ];
 
 /// The built-in sweeps' names and one-line descriptions.
@@ -86,6 +100,9 @@ pub struct Sweep {
     pub max_alpha: f64,
     /// Whole gait periods per cell, where the control is a `[gait]`.
     pub cycles: Option<u32>,
+    /// The spec's `engines`, as written: the values of the axis `engine`;
+    /// empty where the engines are not an axis.
+    pub engines: Vec<String>,
 }
 
 /// One axis: a key and the values it takes.
@@ -103,6 +120,8 @@ pub struct Cell {
     /// The value of each axis, in axis order.
     pub coordinates: Vec<Value>,
     pub scenario: Scenario,
+    /// The engine of a cell of a settings map (the axis `engine`).
+    pub engine: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -118,6 +137,7 @@ struct SpecFile {
     max_alpha: Option<f64>,
     #[serde(default)]
     axes: Vec<AxisFile>,
+    engines: Option<Vec<String>>,
 }
 
 #[derive(Deserialize, Clone, Copy)]
@@ -150,6 +170,10 @@ enum Scale {
 
 /// The gait keys a `[gait]` spec may sweep.
 const GAIT_KEYS: [&str; 2] = ["phi_amplitude", "omega"];
+/// The axis a list of base scenarios makes.
+pub const BASE_AXIS: &str = "base";
+/// The axis a spec's `engines` make.
+pub const ENGINE_AXIS: &str = "engine";
 
 impl Sweep {
     /// A built-in sweep's name, or else a path to a spec file.
@@ -211,19 +235,85 @@ impl Sweep {
                 format!("{} must be finite and > 0", readable(max_alpha)),
             ));
         }
-        let base = base_scenario(&spec.base).map_err(|reason| bad("base", reason))?;
-        let mut base = Value::try_from(&base).expect("a scenario always serializes");
-        for (key, value) in &spec.set {
-            keys::set(&mut base, key, value.clone()).map_err(|reason| bad("set", reason))?;
-        }
-        let axes: Vec<Axis> = spec
-            .axes
+        // Each base scenario with the spec's `set` applied, and the axis
+        // the bases make where there is more than one.
+        let (names, base_axis) = match &spec.base {
+            Value::Array(list) => {
+                let names = list
+                    .iter()
+                    .map(|v| match v {
+                        Value::String(s) => Ok(Value::String(s.clone())),
+                        other => Err(bad(
+                            "base",
+                            format!(
+                                "a list of bases holds built-in scenarios' names, not a {}",
+                                other.type_str()
+                            ),
+                        )),
+                    })
+                    .collect::<Result<Vec<_>, _>>()?;
+                if names.is_empty() {
+                    return Err(bad("base", "the list of bases must not be empty".into()));
+                }
+                let axis = Axis {
+                    key: BASE_AXIS.into(),
+                    values: names.clone(),
+                };
+                (names, Some(axis))
+            }
+            one => (vec![one.clone()], None),
+        };
+        let bases: Vec<Value> = names
             .iter()
-            .enumerate()
-            .map(|(i, a)| {
-                axis(a, spec.gait.is_some(), &base).map_err(|r| bad(&format!("axes[{i}]"), r))
+            .map(|name| {
+                let base = base_scenario(name).map_err(|reason| bad("base", reason))?;
+                let mut base = Value::try_from(&base).expect("a scenario always serializes");
+                for (key, value) in &spec.set {
+                    keys::set(&mut base, key, value.clone())
+                        .map_err(|reason| bad("set", reason))?;
+                }
+                Ok(base)
             })
-            .collect::<Result<_, _>>()?;
+            .collect::<Result<_, ModelError>>()?;
+        let mut axes: Vec<Axis> = base_axis.into_iter().collect();
+        for (i, a) in spec.axes.iter().enumerate() {
+            if [BASE_AXIS, ENGINE_AXIS].contains(&a.key.as_str()) {
+                return Err(bad(
+                    &format!("axes[{i}].key"),
+                    format!(
+                        "`{}` is not a scenario key: give a list `base = [...]` or `engines = [...]`",
+                        a.key
+                    ),
+                ));
+            }
+            // The key must exist in every base; tried on each.
+            let mut made = None;
+            for base in &bases {
+                made = Some(
+                    axis(a, spec.gait.is_some(), base)
+                        .map_err(|r| bad(&format!("axes[{i}]"), r))?,
+                );
+            }
+            axes.extend(made);
+        }
+        let engines = spec.engines.clone().unwrap_or_default();
+        if let Some(list) = &spec.engines {
+            if list.is_empty() {
+                return Err(bad("engines", "must not be empty where given".into()));
+            }
+            for (i, name) in list.iter().enumerate() {
+                if list[..i].contains(name) {
+                    return Err(bad(
+                        &format!("engines[{i}]"),
+                        format!("`{name}` is listed twice"),
+                    ));
+                }
+            }
+            axes.push(Axis {
+                key: ENGINE_AXIS.into(),
+                values: list.iter().cloned().map(Value::String).collect(),
+            });
+        }
         for (i, a) in axes.iter().enumerate() {
             if axes[..i].iter().any(|b| b.key == a.key) {
                 return Err(bad(
@@ -241,7 +331,7 @@ impl Sweep {
             (0..count)
                 .map(|index| {
                     let coordinates = coordinates_of(&axes, index);
-                    let scenario = cell_scenario(&spec, &base, &axes, &coordinates, index)
+                    let scenario = cell_scenario(&spec, &bases, &axes, &coordinates, index)
                         .map_err(|e| ModelError::Invalid {
                             field: format!(
                                 "{origin}: cell {index} ({})",
@@ -249,10 +339,16 @@ impl Sweep {
                             ),
                             reason: e.to_string(),
                         })?;
+                    let engine = axes
+                        .iter()
+                        .zip(&coordinates)
+                        .find(|(a, _)| a.key == ENGINE_AXIS)
+                        .and_then(|(_, v)| v.as_str().map(str::to_string));
                     Ok(Cell {
                         index,
                         coordinates,
                         scenario,
+                        engine,
                     })
                 })
                 .collect::<Result<_, ModelError>>()?;
@@ -263,6 +359,7 @@ impl Sweep {
             cells,
             max_alpha,
             cycles: spec.gait.map(|g| g.cycles),
+            engines,
         })
     }
 
@@ -281,6 +378,9 @@ impl Sweep {
         );
         for cell in &self.cells {
             text.push_str(&cell.scenario.to_toml());
+            if let Some(engine) = &cell.engine {
+                text.push_str(&format!("engine {engine}\n"));
+            }
         }
         format!("{}:{:016x}", self.cells.len(), fnv1a(text.as_bytes()))
     }
@@ -424,14 +524,26 @@ fn coordinates_of(axes: &[Axis], mut index: usize) -> Vec<Value> {
 
 fn cell_scenario(
     spec: &SpecFile,
-    base: &Value,
+    bases: &[Value],
     axes: &[Axis],
     coordinates: &[Value],
     index: usize,
 ) -> Result<Scenario, ModelError> {
-    let mut value = base.clone();
+    // The cell's base: the axis `base` comes first where there is one.
+    let which = match axes.first() {
+        Some(a) if a.key == BASE_AXIS => a
+            .values
+            .iter()
+            .position(|v| *v == coordinates[0])
+            .expect("a coordinate is one of its axis's values"),
+        _ => 0,
+    };
+    let mut value = bases[which].clone();
     let mut gait = spec.gait;
     for (axis, v) in axes.iter().zip(coordinates) {
+        if [BASE_AXIS, ENGINE_AXIS].contains(&axis.key.as_str()) {
+            continue;
+        }
         let number = || {
             v.as_float()
                 .or_else(|| v.as_integer().map(|i| i as f64))
@@ -598,6 +710,44 @@ mod tests {
     }
 
     #[test]
+    fn a_list_of_bases_and_of_engines_are_axes_of_the_map() {
+        let s = Sweep::from_toml(
+            r#"
+            name = "m"
+            base = ["sine", "heading-k5"]
+            set = { duration = 2.0 }
+            engines = ["mujoco", "mujoco[impratio=10,cone=pyramidal]", "rapier"]
+            "#,
+            "test",
+        )
+        .unwrap();
+        let keys: Vec<&str> = s.axes.iter().map(|a| a.key.as_str()).collect();
+        assert_eq!(keys, [BASE_AXIS, ENGINE_AXIS]);
+        assert_eq!(s.cells.len(), 6);
+        // The engine varies fastest, the base slowest.
+        let c = &s.cells[4];
+        assert_eq!(
+            c.engine.as_deref(),
+            Some("mujoco[impratio=10,cone=pyramidal]")
+        );
+        assert_eq!(c.coordinates[0], Value::String("heading-k5".into()));
+        assert!(c.scenario.control.is_closed_loop());
+        assert!(!s.cells[1].scenario.control.is_closed_loop());
+        assert_eq!(c.scenario.duration, 2.0);
+        assert_eq!(
+            s.engines,
+            ["mujoco", "mujoco[impratio=10,cone=pyramidal]", "rapier"]
+        );
+        // Another engine list is another sweep.
+        let other = Sweep::from_toml(
+            "name = \"m\"\nbase = [\"sine\", \"heading-k5\"]\nset = { duration = 2.0 }\nengines = [\"mujoco\", \"mujoco[impratio=1]\", \"rapier\"]\n",
+            "test",
+        )
+        .unwrap();
+        assert_ne!(s.identity(), other.identity());
+    }
+
+    #[test]
     fn bad_specs_name_the_field() {
         let base = "name = \"t\"\nbase = \"locked\"\n";
         for (extra, needle) in [
@@ -609,6 +759,9 @@ mod tests {
             ("[[axes]]\nkey = \"params.m_h\"\nfrom = -1.0\nto = 2.0\nsteps = 3\nscale = \"log\"\n", "log scale"),
             ("[[axes]]\nkey = \"params.m_h\"\nvalues = [\"x\"]\n", "is a float in the scenario"),
             ("max_alpha = 0\n", "max_alpha"),
+            ("engines = []\n", "engines: must not be empty"),
+            ("engines = [\"mujoco\", \"mujoco\"]\n", "engines[1]: `mujoco` is listed twice"),
+            ("[[axes]]\nkey = \"engine\"\nvalues = [\"mujoco\"]\n", "not a scenario key"),
         ] {
             // Top-level keys must come before the [[axes]] tables.
             let text = if extra.starts_with('[') {
