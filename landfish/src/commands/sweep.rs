@@ -80,10 +80,16 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     };
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let sweep = models::Sweep::resolve(spec)?;
-    let (reference, others) = sweep_engines(args.engines.as_deref())?;
+    let map = map_engines(spec, &sweep, args.engines.as_deref())?;
+    let (reference, others) = if map.is_empty() {
+        sweep_engines(args.engines.as_deref())?
+    } else {
+        ((engines::reference().build)(), Vec::new())
+    };
     let engines = SweepEngines {
         reference: reference.as_ref(),
         others: others.iter().map(AsRef::as_ref).collect(),
+        map: &map,
     };
     let bar = crate::report::progress_bar("cells");
     let result = sweep::run(&sweep, &engines, out, shard, args.resume, threads, &bar);
@@ -95,6 +101,31 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         out.join("cells.csv").display()
     );
     Ok(())
+}
+
+/// A settings map's engines, each name read by the one engine-name parser
+/// before anything runs, a bad one refused naming its place in the spec;
+/// none for a sweep whose spec lists no engines. `--engines` is refused
+/// beside a spec that lists its own.
+pub fn map_engines(
+    spec: &str,
+    sweep: &models::Sweep,
+    flag: Option<&str>,
+) -> Result<Vec<compare::EngineUnderTest>, CliError> {
+    if sweep.engines.is_empty() {
+        return Ok(Vec::new());
+    }
+    if flag.is_some() {
+        return Err(CliError::Input(format!(
+            "--engines: the spec {spec} lists its own engines (its axis `engine`); drop --engines or the spec's list"
+        )));
+    }
+    sweep
+        .engines
+        .iter()
+        .enumerate()
+        .map(|(i, name)| engines::under_test(&format!("{spec}: engines[{i}]"), name))
+        .collect()
 }
 
 /// The reference and the engines named (by default every physics engine:
@@ -124,4 +155,21 @@ fn sweep_engines(list: Option<&str>) -> Result<Engines, CliError> {
             .collect::<Result<Vec<_>, CliError>>()?,
     };
     Ok((reference, others))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_engine_of_the_builtin_settings_maps_is_a_known_engine() {
+        let mut maps = 0;
+        for (name, _) in models::sweep::builtin_sweeps() {
+            let sweep = models::Sweep::resolve(name).unwrap();
+            let engines = map_engines(name, &sweep, None).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(engines.len(), sweep.engines.len(), "{name}");
+            maps += usize::from(!engines.is_empty());
+        }
+        assert_eq!(maps, 2, "mujoco-settings and rapier-settings");
+    }
 }

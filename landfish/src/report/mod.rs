@@ -141,6 +141,7 @@ pub fn collect(
     let sweep_engines = crate::sweep::SweepEngines {
         reference: &reference,
         others: compared.iter().map(|e| e.engine.as_ref()).collect(),
+        map: &[],
     };
     // A claim made on a built-in's own scenario is judged on that
     // scenario's comparison runs, and a convergence study takes the

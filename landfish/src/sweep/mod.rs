@@ -13,10 +13,12 @@
 
 pub mod cells;
 pub mod dir;
+pub mod settings;
 
 use std::path::Path;
 use std::sync::Mutex;
 
+use compare::comparison::EngineUnderTest;
 use compare::figures::{FigureErrors, RunFigures};
 use models::{Cell, Engine, EngineError, Sample, Sweep, Trajectory};
 use rayon::prelude::*;
@@ -61,10 +63,22 @@ impl Shard {
 pub struct SweepEngines<'a> {
     pub reference: &'a dyn Engine,
     pub others: Vec<&'a dyn Engine>,
+    /// A settings map's engines, in the order of the spec's `engines`, each
+    /// with the accuracy it is judged by, read before anything runs (each
+    /// cell builds its own again, to time it alone); empty for other sweeps.
+    pub map: &'a [EngineUnderTest],
 }
 
 impl SweepEngines<'_> {
+    /// The reference and the others; a settings map's engines.
     pub fn names(&self) -> Vec<String> {
+        if !self.map.is_empty() {
+            return self
+                .map
+                .iter()
+                .map(|e| e.engine.name().to_string())
+                .collect();
+        }
         std::iter::once(&self.reference)
             .chain(&self.others)
             .map(|e| e.name().to_string())
@@ -89,6 +103,7 @@ pub fn header(sweep: &Sweep, engines: &SweepEngines) -> Header {
             .cells
             .iter()
             .any(|c| c.scenario.control.is_closed_loop()),
+        settings_map: !sweep.engines.is_empty(),
     }
 }
 
@@ -180,10 +195,27 @@ pub fn run_cells(
     engines: &SweepEngines,
     done: &(dyn Fn(&[Row]) -> Result<(), CliError> + Sync),
 ) -> Result<Vec<Vec<Row>>, CliError> {
+    let contexts = settings::Contexts::default();
     cells
         .par_iter()
         .map(|cell| {
-            let rows = run_cell(sweep, cell, engines);
+            let rows = match &cell.engine {
+                Some(name) => {
+                    let at = sweep
+                        .engines
+                        .iter()
+                        .position(|e| e == name)
+                        .expect("a cell's engine is one of the spec's");
+                    vec![settings::run_cell(
+                        cell,
+                        &format!("engines[{at}]"),
+                        name,
+                        json_coordinates(cell),
+                        &contexts,
+                    )]
+                }
+                None => run_cell(sweep, cell, engines),
+            };
             done(&rows)?;
             Ok(rows)
         })
@@ -255,13 +287,17 @@ fn bounded_run(
     (trajectory, stop)
 }
 
-/// Every engine's row for `cell`, the reference's first.
-pub fn run_cell(sweep: &Sweep, cell: &Cell, engines: &SweepEngines) -> Vec<Row> {
-    let coordinates: Vec<serde_json::Value> = cell
-        .coordinates
+/// A cell's coordinates as JSON.
+fn json_coordinates(cell: &Cell) -> Vec<serde_json::Value> {
+    cell.coordinates
         .iter()
         .map(|v| serde_json::to_value(v).expect("a TOML value is JSON"))
-        .collect();
+        .collect()
+}
+
+/// Every engine's row for `cell`, the reference's first.
+pub fn run_cell(sweep: &Sweep, cell: &Cell, engines: &SweepEngines) -> Vec<Row> {
+    let coordinates = json_coordinates(cell);
     let row = |engine: &dyn Engine| {
         let (trajectory, stop) = bounded_run(engine, cell, sweep.max_alpha);
         let duration = trajectory.samples.last().map_or(0.0, |s| s.state.t);
@@ -276,6 +312,7 @@ pub fn run_cell(sweep: &Sweep, cell: &Cell, engines: &SweepEngines) -> Vec<Row> 
             duration,
             figures,
             errors: None,
+            settings: None,
         };
         (row, trajectory)
     };
@@ -385,13 +422,13 @@ pub fn merge(shards: &[std::path::PathBuf], out: &Path) -> Result<(), CliError> 
     let mut rows: Vec<Row> = parts.into_iter().flat_map(|p| p.2).collect();
     rows.sort_by_key(|r| r.cell);
     let cells: std::collections::BTreeSet<usize> = rows.iter().map(|r| r.cell).collect();
-    if cells.len() != header.cells || rows.len() != header.cells * header.engines.len() {
+    if cells.len() != header.cells || rows.len() != header.cells * header.rows_per_cell() {
         return Err(CliError::Input(format!(
-            "the shards hold {} of the sweep's {} cells ({} rows for {} engines): a shard is incomplete",
+            "the shards hold {} of the sweep's {} cells ({} rows, {} a cell): a shard is incomplete",
             cells.len(),
             header.cells,
             rows.len(),
-            header.engines.len()
+            header.rows_per_cell()
         )));
     }
     // The merged directory is a whole sweep like any other: its journal

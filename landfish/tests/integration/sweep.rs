@@ -323,3 +323,155 @@ fn bad_specs_and_targets_are_one_line_and_exit_2() {
         assert!(stdout(&list).contains(name), "{}", stdout(&list));
     }
 }
+
+/// A settings map on both scenario kinds, short: the default, a setting,
+/// a refused one (MuJoCo's soft default contact under the model's load)
+/// and a mutant.
+const SETTINGS: &str = r#"
+name = "tiny-settings"
+base = ["sine", "heading-k5"]
+set = { duration = 2.0 }
+engines = ["mujoco", "mujoco[defaults,preload=1e4]", "rapier[substeps=2]", "mujoco+m_h*1.02"]
+"#;
+
+#[test]
+fn a_settings_map_records_each_engine_on_each_scenario_and_a_failed_cell_with_its_reason() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let s = spec(d, "settings.toml", SETTINGS);
+    let p = |name: &str| d.join(name).display().to_string();
+    let o = sweep(&["--spec", &s, "--out", &p("whole")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value =
+        serde_json::from_slice(&fs::read(d.join("whole").join("cells.json")).unwrap()).unwrap();
+    assert_eq!(v["axes"], serde_json::json!(["base", "engine"]));
+    assert_eq!(v["settings_map"], true);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 8, "one row a cell: 2 scenarios × 4 engines");
+    let row = |cell: usize| &rows[cell];
+    // The refused model is a row, with why, on both scenarios.
+    for cell in [1, 5] {
+        assert_eq!(row(cell)["status"], "failed", "{}", row(cell));
+        assert!(
+            row(cell)["detail"]
+                .as_str()
+                .unwrap()
+                .contains("cannot rest on the ground"),
+            "{}",
+            row(cell)
+        );
+        assert!(row(cell).get("settings").is_none());
+    }
+    // The default agrees on both, with a first-order creep; its model error
+    // is extrapolated and checked.
+    for cell in [0, 4] {
+        let f = &row(cell)["settings"];
+        assert_eq!(row(cell)["status"], "ok");
+        assert_eq!(f["verdict"], "agrees", "{f}");
+        assert_eq!(f["model_error_passed"], true, "{f}");
+        let (m, step) = (
+            f["model_error"].as_f64().unwrap(),
+            f["step_error"].as_f64().unwrap(),
+        );
+        assert!(
+            m > 0.0 && m < step,
+            "model error {m} below the step error {step}"
+        );
+        let c: Vec<f64> = f["creep"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert!(
+            c[0] > c[1] && c[1] > c[2] && f["creep_falls"] == true,
+            "{f}"
+        );
+        assert!(f["cost"].as_f64().unwrap() > 0.0);
+        assert!(f["shadow"].as_f64().unwrap() > 0.0);
+    }
+    // The mutant's model error is caught on the open loop.
+    assert_eq!(
+        row(3)["settings"]["model_error_passed"],
+        false,
+        "{}",
+        row(3)
+    );
+    assert_eq!(row(3)["engine"], "mujoco+m_h*1.02");
+    // The CSV names each column once: the axis `engine` is the engine.
+    let csv = String::from_utf8(fs::read(d.join("whole").join("cells.csv")).unwrap()).unwrap();
+    let head = csv.lines().next().unwrap();
+    assert!(
+        head.starts_with("cell,engine,status,base,duration,step_error,model_error,"),
+        "{head}"
+    );
+    assert_eq!(head.matches("engine").count(), 1, "{head}");
+    assert_eq!(csv.lines().count(), 9);
+
+    // Shards of a map merge into one row a cell.
+    for i in 0..2 {
+        let o = sweep(&[
+            "--spec",
+            &s,
+            "--out",
+            &p(&format!("s{i}")),
+            "--shard",
+            &format!("{i}/2"),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let o = sweep(&["merge", &p("s0"), &p("s1"), "--out", &p("merged")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let merged: serde_json::Value =
+        serde_json::from_slice(&fs::read(d.join("merged").join("cells.json")).unwrap()).unwrap();
+    let engines = |v: &serde_json::Value| -> Vec<String> {
+        v["rows"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r["engine"].to_string())
+            .collect()
+    };
+    assert_eq!(engines(&merged), engines(&v));
+}
+
+#[test]
+fn a_bad_engine_in_a_spec_is_one_line_naming_its_place() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let out = d.join("out").display().to_string();
+    for (engines, needle) in [
+        (
+            r#"["mujoco", "mujoco[impratio=-1]"]"#,
+            "engines[1]: `mujoco[impratio=-1]`: mujoco's `impratio` must be a number > 0",
+        ),
+        (r#"["mujoco[nosuch=1]"]"#, "engines[0]: `mujoco[nosuch=1]`"),
+        (r#"["bullet"]"#, "engines[0]: unknown engine `bullet`"),
+        (
+            r#"["analytic-adaptive"]"#,
+            "engines[0]: `analytic-adaptive` is the reference",
+        ),
+        (r#"["mujoco[impratio=10"]"#, "engines[0]"),
+    ] {
+        let s = spec(
+            d,
+            "bad.toml",
+            &format!("name = \"bad\"\nbase = \"sine\"\nengines = {engines}\n"),
+        );
+        let o = sweep(&["--spec", &s, "--out", &out]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{engines}: {e}");
+        assert!(e.contains(needle), "{engines}: {e}");
+        assert_eq!(e.trim_end().lines().count(), 1, "{e}");
+        assert!(!Path::new(&out).join("cells.csv").exists());
+    }
+    // A spec that lists its engines takes no --engines.
+    let s = spec(d, "ok.toml", SETTINGS);
+    let o = sweep(&["--spec", &s, "--out", &out, "--engines", "rapier"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("lists its own engines"),
+        "{}",
+        stderr(&o)
+    );
+}
