@@ -48,6 +48,11 @@ pub struct ReportArgs {
         default_value = "target/landfish-calibration"
     )]
     pub calibration: PathBuf,
+    /// Where the stored settings maps are read from (DIR/mujoco-settings/
+    /// and DIR/rapier-settings/, as `landfish sweep --out` writes them);
+    /// the report shows them, it does not run them.
+    #[arg(long, value_name = "DIR", default_value = "target/landfish-settings")]
+    pub settings: PathBuf,
 }
 
 /// One `--trajectory SCENARIO:NAME=FILE`, read and ready to be judged.
@@ -118,8 +123,10 @@ pub fn run(args: &ReportArgs) -> Result<(), CliError> {
             .collect()
     });
     let calibration = report::stored_studies(&args.calibration)?;
+    let settings = report::settings::stored_maps(&args.settings)?;
     let mut results = report::collect(&compared, power_names.as_deref(), &bar)?;
     results.calibration = calibration;
+    results.settings = settings;
     bar.finish_and_clear();
     for e in externals {
         let c = results

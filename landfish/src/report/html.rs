@@ -129,6 +129,7 @@ pub fn page(results: &Results, figures: &[(String, String)]) -> String {
     }
     convergence_section(&mut h, &results.studies, figures);
     super::sweeps::sections(&mut h, &results.sweeps, figures);
+    super::settings::section(&mut h, &results.settings, figures);
     h.push_str("</body></html>\n");
     h
 }

@@ -10,6 +10,7 @@ mod animation;
 mod html;
 mod markup;
 mod plots;
+pub mod settings;
 pub mod sweeps;
 pub mod target;
 
@@ -52,6 +53,9 @@ pub struct Results {
     pub provenance: crate::provenance::Provenance,
     /// The stored calibration study, where there is one ([`stored_studies`]).
     pub calibration: Vec<StoredStudy>,
+    /// The stored settings maps, where there are any
+    /// ([`settings::stored_maps`]).
+    pub settings: Vec<settings::StoredMap>,
     /// How long each stage took, in the order run; stages run side by side,
     /// so the times overlap.
     pub stages: Vec<(&'static str, Duration)>,
@@ -93,26 +97,31 @@ pub fn stored_studies(dir: &Path) -> Result<Vec<StoredStudy>, CliError> {
                 summary.display()
             ))
         })?;
-        let p = &value["provenance"];
         out.push(StoredStudy {
             set: set.to_string(),
             table: read(&table)?,
-            provenance: format!(
-                "landfish {} (commit {}{}), run {} on {} ({} threads)",
-                p["landfish"].as_str().unwrap_or("?"),
-                p["git_commit"].as_str().unwrap_or("unknown"),
-                if p["git_dirty"] == "true" {
-                    ", with uncommitted changes"
-                } else {
-                    ""
-                },
-                p["time"].as_str().unwrap_or("?"),
-                p["cpu"].as_str().unwrap_or("?"),
-                p["threads"]
-            ),
+            provenance: provenance_line(&value["provenance"]),
         });
     }
     Ok(out)
+}
+
+/// A stored provenance record (`provenance.json`, a calibration summary's)
+/// in one line.
+pub fn provenance_line(p: &serde_json::Value) -> String {
+    format!(
+        "landfish {} (commit {}{}), run {} on {} ({} threads)",
+        p["landfish"].as_str().unwrap_or("?"),
+        p["git_commit"].as_str().unwrap_or("unknown"),
+        if p["git_dirty"] == "true" {
+            ", with uncommitted changes"
+        } else {
+            ""
+        },
+        p["time"].as_str().unwrap_or("?"),
+        p["cpu"].as_str().unwrap_or("?"),
+        p["threads"]
+    )
 }
 
 /// Runs everything the report needs: `compared` are the engines measured
@@ -194,6 +203,7 @@ pub fn collect(
         sweeps: sweeps?,
         provenance,
         calibration: Vec::new(),
+        settings: Vec::new(),
         stages,
     })
 }
@@ -406,6 +416,7 @@ pub fn write(dir: &Path, results: &Results) -> Result<(), CliError> {
     }
     let mut figures = html::figures(results)?;
     figures.extend(sweeps::figures(&results.sweeps)?);
+    figures.extend(settings::figures(&results.settings)?);
     let plots_dir = dir.join("plots");
     create_dir(&plots_dir)?;
     // Sweep figures are named after engines, whose names may carry

@@ -505,3 +505,95 @@ fn bar_label(v: f64, span: f64) -> String {
     let decimals = (2.0 - span.abs().max(1e-300).log10().floor()).clamp(0.0, 12.0) as usize;
     format!("{v:.decimals$}")
 }
+
+/// What a point of a settings map is, for its marker.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SettingKind {
+    /// The engine at the harness's default settings.
+    Default,
+    /// `mujoco[defaults]`: what an off-the-shelf MJCF gets.
+    MujocoDefaults,
+    Other,
+}
+
+/// One engine setting on a settings map: its cost (CPU s per simulated s)
+/// and model error, and whether it is on the Pareto front.
+pub struct SettingPoint {
+    pub cost: f64,
+    pub model_error: f64,
+    pub kind: SettingKind,
+    pub on_front: bool,
+}
+
+/// Cost against model error on log axes, the Pareto front (the settings no
+/// other is both cheaper and closer to the paper's model) joined by a
+/// line, the default and MuJoCo's defaults marked.
+pub fn pareto(title: &str, points: &[SettingPoint]) -> Result<String, PlotError> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err)?;
+        let y = |p: &SettingPoint| p.model_error.max(LOG_FLOOR);
+        let (x0, x1) = log_range(points.iter().map(|p| p.cost));
+        let (y0, y1) = log_range(points.iter().map(y));
+        let mut chart: LogChart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(60)
+            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+            .map_err(draw_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("CPU time per simulated second (s/s)")
+            .y_desc("model error (dt → 0)")
+            .x_label_formatter(&|v| format!("{v:.0e}"))
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .draw()
+            .map_err(draw_err)?;
+        let mut front: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|p| p.on_front)
+            .map(|p| (p.cost, y(p)))
+            .collect();
+        front.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let grey = RGBColor(120, 120, 120);
+        chart
+            .draw_series(LineSeries::new(front, grey.stroke_width(2)))
+            .map_err(draw_err)?
+            .label("Pareto front")
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(2))
+            });
+        let of = |kind: SettingKind| points.iter().filter(move |p| p.kind == kind);
+        let blue = RGBColor(31, 119, 180);
+        chart
+            .draw_series(
+                of(SettingKind::Other).map(|p| Circle::new((p.cost, y(p)), 4, blue.filled())),
+            )
+            .map_err(draw_err)?
+            .label("a setting")
+            .legend(move |(x, y)| Circle::new((x + 10, y), 4, blue.filled()));
+        let red = RGBColor(214, 39, 40);
+        chart
+            .draw_series(
+                of(SettingKind::Default)
+                    .map(|p| TriangleMarker::new((p.cost, y(p)), 7, red.filled())),
+            )
+            .map_err(draw_err)?
+            .label("the harness's default")
+            .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 7, red.filled()));
+        let black = BLACK;
+        chart
+            .draw_series(
+                of(SettingKind::MujocoDefaults)
+                    .map(|p| Cross::new((p.cost, y(p)), 7, black.stroke_width(2))),
+            )
+            .map_err(draw_err)?
+            .label("mujoco[defaults]")
+            .legend(move |(x, y)| Cross::new((x + 10, y), 7, black.stroke_width(2)));
+        legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+        root.present().map_err(draw_err)?;
+    }
+    Ok(svg)
+}
