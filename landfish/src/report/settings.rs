@@ -18,9 +18,11 @@ use crate::sweep::cells::{self, Header, Row, Status};
 pub const MAPS: [&str; 2] = ["mujoco-settings", "rapier-settings"];
 
 /// How much cheaper (relative, in CPU time) a setting must be than the
-/// default to count as cheaper: settings whose runs are bit-identical to
-/// the default's spread their CPU time over 2.03e-2–2.07e-2 s/s (2 %) on
-/// the built-in map, so 5 % is past that noise.
+/// default to count as cheaper: on the built-in map the settings whose
+/// model error matches the default's to three digits on `sine` (damping
+/// ratio, impratio, noslip iterations, solver tolerance and iterations,
+/// solimp) spread their CPU time over 2.03e-2–2.07e-2 s/s (2 %), so 5 % is
+/// past that noise.
 const COST_RESOLUTION: f64 = 0.05;
 
 /// One stored settings map.
@@ -241,7 +243,7 @@ pub fn section(h: &mut String, maps: &[StoredMap], figures: &[(String, String)])
                 extrapolated to dt → 0 from dt, dt/2 and dt/4 (max |ΔJ_LT|, |ΔJ_RW|, |Δθ|, ± how much it moves when the steps are halved), \
                 the creep the RMS lateral slip of the wheel (m/s) at dt, dt/2 and dt/4, \
                 the cost the engine's own CPU time in the run at dt per simulated second (its wall time beside it, in brackets: \
-                on a shared machine the wall time of settings whose runs are bit-identical varies twofold, the CPU time a few per cent). \
+                on a shared machine the wall time of settings that move the model error in its fourth digit at most varied twofold, their CPU time by 2 %). \
                 The Pareto front joins the settings no other beats on both cost and model error.</p>\n");
     for map in maps {
         let _ = writeln!(
@@ -564,4 +566,94 @@ fn answer_lines(settings: &[Setting], engine: &str, scenarios: &[&str]) -> Vec<S
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::{self, SweepEngines};
+
+    /// A short map named as the built-in one, run on the real engines and
+    /// stored as `landfish sweep` stores it.
+    fn stored(dir: &Path) -> Vec<StoredMap> {
+        let spec = r#"
+            name = "mujoco-settings"
+            base = ["sine", "heading-k5"]
+            set = { duration = 1.0 }
+            engines = ["mujoco", "mujoco[defaults]", "mujoco[substeps=2]", "mujoco[defaults,preload=1e4]", "mujoco[substeps=2]+m_h*1.02"]
+        "#;
+        let sweep = models::Sweep::from_toml(spec, "test").unwrap();
+        let map: Vec<_> = sweep
+            .engines
+            .iter()
+            .map(|n| crate::engines::under_test("test", n).unwrap())
+            .collect();
+        let reference = (crate::engines::reference().build)();
+        let engines = SweepEngines {
+            reference: reference.as_ref(),
+            others: Vec::new(),
+            map: &map,
+        };
+        let cells: Vec<&models::Cell> = sweep.cells.iter().collect();
+        let rows: Vec<Row> = sweep::run_cells(&sweep, &cells, &engines, &|_| Ok(()))
+            .unwrap()
+            .into_iter()
+            .flatten()
+            .collect();
+        let at = dir.join("mujoco-settings");
+        std::fs::create_dir_all(&at).unwrap();
+        sweep::write(&at, &sweep::header(&sweep, &engines), &rows).unwrap();
+        stored_maps(dir).unwrap()
+    }
+
+    #[test]
+    fn the_section_reads_a_stored_map_and_says_what_it_found() {
+        let tmp = tempfile::tempdir().unwrap();
+        let maps = stored(tmp.path());
+        assert_eq!(maps.len(), 1);
+        let figures = figures(&maps).unwrap();
+        let stems: Vec<&str> = figures.iter().map(|(s, _)| s.as_str()).collect();
+        assert_eq!(
+            stems,
+            [
+                "mujoco-settings-mujoco-sine",
+                "mujoco-settings-mujoco-heading-k5"
+            ]
+        );
+        let mut h = String::new();
+        section(&mut h, &maps, &figures);
+        for needle in [
+            "<code>mujoco[defaults]</code> from the paper's wheel: on sine model error",
+            "at no more than twice the default's cost",
+            "<code>mujoco[defaults]</code> on sine: creep does not fall with dt: a floor",
+            "<code>mujoco</code> on sine: creep falls with dt",
+            "<code>mujoco[substeps=2]+m_h*1.02</code> on sine: model error",
+            ": caught (",
+            "cannot rest on the ground",
+            "<th>setting on the front</th>",
+        ] {
+            assert!(h.contains(needle), "missing `{needle}` in:\n{h}");
+        }
+        // The mutant is never on the front: the front is of settings.
+        let group_front = h
+            .split("<th>setting on the front</th>")
+            .nth(1)
+            .and_then(|t| t.split("</table>").next())
+            .unwrap();
+        assert!(!group_front.contains("m_h*1.02"), "{group_front}");
+    }
+
+    #[test]
+    fn another_sweep_where_a_map_should_be_is_refused_in_one_line() {
+        let tmp = tempfile::tempdir().unwrap();
+        let at = tmp.path().join("rapier-settings");
+        std::fs::create_dir_all(&at).unwrap();
+        std::fs::write(at.join("cells.json"), b"{\"rows\": 3}").unwrap();
+        let e = stored_maps(tmp.path()).err().unwrap().to_string();
+        assert!(
+            e.contains("rapier-settings/cells.json: not a sweep's cells"),
+            "{e}"
+        );
+        assert!(!e.contains('\n'), "{e}");
+    }
 }

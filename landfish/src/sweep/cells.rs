@@ -76,8 +76,9 @@ pub struct SettingsFigures {
     /// The engine's own CPU time (its thread's, building and stepping the
     /// model) in the run at dt per simulated second (s/s): what `cost`
     /// would be on an idle core. A shared machine's load stretches wall
-    /// time, not this (on a map whose settings give bit-identical runs, the
-    /// wall time of one varied twofold).
+    /// time, not this (on the built-in MuJoCo map, settings that move the
+    /// model error in its fourth digit at most took 2.03e-2 to 4.73e-2 s/s
+    /// of wall time on `sine`, and 2.03e-2 to 2.07e-2 of CPU time).
     pub cpu_cost: f64,
 }
 
