@@ -27,9 +27,16 @@ pub struct Contexts {
 }
 
 impl Contexts {
+    /// The context of `scenario`, by its contents: every cell has a name
+    /// of its own, which changes nothing that is measured.
     fn get(&self, scenario: &Scenario) -> Shared {
+        let key = Scenario {
+            name: String::new(),
+            ..scenario.clone()
+        }
+        .to_toml();
         let mut map = self.by_scenario.lock().unwrap_or_else(|e| e.into_inner());
-        map.entry(scenario.to_toml()).or_default().clone()
+        map.entry(key).or_default().clone()
     }
 }
 
@@ -268,4 +275,34 @@ fn figures(
         cost: m.wall_time / scenario.duration,
         cpu_cost: cpu_at_dt / scenario.duration,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_cells_of_one_scenario_share_its_context() {
+        let sweep = models::Sweep::from_toml(
+            r#"
+            name = "shared"
+            base = ["locked", "sine"]
+            set = { duration = 0.5 }
+            engines = ["rapier", "rapier[substeps=2]"]
+            "#,
+            "test",
+        )
+        .unwrap();
+        let contexts = Contexts::default();
+        for cell in &sweep.cells {
+            let name = cell.engine.as_deref().unwrap();
+            let row = run_cell(cell, "test", name, Vec::new(), &contexts);
+            assert_eq!(row.status, Status::Ok, "{}", row.detail);
+        }
+        // Each cell's scenario has a name of its own; two scenarios, two
+        // contexts.
+        let map = contexts.by_scenario.lock().unwrap();
+        assert_eq!(sweep.cells.len(), 4);
+        assert_eq!(map.len(), 2);
+    }
 }
