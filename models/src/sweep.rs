@@ -246,8 +246,7 @@ impl Sweep {
                         other => Err(bad(
                             "base",
                             format!(
-                                "a list of bases holds built-in scenarios' names, not a {}",
-                                other.type_str()
+                                "a list of bases holds built-in scenarios' names; `{other}` is not one"
                             ),
                         )),
                     })
@@ -286,13 +285,17 @@ impl Sweep {
                     ),
                 ));
             }
-            // The key must exist in every base; tried on each.
+            // The key must exist in every base; tried on each, the base
+            // named where there are several.
             let mut made = None;
-            for base in &bases {
-                made = Some(
-                    axis(a, spec.gait.is_some(), base)
-                        .map_err(|r| bad(&format!("axes[{i}]"), r))?,
-                );
+            for (base, name) in bases.iter().zip(&names) {
+                made = Some(axis(a, spec.gait.is_some(), base).map_err(|r| {
+                    let r = match spec.base {
+                        Value::Array(_) => format!("{r} (base {name})"),
+                        _ => r,
+                    };
+                    bad(&format!("axes[{i}]"), r)
+                })?);
             }
             axes.extend(made);
         }
@@ -745,6 +748,28 @@ mod tests {
         )
         .unwrap();
         assert_ne!(s.identity(), other.identity());
+    }
+
+    #[test]
+    fn a_bad_list_of_bases_names_the_base() {
+        for (text, needle) in [
+            (
+                "name = \"t\"\nbase = [\"sine\", 3]\n",
+                "base: a list of bases holds built-in scenarios' names; `3` is not one",
+            ),
+            (
+                "name = \"t\"\nbase = []\n",
+                "base: the list of bases must not be empty",
+            ),
+            (
+                "name = \"t\"\nbase = [\"sine\", \"heading-k5\"]\n[[axes]]\nkey = \"control.k\"\nvalues = [1.0]\n",
+                "is not a key of the scenario (base \"sine\")",
+            ),
+        ] {
+            let e = Sweep::from_toml(text, "spec").unwrap_err().to_string();
+            assert!(e.contains(needle), "{text}: {e}");
+            assert!(!e.contains('\n'), "{e}");
+        }
     }
 
     #[test]
