@@ -11,6 +11,7 @@ pub mod fits;
 mod html;
 mod markup;
 mod plots;
+pub mod settings;
 pub mod sweeps;
 pub mod target;
 
@@ -55,6 +56,9 @@ pub struct Results {
     pub calibration: Vec<StoredStudy>,
     /// The stored fits, where there are ([`fits::stored_fits`]).
     pub fits: Vec<fits::StoredFit>,
+    /// The stored settings maps, where there are any
+    /// ([`settings::stored_maps`]).
+    pub settings: Vec<settings::StoredMap>,
     /// How long each stage took, in the order run; stages run side by side,
     /// so the times overlap.
     pub stages: Vec<(&'static str, Duration)>,
@@ -96,26 +100,31 @@ pub fn stored_studies(dir: &Path) -> Result<Vec<StoredStudy>, CliError> {
                 summary.display()
             ))
         })?;
-        let p = &value["provenance"];
         out.push(StoredStudy {
             set: set.to_string(),
             table: read(&table)?,
-            provenance: format!(
-                "landfish {} (commit {}{}), run {} on {} ({} threads)",
-                p["landfish"].as_str().unwrap_or("?"),
-                p["git_commit"].as_str().unwrap_or("unknown"),
-                if p["git_dirty"] == "true" {
-                    ", with uncommitted changes"
-                } else {
-                    ""
-                },
-                p["time"].as_str().unwrap_or("?"),
-                p["cpu"].as_str().unwrap_or("?"),
-                p["threads"]
-            ),
+            provenance: provenance_line(&value["provenance"]),
         });
     }
     Ok(out)
+}
+
+/// A stored provenance record (`provenance.json`, a calibration summary's)
+/// in one line.
+pub fn provenance_line(p: &serde_json::Value) -> String {
+    format!(
+        "landfish {} (commit {}{}), run {} on {} ({} threads)",
+        p["landfish"].as_str().unwrap_or("?"),
+        p["git_commit"].as_str().unwrap_or("unknown"),
+        if p["git_dirty"] == "true" {
+            ", with uncommitted changes"
+        } else {
+            ""
+        },
+        p["time"].as_str().unwrap_or("?"),
+        p["cpu"].as_str().unwrap_or("?"),
+        p["threads"]
+    )
 }
 
 /// Runs everything the report needs: `compared` are the engines measured
@@ -144,6 +153,7 @@ pub fn collect(
     let sweep_engines = crate::sweep::SweepEngines {
         reference: &reference,
         others: compared.iter().map(|e| e.engine.as_ref()).collect(),
+        map: &[],
     };
     // A claim made on a built-in's own scenario is judged on that
     // scenario's comparison runs, and a convergence study takes the
@@ -197,6 +207,7 @@ pub fn collect(
         provenance,
         calibration: Vec::new(),
         fits: Vec::new(),
+        settings: Vec::new(),
         stages,
     })
 }
@@ -409,6 +420,7 @@ pub fn write(dir: &Path, results: &Results) -> Result<(), CliError> {
     }
     let mut figures = html::figures(results)?;
     figures.extend(sweeps::figures(&results.sweeps)?);
+    figures.extend(settings::figures(&results.settings)?);
     let plots_dir = dir.join("plots");
     create_dir(&plots_dir)?;
     // Sweep figures are named after engines, whose names may carry
