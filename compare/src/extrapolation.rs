@@ -110,6 +110,18 @@ impl Levels {
         (1.0 - 0.5f64.powi(p + 1)) * r_e.abs() / (r_e - r_o).abs()
     }
 
+    /// The extrapolations q*(h, H) at order p of `values` (coarse to fine)
+    /// from the two finest levels and from the two coarsest: the estimate
+    /// a fit of every level makes, and the one it is checked against. With
+    /// a next error term D·h^(p+1) and halving, the finest pair's estimate
+    /// is off by 1/(2^(p+1) − 1) of their difference (1/3 at p = 1).
+    pub fn finest_and_coarsest(&self, values: [f64; 3], order: u32) -> (f64, f64) {
+        let from = |(c, f): (usize, usize)| {
+            values[f] + self.weight((c, f), order) * (values[f] - values[c])
+        };
+        (from((1, 2)), from((0, 1)))
+    }
+
     /// The ratio of successive differences at order p (2^p for halving).
     pub fn expected_ratio(&self, order: u32) -> f64 {
         let [a, b, c] = self.steps.map(|h| h.powi(order as i32));

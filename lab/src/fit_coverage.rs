@@ -132,19 +132,24 @@ pub fn run(args: &FitCoverageArgs) -> Result<(), CliError> {
             window: compare::shadow::DEFAULT_WINDOW,
             torque: !args.no_torque,
         };
-        let row = match tally.iter().position(|(k, _)| *k == case.kind) {
-            Some(i) => i,
-            None => {
-                tally.push((case.kind.clone(), [0; 5]));
-                tally.len() - 1
-            }
-        };
-        tally[row].1[0] += 1;
+        // Per kind, and per engine across kinds.
+        let mut rows = Vec::new();
+        for key in [case.kind.clone(), format!("engine {}", case.engine)] {
+            let row = match tally.iter().position(|(k, _)| *k == key) {
+                Some(i) => i,
+                None => {
+                    tally.push((key, [0; 5]));
+                    tally.len() - 1
+                }
+            };
+            tally[row].1[0] += 1;
+            rows.push(row);
+        }
         let outcome = match of_engine(&engine, &case.scenario, &options, true) {
             Ok(o) => o,
             Err(e) => {
                 println!("{} {engine_name}: not fitted: {e}", case.scenario.name);
-                tally[row].1[4] += 1;
+                rows.iter().for_each(|&r| tally[r].1[4] += 1);
                 continue;
             }
         };
@@ -169,9 +174,11 @@ pub fn run(args: &FitCoverageArgs) -> Result<(), CliError> {
             let inside = estimate
                 .interval
                 .is_some_and(|[lo, hi]| lo <= truth && truth <= hi);
-            tally[row].1[1] += 1;
-            tally[row].1[2] += usize::from(within);
-            tally[row].1[3] += usize::from(inside);
+            for &r in &rows {
+                tally[r].1[1] += 1;
+                tally[r].1[2] += usize::from(within);
+                tally[r].1[3] += usize::from(inside);
+            }
             if !(within && inside) {
                 println!(
                     "{} {engine_name}: {} estimated {:.6} {:?}, truth {truth:.6}{}",

@@ -4,9 +4,12 @@
 //! estimates at dt carry that error as a bias falling as dt^p. The same fit
 //! at the refinement's three steps ([`crate::extrapolation::Levels`]) is
 //! extrapolated per estimate (log-factor) by the comparison's own Richardson
-//! step ([`Scalar`]); the 95 % interval is the finest fit's covariance
-//! interval widened by the extrapolation's uncertainty, so that the spread
-//! of the extrapolation is part of it. Where an estimate does not move with
+//! step, from the two finest steps; the 95 % interval is the finest fit's
+//! covariance interval widened by the whole difference between that
+//! extrapolation and the one from the two coarsest steps, so that the
+//! spread of the extrapolation is part of it (three times the error the
+//! next term of the step error leaves, at first order). Whether the three
+//! moved as the engine's order says is the comparison's test ([`Scalar`]). Where an estimate does not move with
 //! dt as the engine's order says (a step error at rounding level, or a
 //! model error that does not fall), it is not extrapolated: the finest
 //! fit's value stands, and the spread of the three values widens the
@@ -54,7 +57,11 @@ fn extrapolate(
     let scalar = Scalar::new(levels, logs, order);
     let half = at[2].1.map(|[lo, hi]| 0.5 * (hi.ln() - lo.ln()));
     let (centre, spread) = if scalar.asymptotic {
-        (scalar.extrapolated, scalar.uncertainty)
+        // The finest pair's estimate, widened by its whole difference from
+        // the coarsest pair's: three times what the next error term leaves
+        // of it at first order.
+        let (finest, coarsest) = levels.finest_and_coarsest(logs, order);
+        (finest, (finest - coarsest).abs())
     } else {
         let finest = logs[2];
         (
