@@ -1,9 +1,9 @@
 //! Which landfish a run is: the parameters of the paper's reduced model
 //! that best explain it, by multiple shooting over windows
-//! ([`residual`]), Levenberg–Marquardt in the log-factors ([`solve`]), and
-//! what the data can and cannot identify ([`identify`]); for an engine, the
-//! same fit at the refinement's three steps extrapolated to dt → 0
-//! ([`refine`]).
+//! (`residual.rs`), Levenberg–Marquardt in the log-factors (`solve.rs`), and
+//! what the data can and cannot identify (`identify.rs`, with the derived
+//! unseen directions in [`symmetry`]); for an engine, the same fit at the
+//! refinement's three steps extrapolated to dt → 0 ([`refine()`]).
 //!
 //! Identifiability is a property of the equations (docs/fit.md derives it
 //! per control kind, with and without τ); the fit confirms it with the
