@@ -21,51 +21,51 @@ import sys
 import mujoco
 
 
-def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("mjcf", help="the exported MJCF file")
-    duration = parser.add_mutually_exclusive_group(required=True)
-    duration.add_argument("--duration", type=float, help="simulated time (s), the servos holding the keyframe's ctrl")
-    duration.add_argument("--trace", help="the ctrl trace, one row per MuJoCo step")
-    parser.add_argument("--sample", type=float, required=True, help="output interval (s)")
-    parser.add_argument("--out", required=True, help="the CSV file to write")
-    args = parser.parse_args()
+class InputError(Exception):
+    """A bad argument or file, said in one line."""
 
-    model = mujoco.MjModel.from_xml_path(args.mjcf)
+
+def read_trace(path: str, nu: int) -> list[list[float]]:
+    """The ctrl trace `landfish export-mjcf --ctrl-trace` wrote, one row of
+    `nu` values per MuJoCo step."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows or rows[0] != ["ctrl_phi", "ctrl_alpha"]:
+        raise InputError(f"{path}: not a ctrl trace (its header must be ctrl_phi,ctrl_alpha)")
+    try:
+        trace = [[float(x) for x in r] for r in rows[1:]]
+    except ValueError as e:
+        raise InputError(f"{path}: a ctrl value is not a number ({e})") from None
+    if not trace:
+        raise InputError(f"{path}: the trace has no rows (one per MuJoCo step)")
+    widths = {len(r) for r in trace}
+    if widths != {nu}:
+        raise InputError(f"{path}: rows of {sorted(widths)} values; the file's model has {nu} actuators")
+    return trace
+
+
+def steps_per_sample(model: mujoco.MjModel, sample: float) -> int:
+    """How many of the model's steps make one output interval."""
+    dt = model.opt.timestep
+    per_sample = round(sample / dt)
+    if per_sample <= 0 or abs(per_sample * dt - sample) > 1e-9 * sample:
+        raise InputError(f"--sample {sample} is not a whole number of the file's steps ({dt} s)")
+    return per_sample
+
+
+def write_run(model: mujoco.MjModel, steps: int, per_sample: int, trace: list[list[float]] | None, out_path: str) -> None:
+    """Run `model` from its keyframe `initial` for `steps` steps (each
+    step's ctrl from `trace` where given, else the keyframe's held) and
+    write every `per_sample`-th state, and the last, as the CSV `landfish
+    compare --trajectory` reads."""
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key("initial").id)
     dt = model.opt.timestep
-    trace = None
-    if args.trace is not None:
-        with open(args.trace, newline="") as f:
-            rows = list(csv.reader(f))
-        if not rows or rows[0] != ["ctrl_phi", "ctrl_alpha"]:
-            print(f"{args.trace}: not a ctrl trace (its header must be ctrl_phi,ctrl_alpha)", file=sys.stderr)
-            return 2
-        try:
-            trace = [[float(x) for x in r] for r in rows[1:]]
-        except ValueError as e:
-            print(f"{args.trace}: a ctrl value is not a number ({e})", file=sys.stderr)
-            return 2
-        if not trace:
-            print(f"{args.trace}: the trace has no rows (one per MuJoCo step)", file=sys.stderr)
-            return 2
-        widths = {len(r) for r in trace}
-        if widths != {model.nu}:
-            print(f"{args.trace}: rows of {sorted(widths)} values; the file's model has {model.nu} actuators", file=sys.stderr)
-            return 2
-        steps = len(trace)
-    else:
-        steps = round(args.duration / dt)
-    per_sample = round(args.sample / dt)
-    if steps <= 0 or per_sample <= 0 or abs(per_sample * dt - args.sample) > 1e-9 * args.sample:
-        print(f"--sample {args.sample} is not a whole number of the file's steps ({dt} s)", file=sys.stderr)
-        return 2
     names = ["x", "y", "theta", "phi"]
     qpos = [model.joint(n).qposadr[0] for n in names]
     dof = [model.joint(n).dofadr[0] for n in names]
 
-    with open(args.out, "w", newline="") as f:
+    with open(out_path, "w", newline="") as f:
         out = csv.writer(f)
         out.writerow(["t", "x", "y", "theta", "phi", "alpha", "x_dot", "y_dot", "theta_dot", "tau"])
 
@@ -84,6 +84,29 @@ def main() -> int:
             mujoco.mj_step(model, data)
             if step % per_sample == 0 or step == steps:
                 row(step)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("mjcf", help="the exported MJCF file")
+    duration = parser.add_mutually_exclusive_group(required=True)
+    duration.add_argument("--duration", type=float, help="simulated time (s), the servos holding the keyframe's ctrl")
+    duration.add_argument("--trace", help="the ctrl trace, one row per MuJoCo step")
+    parser.add_argument("--sample", type=float, required=True, help="output interval (s)")
+    parser.add_argument("--out", required=True, help="the CSV file to write")
+    args = parser.parse_args()
+
+    model = mujoco.MjModel.from_xml_path(args.mjcf)
+    try:
+        trace = None if args.trace is None else read_trace(args.trace, model.nu)
+        steps = len(trace) if trace is not None else round(args.duration / model.opt.timestep)
+        per_sample = steps_per_sample(model, args.sample)
+        if steps <= 0:
+            raise InputError(f"--duration {args.duration} is shorter than one step of the file ({model.opt.timestep} s)")
+    except InputError as e:
+        print(e, file=sys.stderr)
+        return 2
+    write_run(model, steps, per_sample, trace, args.out)
     return 0
 
 
