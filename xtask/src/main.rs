@@ -23,6 +23,9 @@
 //!   times against the reference) for SECONDS (default 60);
 //! - `test-trajectory`: `landfish compare --trajectory` on a run of the
 //!   exported MJCF in the official MuJoCo Python package (CI runs it);
+//! - `test-sysid`: `landfish fit --trajectory` and `mujoco.sysid` on the
+//!   official MuJoCo package's run of an MJCF whose head mass was edited
+//!   (CI runs it);
 //! - `test-mjx`: the `mjx` export replayed in MJX and judged the same way
 //!   (CI runs it);
 //! - `test-slurm`: the sweep's job-array script on a single-node Slurm
@@ -43,6 +46,7 @@ mod mujoco_runtime;
 mod python_env;
 mod python_package;
 mod slurm_check;
+mod sysid_check;
 mod trajectory_check;
 
 use std::path::{Path, PathBuf};
@@ -52,7 +56,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 
 const USAGE: &str =
-    "usage: cargo xtask <setup | test | report | calibrate | fit | measure NAME | fuzz [SECONDS] | test-trajectory | test-mjx | test-slurm | test-browser | test-python | test-fresh-build> \
+    "usage: cargo xtask <setup | test | report | calibrate | fit | measure NAME | fuzz [SECONDS] | test-trajectory | test-sysid | test-mjx | test-slurm | test-browser | test-python | test-fresh-build> \
                      [args passed on to the command]";
 
 fn main() -> ExitCode {
@@ -90,6 +94,7 @@ fn run() -> Result<()> {
         Some("fuzz") => fuzz::run(&root, &rest),
         Some("test-mjx") => timed_check(&root, "test-mjx", mjx_check::run),
         Some("test-trajectory") => timed_check(&root, "test-trajectory", trajectory_check::run),
+        Some("test-sysid") => timed_check(&root, "test-sysid", sysid_check::run),
         Some("test-slurm") => timed_check(&root, "test-slurm", slurm_check::run),
         Some("test-browser") => timed_check(&root, "test-browser", browser_check::run),
         Some("test-python") => timed_check(&root, "test-python", python_package::run),
