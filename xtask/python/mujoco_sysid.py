@@ -188,6 +188,9 @@ def main() -> int:
     except (Failure, mujoco_trajectory.InputError) as e:
         print(e, file=sys.stderr)
         return 1
+    except OSError as e:
+        print(f"cannot run or write a step: {e}", file=sys.stderr)
+        return 1
     result.update({"edited_mass": edited, "edit_factor": args.factor, "trajectory": file("edited.csv")})
     assert result["file_mass"] == mass
     with open(args.result, "w") as f:
