@@ -89,6 +89,11 @@ pub fn run(root: &Path) -> Result<()> {
     };
 
     let result = dir.join("sysid.json");
+    // A result left by an earlier run must not pass for this one's.
+    if result.exists() {
+        fs::remove_file(&result)
+            .with_context(|| format!("cannot remove the stale {}", result.display()))?;
+    }
     let start = Instant::now();
     let status = Command::new(&python)
         .arg(root.join("xtask/python/mujoco_sysid.py"))
@@ -115,6 +120,14 @@ pub fn run(root: &Path) -> Result<()> {
             .as_f64()
             .with_context(|| format!("{}: no number `{key}`", result.display()))
     };
+    // The truths assume the exported head mass is the scenario's m_h.
+    let file_mass = number(&sysid, "file_mass")?;
+    if file_mass != scenario.m_h {
+        bail!(
+            "the exported MJCF's head mass is {file_mass}, the scenario's m_h {}: the edit is not m_h × {EDIT}",
+            scenario.m_h
+        );
+    }
     let sysid_factor = number(&sysid, "factor")?;
     let sysid_interval = pair(&sysid["factor_interval"])
         .with_context(|| format!("{}: no `factor_interval`", result.display()))?;
