@@ -156,6 +156,16 @@ pub fn run(args: &FitCoverageArgs) -> Result<(), CliError> {
         let Outcome::Refined(refined) = &outcome else {
             unreachable!("every engine here states its order")
         };
+        if refined.coefficients.is_empty() {
+            println!(
+                "{} {engine_name}: no combination to judge: {}",
+                case.scenario.name,
+                refined
+                    .not_extrapolated
+                    .as_deref()
+                    .unwrap_or("the finest fit identifies none")
+            );
+        }
         let torque = outcome
             .finest()
             .columns
