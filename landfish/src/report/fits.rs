@@ -43,25 +43,9 @@ fn read(file: &Path) -> Result<StoredFit, CliError> {
         .map_err(|e| CliError::Run(format!("cannot read {}: {e}", file.display())))?;
     let v: Value = serde_json::from_str(&text).map_err(|e| bad(&e.to_string()))?;
     let number = |v: &Value| v.as_f64();
-    let interval = |v: &Value| -> Option<[f64; 2]> {
-        let a = v.as_array()?;
-        Some([a.first()?.as_f64()?, a.get(1)?.as_f64()?])
-    };
     let (coefficients, finest, remaining) = if let Some(r) = v.get("refined") {
-        let coefficients = r["coefficients"]
-            .as_array()
-            .ok_or_else(|| bad("no refined.coefficients"))?
-            .iter()
-            .map(|c| {
-                Some((
-                    c["name"].as_str()?.to_string(),
-                    number(&c["factor"])?,
-                    interval(&c["interval"]),
-                    c["extrapolated"].as_bool()?,
-                ))
-            })
-            .collect::<Option<Vec<_>>>()
-            .ok_or_else(|| bad("a coefficient without its fields"))?;
+        let coefficients =
+            coefficients(&r["coefficients"]).ok_or_else(|| bad("refined.coefficients"))?;
         let m = &r["remaining"];
         let remaining = if m["falls_like_step_error"] == true {
             format!(
@@ -76,20 +60,8 @@ fn read(file: &Path) -> Result<StoredFit, CliError> {
         };
         (coefficients, &r["fits"][2], remaining)
     } else if let Some(f) = v.get("fit") {
-        let coefficients = f["identification"]["coefficients"]
-            .as_array()
-            .ok_or_else(|| bad("no fit.identification.coefficients"))?
-            .iter()
-            .map(|c| {
-                Some((
-                    c["name"].as_str()?.to_string(),
-                    number(&c["factor"])?,
-                    interval(&c["interval"]),
-                    false,
-                ))
-            })
-            .collect::<Option<Vec<_>>>()
-            .ok_or_else(|| bad("a coefficient without its fields"))?;
+        let coefficients = coefficients(&f["identification"]["coefficients"])
+            .ok_or_else(|| bad("fit.identification.coefficients"))?;
         let remaining = format!(
             "residual {:.1e} at one step",
             number(&f["residual"]["rms"]).unwrap_or(f64::NAN)
@@ -121,4 +93,88 @@ fn read(file: &Path) -> Result<StoredFit, CliError> {
             p["time"].as_str().unwrap_or("?"),
         ),
     })
+}
+
+/// The combinations of a fit's `coefficients` array, with their factors,
+/// intervals and whether each was extrapolated (a fit at one step has no
+/// such field: not extrapolated); `None` where one lacks its fields.
+fn coefficients(list: &Value) -> Option<Vec<(String, f64, Option<[f64; 2]>, bool)>> {
+    let interval = |v: &Value| -> Option<[f64; 2]> {
+        let a = v.as_array()?;
+        Some([a.first()?.as_f64()?, a.get(1)?.as_f64()?])
+    };
+    list.as_array()?
+        .iter()
+        .map(|c| {
+            Some((
+                c["name"].as_str()?.to_string(),
+                c["factor"].as_f64()?,
+                interval(&c["interval"]),
+                c["extrapolated"].as_bool().unwrap_or(false),
+            ))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::commands::fit::{of_engine, Outcome};
+    use compare::fit::Options;
+    use compare::mutant::Param;
+
+    #[test]
+    fn a_stored_fit_is_read_as_fit_wrote_it_and_anything_else_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let scenario = models::Scenario {
+            duration: 2.0,
+            ..models::builtin("sine").unwrap()
+        };
+        let engine = crate::engines::under_test("test", "rapier+m_h*1.02").unwrap();
+        let options = Options {
+            params: Param::ALL.to_vec(),
+            window: 1.0,
+            torque: true,
+        };
+        let outcome = of_engine(&engine, &scenario, &options, true).unwrap();
+        let Outcome::Refined(refined) = &outcome else {
+            panic!("rapier states its order: a refined fit")
+        };
+        std::fs::write(
+            dir.path().join("sine-rapier.json"),
+            outcome.json("rapier+m_h*1.02"),
+        )
+        .unwrap();
+        let fits = stored_fits(dir.path()).unwrap();
+        assert_eq!(fits.len(), 1);
+        let f = &fits[0];
+        assert_eq!(
+            (f.scenario.as_str(), f.subject.as_str()),
+            ("sine", "rapier+m_h*1.02")
+        );
+        // The same combinations, in order, with the factors the fit made.
+        assert_eq!(f.coefficients.len(), refined.coefficients.len());
+        for (read, made) in f.coefficients.iter().zip(&refined.coefficients) {
+            assert_eq!(
+                (read.0.as_str(), read.1, read.2),
+                (made.name, made.factor, made.interval)
+            );
+        }
+        assert!(
+            f.unseen.iter().any(|u| u.contains("split of the head")),
+            "{:?}",
+            f.unseen
+        );
+        // A file that is not a fit is named.
+        std::fs::write(dir.path().join("other.json"), "{\"schema_version\": 2}").unwrap();
+        let Err(e) = stored_fits(dir.path()) else {
+            panic!("a file that is not a fit was read")
+        };
+        assert!(
+            e.to_string().contains("other.json: not a stored fit"),
+            "{e}"
+        );
+        // No directory: no fits, no error.
+        assert!(stored_fits(&dir.path().join("none")).unwrap().is_empty());
+    }
 }
