@@ -12,13 +12,22 @@ use crate::error::CliError;
 pub struct StoredFit {
     pub scenario: String,
     pub subject: String,
-    /// Per identified combination: its name, factor at dt → 0 (or at the
-    /// fit's one step), 95 % interval and whether it was extrapolated.
-    pub coefficients: Vec<(String, f64, Option<[f64; 2]>, bool)>,
+    pub coefficients: Vec<Identified>,
     pub unseen: Vec<String>,
     /// What the parameters leave unexplained, in words.
     pub remaining: String,
     pub provenance: String,
+}
+
+/// One identified combination of a stored fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Identified {
+    pub name: String,
+    /// Its factor at dt → 0 (or at the fit's one step) and 95 % interval.
+    pub factor: f64,
+    pub interval: Option<[f64; 2]>,
+    /// Whether it was extrapolated to dt → 0.
+    pub extrapolated: bool,
 }
 
 /// The fits `landfish fit --json` wrote as `*.json` into `dir`, in file
@@ -98,7 +107,7 @@ fn read(file: &Path) -> Result<StoredFit, CliError> {
 /// The combinations of a fit's `coefficients` array, with their factors,
 /// intervals and whether each was extrapolated (a fit at one step has no
 /// such field: not extrapolated); `None` where one lacks its fields.
-fn coefficients(list: &Value) -> Option<Vec<(String, f64, Option<[f64; 2]>, bool)>> {
+fn coefficients(list: &Value) -> Option<Vec<Identified>> {
     let interval = |v: &Value| -> Option<[f64; 2]> {
         let a = v.as_array()?;
         Some([a.first()?.as_f64()?, a.get(1)?.as_f64()?])
@@ -106,12 +115,12 @@ fn coefficients(list: &Value) -> Option<Vec<(String, f64, Option<[f64; 2]>, bool
     list.as_array()?
         .iter()
         .map(|c| {
-            Some((
-                c["name"].as_str()?.to_string(),
-                c["factor"].as_f64()?,
-                interval(&c["interval"]),
-                c["extrapolated"].as_bool().unwrap_or(false),
-            ))
+            Some(Identified {
+                name: c["name"].as_str()?.to_string(),
+                factor: c["factor"].as_f64()?,
+                interval: interval(&c["interval"]),
+                extrapolated: c["extrapolated"].as_bool().unwrap_or(false),
+            })
         })
         .collect()
 }
@@ -156,7 +165,7 @@ mod tests {
         assert_eq!(f.coefficients.len(), refined.coefficients.len());
         for (read, made) in f.coefficients.iter().zip(&refined.coefficients) {
             assert_eq!(
-                (read.0.as_str(), read.1, read.2),
+                (read.name.as_str(), read.factor, read.interval),
                 (made.name, made.factor, made.interval)
             );
         }

@@ -330,12 +330,15 @@ fn fits_section(h: &mut String, fits: &[super::fits::StoredFit]) {
         let identified: Vec<String> = f
             .coefficients
             .iter()
-            .map(|(name, factor, interval, extrapolated)| {
-                let i = interval.map_or("-".to_string(), |[lo, hi]| format!("[{lo:.6}, {hi:.6}]"));
+            .map(|c| {
+                let i = c
+                    .interval
+                    .map_or("-".to_string(), |[lo, hi]| format!("[{lo:.6}, {hi:.6}]"));
                 format!(
-                    "{}: {factor:.6}{} {i}",
-                    escape(name),
-                    if *extrapolated { "" } else { "*" }
+                    "{}: {:.6}{} {i}",
+                    escape(&c.name),
+                    c.factor,
+                    if c.extrapolated { "" } else { "*" }
                 )
             })
             .collect();
