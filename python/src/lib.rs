@@ -322,32 +322,47 @@ fn target_of(target: &str) -> PyResult<mujoco_model::Target> {
         .map_err(|reason| errors::input(format!("target: {reason}")))
 }
 
+/// The MuJoCo settings of `engine` (`mujoco` or `mujoco[KEY=VALUE,…]`) for
+/// `target`, as `landfish export-mjcf --engine … --target …` takes them.
+fn export_settings(target: &str, engine: &str) -> PyResult<mujoco_model::Settings> {
+    Ok(target_of(target)?
+        .settings_from(engines::mujoco_settings("engine", engine).map_err(errors::to_py)?))
+}
+
 /// The scenario's standalone MJCF for `target` (`mujoco`, the engine's own
-/// model, or `mjx`, without the noslip pass MJX lacks), as the text
-/// `landfish export-mjcf` writes.
+/// model, or `mjx`, without the noslip pass MJX lacks) with the settings of
+/// `engine` (`mujoco[impratio=10]`, …), as the text `landfish export-mjcf`
+/// writes.
 #[pyfunction]
-#[pyo3(signature = (scenario, target = "mujoco"))]
-fn export_mjcf(py: Python<'_>, scenario: &Bound<'_, PyAny>, target: &str) -> PyResult<String> {
+#[pyo3(signature = (scenario, target = "mujoco", engine = "mujoco"))]
+fn export_mjcf(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyAny>,
+    target: &str,
+    engine: &str,
+) -> PyResult<String> {
     let scenario = scenario_of(scenario)?;
-    let target = target_of(target)?;
-    py.detach(|| mujoco_model::export_mjcf_for(&scenario, target))
+    let settings = export_settings(target, engine)?;
+    py.detach(|| mujoco_model::export_mjcf_with(&scenario, &settings))
         .map_err(|e| errors::input(e.to_string()))
 }
 
 /// The servos' ctrl (commanded φ, α) before each MuJoCo step of the
-/// scenario's run on the `target` file, an (n, 2) array: what a replay of
-/// `export_mjcf(scenario, target)` in another simulator writes to
-/// `data.ctrl` before each `mj_step`, so the controller runs once, here.
-/// In closed loop it is the command MuJoCo's own states gave.
+/// scenario's run on the `target` file with `engine`'s settings, an (n, 2)
+/// array: what a replay of `export_mjcf(scenario, target, engine)` in
+/// another simulator writes to `data.ctrl` before each `mj_step`, so the
+/// controller runs once, here. In closed loop it is the command MuJoCo's
+/// own states gave.
 #[pyfunction]
-#[pyo3(signature = (scenario, target = "mujoco"))]
+#[pyo3(signature = (scenario, target = "mujoco", engine = "mujoco"))]
 fn ctrl_trace<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
     target: &str,
+    engine: &str,
 ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
     let scenario = scenario_of(scenario)?;
-    let settings = target_of(target)?.settings();
+    let settings = export_settings(target, engine)?;
     let trace = py
         .detach(|| mujoco_model::ctrl_trace(&scenario, &settings))
         .map_err(|e| errors::to_py(e.into()))?;

@@ -216,6 +216,17 @@ def test_export_mjcf_is_the_clis_file(cli, tmp_path):
         out = tmp_path / f"{target}.xml"
         cli("export-mjcf", "--scenario", "sine", "--target", target, "--out", out)
         assert landfish.export_mjcf("sine", target=target) == out.read_text()
+    # With an engine's settings, as `export-mjcf --engine` writes them.
+    engine = "mujoco[impratio=10,cone=pyramidal]"
+    out = tmp_path / "settings.xml"
+    trace = tmp_path / "settings.csv"
+    cli("export-mjcf", "--scenario", "sine", "--engine", engine, "--out", out, "--ctrl-trace", trace)
+    xml = landfish.export_mjcf("sine", engine=engine)
+    assert xml == out.read_text() and 'impratio="10"' in xml
+    expected = np.loadtxt(trace, delimiter=",", skiprows=1)
+    assert np.array_equal(landfish.ctrl_trace("sine", engine=engine), expected)
+    with pytest.raises(landfish.InputError, match="engine: `rapier`"):
+        landfish.export_mjcf("sine", engine="rapier")
 
 
 @pytest.mark.parametrize("name", ["sine", "heading-k5"])
