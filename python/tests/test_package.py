@@ -222,7 +222,7 @@ def test_export_mjcf_is_the_clis_file(cli, tmp_path):
     trace = tmp_path / "settings.csv"
     cli("export-mjcf", "--scenario", "sine", "--engine", engine, "--out", out, "--ctrl-trace", trace)
     xml = landfish.export_mjcf("sine", engine=engine)
-    assert xml == out.read_text() and 'impratio="10"' in xml
+    assert xml == out.read_text() and 'impratio="10.0"' in xml and 'cone="pyramidal"' in xml
     expected = np.loadtxt(trace, delimiter=",", skiprows=1)
     assert np.array_equal(landfish.ctrl_trace("sine", engine=engine), expected)
     with pytest.raises(landfish.InputError, match="engine: `rapier`"):
