@@ -254,13 +254,8 @@ fn fit(
     use landfish::commands::fit as fit_command;
     let scenario = scenario_of(scenario)?;
     let options = ::compare::fit::Options {
-        params: fit_command::params(&params.map_or("all".to_string(), |p| p.join(","))).map_err(
-            |e| {
-                errors::to_py(CliError::Input(
-                    e.to_string().replacen("--params", "params", 1),
-                ))
-            },
-        )?,
+        params: fit_command::params("params", &params.map_or("all".to_string(), |p| p.join(",")))
+            .map_err(errors::to_py)?,
         window: window.unwrap_or(::compare::shadow::DEFAULT_WINDOW),
         torque,
     };

@@ -72,7 +72,7 @@ pub fn run(args: &FitArgs) -> Result<(), CliError> {
         crate::output::check_stdout()?;
     }
     let options = Options {
-        params: params(&args.params)?,
+        params: params("--params", &args.params)?,
         window: args.window,
         torque: !args.no_torque,
     };
@@ -169,8 +169,9 @@ impl Outcome {
     }
 }
 
-/// `--params`: names from [`Param::ALL`] or `all`.
-pub fn params(list: &str) -> Result<Vec<Param>, CliError> {
+/// The parameters given to `flag` (`--params`, or the Python package's
+/// `params`): names from [`Param::ALL`] or `all`.
+pub fn params(flag: &str, list: &str) -> Result<Vec<Param>, CliError> {
     if list.trim() == "all" {
         return Ok(Param::ALL.to_vec());
     }
@@ -178,7 +179,7 @@ pub fn params(list: &str) -> Result<Vec<Param>, CliError> {
         .map(|name| {
             Param::from_name(name.trim()).ok_or_else(|| {
                 CliError::Input(format!(
-                    "--params: `{}` is not a parameter (m_t, m_h, i_t, i_h, a, b or all)",
+                    "{flag}: `{}` is not a parameter (m_t, m_h, i_t, i_h, a, b or all)",
                     name.trim()
                 ))
             })
