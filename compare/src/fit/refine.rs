@@ -45,14 +45,35 @@ pub struct RefinedCoefficient {
     pub extrapolated: bool,
 }
 
+/// A factor at the three steps extrapolated ([`extrapolate`]): at dt → 0,
+/// its interval, the three factors and whether they moved as the order
+/// says.
+type AtZero = (f64, Option<[f64; 2]>, [f64; 3], bool);
+
+/// Each factor `factors` lists of a fit (with its interval), extrapolated
+/// over the three `fits`, in the finest fit's order; `None` where the
+/// three do not list as many.
+fn extrapolate_each(
+    levels: Levels,
+    order: u32,
+    fits: &[Fit; 3],
+    factors: impl Fn(&Fit) -> Vec<(f64, Option<[f64; 2]>)>,
+) -> Option<Vec<AtZero>> {
+    let each = [0, 1, 2].map(|l| factors(&fits[l]));
+    if each.iter().any(|f| f.len() != each[2].len()) {
+        return None;
+    }
+    Some(
+        (0..each[2].len())
+            .map(|i| extrapolate(levels, order, [0, 1, 2].map(|l| each[l][i])))
+            .collect(),
+    )
+}
+
 /// One factor at the three steps (with the finest one's interval)
 /// extrapolated: the factor at dt → 0, its interval, the three factors and
 /// whether they moved as the order says.
-fn extrapolate(
-    levels: Levels,
-    order: u32,
-    at: [(f64, Option<[f64; 2]>); 3],
-) -> (f64, Option<[f64; 2]>, [f64; 3], bool) {
+fn extrapolate(levels: Levels, order: u32, at: [(f64, Option<[f64; 2]>); 3]) -> AtZero {
     let logs = at.map(|(f, _)| f.ln());
     let scalar = Scalar::new(levels, logs, order);
     let half = at[2].1.map(|[lo, hi]| 0.5 * (hi.ln() - lo.ln()));
@@ -116,52 +137,51 @@ pub fn refine(levels: Levels, fits: [Fit; 3], order: u32) -> Refined {
         f.identification.held == fits[finest].identification.held
             && f.identification.estimates.len() == fits[finest].identification.estimates.len()
     });
-    let mut estimates = Vec::new();
     let not_extrapolated = (!same_structure)
         .then(|| "the fits at the three steps do not see the same directions".to_string());
+    let finest_fit = &fits[finest].identification;
+    let mut estimates = Vec::new();
     let mut coefficients = Vec::new();
     if same_structure {
-        let factors = |l: usize| -> Vec<(f64, Option<[f64; 2]>)> {
-            fits[l]
-                .identification
+        let at_zero = extrapolate_each(levels, order, &fits, |f| {
+            f.identification
                 .estimates
                 .iter()
                 .map(|e| (e.factor, e.interval))
                 .collect()
-        };
-        let each = [factors(0), factors(1), factors(2)];
-        for (i, estimate) in fits[finest].identification.estimates.iter().enumerate() {
-            let (factor, interval, factors, extrapolated) =
-                extrapolate(levels, order, [0, 1, 2].map(|l| each[l][i]));
+        });
+        for (e, (factor, interval, factors, extrapolated)) in finest_fit
+            .estimates
+            .iter()
+            .zip(at_zero.into_iter().flatten())
+        {
             estimates.push(RefinedEstimate {
-                param: estimate.param,
+                param: e.param,
                 factor,
                 interval,
                 factors,
                 extrapolated,
             });
         }
-        let coefficient = |l: usize| -> Vec<(f64, Option<[f64; 2]>)> {
-            fits[l]
-                .identification
+        let at_zero = extrapolate_each(levels, order, &fits, |f| {
+            f.identification
                 .coefficients
                 .iter()
                 .map(|c| (c.factor, c.interval))
                 .collect()
-        };
-        let each = [coefficient(0), coefficient(1), coefficient(2)];
-        if each.iter().all(|c| c.len() == each[finest].len()) {
-            for (i, c) in fits[finest].identification.coefficients.iter().enumerate() {
-                let (factor, interval, factors, extrapolated) =
-                    extrapolate(levels, order, [0, 1, 2].map(|l| each[l][i]));
-                coefficients.push(RefinedCoefficient {
-                    name: c.name,
-                    factor,
-                    interval,
-                    factors,
-                    extrapolated,
-                });
-            }
+        });
+        for (c, (factor, interval, factors, extrapolated)) in finest_fit
+            .coefficients
+            .iter()
+            .zip(at_zero.into_iter().flatten())
+        {
+            coefficients.push(RefinedCoefficient {
+                name: c.name,
+                factor,
+                interval,
+                factors,
+                extrapolated,
+            });
         }
     }
     let rms = [0, 1, 2].map(|l| fits[l].residual.rms);
