@@ -6,4 +6,5 @@ mod compare_flags;
 mod crate_dependencies;
 mod module_cycles;
 mod rust_source;
+mod stated_limits;
 mod workspace;
