@@ -31,6 +31,7 @@ fn fit_bench(c: &mut Criterion) {
         params: Param::ALL.to_vec(),
         window: 1.0,
         torque: true,
+        max_iterations: compare::fit::DEFAULT_MAX_ITERATIONS,
     };
     let windows = (scenario.duration / options.window).round() as u64;
     let mut group = c.benchmark_group("fit");

@@ -131,6 +131,7 @@ pub fn run(args: &FitCoverageArgs) -> Result<(), CliError> {
             params: Param::ALL.to_vec(),
             window: compare::shadow::DEFAULT_WINDOW,
             torque: !args.no_torque,
+            max_iterations: compare::fit::DEFAULT_MAX_ITERATIONS,
         };
         // Per kind, and per engine across kinds.
         let mut rows = Vec::new();

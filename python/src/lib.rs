@@ -234,11 +234,12 @@ fn watching_signals<T: Send>(
 /// dt, dt/2 and dt/4 and extrapolated unless `refine=False`) or
 /// `trajectory` (a CSV of a run made elsewhere, named `name` or by its
 /// file's stem). `params` is a list of parameter names (default: all six),
-/// `window` the shooting window (s), `torque=False` leaves τ out. The GIL
+/// `window` the shooting window (s), `torque=False` leaves τ out,
+/// `max_iterations` bounds each solve (beyond it: RunError). The GIL
 /// is released; Ctrl-C stops the engine's runs at their next sample and
 /// raises KeyboardInterrupt.
 #[pyfunction]
-#[pyo3(signature = (scenario, engine = None, trajectory = None, name = None, params = None, window = None, torque = true, refine = true))]
+#[pyo3(signature = (scenario, engine = None, trajectory = None, name = None, params = None, window = None, torque = true, refine = true, max_iterations = ::compare::fit::DEFAULT_MAX_ITERATIONS))]
 #[allow(clippy::too_many_arguments)]
 fn fit(
     py: Python<'_>,
@@ -250,6 +251,7 @@ fn fit(
     window: Option<f64>,
     torque: bool,
     refine: bool,
+    max_iterations: usize,
 ) -> PyResult<Py<PyAny>> {
     use landfish::commands::fit as fit_command;
     let scenario = scenario_of(scenario)?;
@@ -258,6 +260,7 @@ fn fit(
             .map_err(errors::to_py)?,
         window: window.unwrap_or(::compare::shadow::DEFAULT_WINDOW),
         torque,
+        max_iterations,
     };
     let cancel = Arc::new(AtomicBool::new(false));
     let fitted = match (engine, trajectory) {

@@ -190,6 +190,9 @@ def test_fit_gives_the_clis_fit(cli, schema_validator, tmp_path):
         landfish.fit(sc, engine="rapier", params=["m_x"])
     with pytest.raises(landfish.InputError, match="engine= or trajectory="):
         landfish.fit(sc)
+    # Held to two iterations, the fit does not converge, and says so.
+    with pytest.raises(landfish.RunError, match="did not converge in 2 iterations"):
+        landfish.fit(sc, engine=engine, refine=False, max_iterations=2)
 
 
 def test_without_refinement_a_step_error_engine_is_inconclusive_unless_held(cli):

@@ -38,7 +38,16 @@ pub struct Options {
     pub window: f64,
     /// Whether τ is a column, where the run has it.
     pub torque: bool,
+    /// The most Levenberg–Marquardt iterations of each solve before the fit
+    /// is declared not converged ([`DEFAULT_MAX_ITERATIONS`] unless the user
+    /// asks for more).
+    pub max_iterations: usize,
 }
+
+/// The iterations a fit is allowed by default: the stored fits of the
+/// open-loop built-ins (`cargo xtask fit`) took 9 to 21 for both solves
+/// together.
+pub const DEFAULT_MAX_ITERATIONS: usize = 50;
 
 /// The residual after the fit, scaled as the fit saw it (each column over
 /// its range over the run: dimensionless).
@@ -134,7 +143,7 @@ pub fn fit(
     if problem.columns.is_empty() {
         return Ok(still(scenario, options, free, &problem, left_out, started));
     }
-    let solution = solve::solve(&problem, vec![0.0; free.len()])?;
+    let solution = solve::solve(&problem, vec![0.0; free.len()], options.max_iterations)?;
     let entries: usize = solution.residual.windows.iter().map(Vec::len).sum();
     converged(&solution, entries)?;
     let torque = problem.columns.contains(&Column::Tau);
@@ -160,7 +169,7 @@ pub fn fit(
         let kept_params: Vec<Param> = kept.iter().map(|&i| free[i]).collect();
         let pinned = problem.with_free(kept_params.clone());
         let start = kept.iter().map(|&i| directions.gauged[i]).collect();
-        let second = solve::solve(&pinned, start)?;
+        let second = solve::solve(&pinned, start, options.max_iterations)?;
         converged(&second, entries)?;
         iterations += second.iterations;
         evaluations += second.evaluations;

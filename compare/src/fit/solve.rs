@@ -21,8 +21,6 @@ use crate::error::CompareError;
 /// residual's size, 1e-12) are both far below any step error an engine
 /// has.
 pub(crate) const DIFFERENCE_STEP: f64 = 1e-4;
-/// The most iterations before a fit is declared not converged.
-pub(crate) const MAX_ITERATIONS: usize = 50;
 /// The largest change of any log-factor in one step: a factor e^0.5, so
 /// that a step far outside the linear range is cut rather than taken.
 const MAX_STEP: f64 = 0.5;
@@ -96,7 +94,11 @@ fn jacobian_with_bound(
 
 /// Minimises the residual's sum of squares from `q` (0: the scenario's
 /// parameters), stepping only in the directions the data see.
-pub(crate) fn solve(problem: &Problem, mut q: Vec<f64>) -> Result<Solution, CompareError> {
+pub(crate) fn solve(
+    problem: &Problem,
+    mut q: Vec<f64>,
+    max_iterations: usize,
+) -> Result<Solution, CompareError> {
     let n = problem.free.len();
     let mut residual = problem.residual(&q)?;
     let initial_cost = residual.cost();
@@ -109,7 +111,7 @@ pub(crate) fn solve(problem: &Problem, mut q: Vec<f64>) -> Result<Solution, Comp
     let mut converged = false;
     let mut iterations = 0;
     let mut last_step = f64::INFINITY;
-    while iterations < MAX_ITERATIONS && seen_count > 0 {
+    while iterations < max_iterations && seen_count > 0 {
         iterations += 1;
         let svd = j.clone().svd(true, true);
         let (u, v_t) = (svd.u.as_ref().unwrap(), svd.v_t.as_ref().unwrap());

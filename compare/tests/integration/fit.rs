@@ -41,6 +41,7 @@ fn every_control_kind_identifies_what_the_table_says_and_recovers_the_mutant() {
                     params: Param::ALL.to_vec(),
                     window: 1.0,
                     torque,
+                    max_iterations: compare::fit::DEFAULT_MAX_ITERATIONS,
                 },
             )
             .unwrap();
@@ -81,6 +82,7 @@ fn a_subset_of_parameters_is_fitted_with_the_rest_at_the_scenario_values() {
             params: vec![Param::MH],
             window: 1.0,
             torque: false,
+            max_iterations: compare::fit::DEFAULT_MAX_ITERATIONS,
         },
     )
     .unwrap();
@@ -101,6 +103,7 @@ fn a_window_off_the_sample_grid_is_refused() {
             params: vec![Param::MH],
             window: 0.015,
             torque: false,
+            max_iterations: compare::fit::DEFAULT_MAX_ITERATIONS,
         },
     )
     .unwrap_err();

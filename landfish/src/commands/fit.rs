@@ -49,6 +49,11 @@ pub struct FitArgs {
     /// torque sensor identifies).
     #[arg(long)]
     pub no_torque: bool,
+    /// The most Levenberg–Marquardt iterations of each solve; a fit that
+    /// needs more is an error naming its last step and residual (exit 1).
+    #[arg(long, value_name = "N", default_value_t = compare::fit::DEFAULT_MAX_ITERATIONS as u32,
+          value_parser = clap::value_parser!(u32).range(1..))]
+    pub max_iterations: u32,
     /// Fit the engine's run at dt only (no extrapolation to dt → 0).
     #[arg(long, requires = "engine")]
     pub no_refine: bool,
@@ -75,6 +80,7 @@ pub fn run(args: &FitArgs) -> Result<(), CliError> {
         params: params("--params", &args.params)?,
         window: args.window,
         torque: !args.no_torque,
+        max_iterations: args.max_iterations as usize,
     };
     let (subject, result) = match (&args.engine, &args.trajectory) {
         (Some(name), _) => {

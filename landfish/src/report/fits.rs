@@ -144,6 +144,7 @@ mod tests {
             params: Param::ALL.to_vec(),
             window: 1.0,
             torque: true,
+            max_iterations: compare::fit::DEFAULT_MAX_ITERATIONS,
         };
         let outcome = of_engine(&engine, &scenario, &options, true).unwrap();
         let Outcome::Refined(refined) = &outcome else {

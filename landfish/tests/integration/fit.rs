@@ -129,6 +129,45 @@ fn bad_input_is_one_line_and_exit_2() {
 }
 
 #[test]
+fn a_fit_that_does_not_converge_names_its_last_step_and_residual_and_exits_1() {
+    // Every fit of the open-loop built-ins needs more than two iterations
+    // (9 to 21): held to two, a 5 % head-mass mutant's does not converge.
+    let o = landfish(&[
+        "fit",
+        "--scenario",
+        "sine",
+        "--duration",
+        "10",
+        "--engine",
+        "rapier+m_h*1.05",
+        "--no-refine",
+        "--max-iterations",
+        "2",
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains(
+            "the fit did not converge in 2 iterations: its last step changed a log-factor by"
+        ) && err.contains("the residual's root mean square is"),
+        "{err}"
+    );
+    // A bound of none is bad input, not a fit that failed.
+    let o = landfish(&[
+        "fit",
+        "--scenario",
+        "sine",
+        "--engine",
+        "rapier",
+        "--max-iterations",
+        "0",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--max-iterations"), "{}", stderr(&o));
+}
+
+#[test]
 fn a_run_in_which_nothing_moves_identifies_nothing_and_says_so() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("rest.toml");
