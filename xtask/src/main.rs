@@ -19,6 +19,10 @@
 //! - `measure NAME [ARGS]`: setup, then one of the lab measurements behind
 //!   the documented numbers (the `landfish-lab` binary, run as a subprocess so
 //!   that xtask itself compiles no engine);
+//! - `results [--check] [--store INPUT=DIR]`: the tables of
+//!   docs/results.md written from the stored runs in docs/results-data/
+//!   (`--check` fails where the page differs; `--store` first copies a
+//!   run's outputs in);
 //! - `fuzz [SECONDS]`: each fuzz target (scenario parsing; two-step switch
 //!   times against the reference) for SECONDS (default 60);
 //! - `test-trajectory`: `landfish compare --trajectory` on a run of the
@@ -45,6 +49,7 @@ mod mjx_check;
 mod mujoco_runtime;
 mod python_env;
 mod python_package;
+mod results;
 mod slurm_check;
 mod sysid_check;
 mod trajectory_check;
@@ -56,7 +61,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 
 const USAGE: &str =
-    "usage: cargo xtask <setup | test | report | calibrate | fit | measure NAME | fuzz [SECONDS] | test-trajectory | test-sysid | test-mjx | test-slurm | test-browser | test-python | test-fresh-build> \
+    "usage: cargo xtask <setup | test | report | calibrate | fit | measure NAME | results [--check] | fuzz [SECONDS] | test-trajectory | test-sysid | test-mjx | test-slurm | test-browser | test-python | test-fresh-build> \
                      [args passed on to the command]";
 
 fn main() -> ExitCode {
@@ -91,6 +96,7 @@ fn run() -> Result<()> {
                 &rest,
             )
         }
+        Some("results") => results::run(&root, &rest),
         Some("fuzz") => fuzz::run(&root, &rest),
         Some("test-mjx") => timed_check(&root, "test-mjx", mjx_check::run),
         Some("test-trajectory") => timed_check(&root, "test-trajectory", trajectory_check::run),

@@ -5,6 +5,7 @@
 mod compare_flags;
 mod crate_dependencies;
 mod module_cycles;
+mod results;
 mod rust_source;
 mod stated_limits;
 mod workspace;

@@ -8,9 +8,9 @@
 //! **What is a stated limit.** In a sentence that names one of the code's
 //! figures (agreement, position, lateral slip, hinge error, torque,
 //! work–energy residual, model error), a number that follows "limit",
-//! "bound" or "figure" (with "of", "is", "at", ":" or "≤" between) is a
-//! limit stated for that figure: "MuJoCo's position limit is 0.4", "a slip
-//! bound of 0.3". It must be one the code states for that figure on some
+//! "bound", "figure" or "accuracy" (with "of", "is", "at", ":" or "≤"
+//! between) is a limit stated for that figure: "MuJoCo's position limit is
+//! 0.4", "a slip bound of 0.3". It must be one the code states for that figure on some
 //! engine, or one of the policy's constants. A limit made on one run (the
 //! amplified 1e-3 × A, a gate's limit from the run's own refinement) is
 //! quoted as the run's: "the run's limit", "its limit on that run", "the
@@ -116,7 +116,7 @@ fn paragraphs(text: &str) -> Vec<(usize, String)> {
 /// "line N: `sentence`: NUMBER is no limit of FIGURE".
 fn unheld(text: &str, limits: &BTreeMap<String, Vec<f64>>) -> Vec<String> {
     let claim = Regex::new(
-        r"(?i)\b(?:limits?|bound|figure)\s+(?:(?:of|is|at|is now|to)\s+|:\s*|≤\s*)?(\d+(?:\.\d+)?(?:e[-−+]?\d+)?)\b",
+        r"(?i)\b(?:limits?|bound|figure|accuracy)\s+(?:(?:of|is|at|is now|to)\s+|:\s*|≤\s*)?(\d+(?:\.\d+)?(?:e[-−+]?\d+)?)\b",
     )
     .unwrap();
     let sentence_end = Regex::new(r"[.;]\s+(?:[A-Z(*`]|$)").unwrap();

@@ -1,0 +1,296 @@
+//! Tables from the main job's `metrics.json` (its schema is
+//! docs/schemas/metrics.schema.json): the agreement of every engine with
+//! the reference at the report's step, and the detection power.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use serde_json::Value;
+
+use super::provenance;
+use super::Input;
+
+fn metrics(dir: &Path) -> Result<Value> {
+    provenance::read_json(&dir.join("metrics.json"))
+}
+
+/// The engines of `rows`' `engines` maps, in order of first appearance.
+fn engines<'a>(rows: impl Iterator<Item = &'a Value>, field: &str) -> Vec<String> {
+    let mut names: Vec<String> = Vec::new();
+    for row in rows {
+        let found: Vec<String> = match &row[field] {
+            Value::Object(map) => map.keys().cloned().collect(),
+            Value::String(s) => vec![s.clone()],
+            _ => Vec::new(),
+        };
+        for name in found {
+            if !names.contains(&name) {
+                names.push(name);
+            }
+        }
+    }
+    names
+}
+
+/// Max over the run of |ΔJ_LT|, |ΔJ_RW|, |Δθ| against the reference per
+/// scenario and engine, with the largest lateral slip in open loop.
+pub fn agreement(dir: &Path, input: &Input) -> Result<String> {
+    let m = metrics(dir)?;
+    let scenarios = m["scenarios"]
+        .as_array()
+        .context("metrics.json has no `scenarios`")?;
+    let names = engines(scenarios.iter(), "engines");
+    let mut out = provenance::line(input, &m["provenance"])?;
+    let _ = writeln!(out, "| scenario | {} |", names.join(" | "));
+    let _ = writeln!(out, "|---|{}", "---|".repeat(names.len()));
+    for s in scenarios {
+        let name = s["name"].as_str().context("a scenario without a name")?;
+        let open_loop = s["kind"] == "open_loop";
+        let label = match (s["amplification"].as_f64(), s["duration"].as_f64()) {
+            (Some(a), Some(d)) => format!("{name} ({d} s, A = {a:.1e})"),
+            (None, Some(d)) => format!("{name} ({d} s)"),
+            _ => name.to_string(),
+        };
+        let cells: Vec<String> = names
+            .iter()
+            .map(|engine| {
+                let e = &s["engines"][engine];
+                if e.is_null() {
+                    return "—".to_string();
+                }
+                if let Some(failure) = e["failure"].as_str() {
+                    return format!("failed: {failure}");
+                }
+                let err = &e["max_abs_error"];
+                let largest = ["j_lt", "j_rw", "theta"]
+                    .iter()
+                    .filter_map(|q| err[q].as_f64())
+                    .fold(f64::NAN, f64::max);
+                let slip = e["lateral_slip"]["max"].as_f64();
+                match slip {
+                    Some(slip) if open_loop && slip > 1e-12 => {
+                        format!("{largest:.1e}, slip {slip:.1e}")
+                    }
+                    _ => format!("{largest:.1e}"),
+                }
+            })
+            .collect();
+        let _ = writeln!(out, "| {label} | {} |", cells.join(" | "));
+    }
+    Ok(out)
+}
+
+/// The smallest relative error of each parameter, worse sign, that fails
+/// some gate: per scenario and engine the range over the parameters, the
+/// parameters above 1 % named.
+pub fn power(dir: &Path, input: &Input) -> Result<String> {
+    let m = metrics(dir)?;
+    let searches = m["power"]
+        .as_array()
+        .context("metrics.json has no `power`: the report was run without --power")?;
+    let names = engines(searches.iter(), "engine");
+    let mut scenarios: Vec<&str> = Vec::new();
+    for s in searches {
+        let name = s["scenario"]
+            .as_str()
+            .context("a search without a scenario")?;
+        if !scenarios.contains(&name) {
+            scenarios.push(name);
+        }
+    }
+    let mut out = provenance::line(input, &m["provenance"])?;
+    let _ = writeln!(out, "| scenario | {} |", names.join(" | "));
+    let _ = writeln!(out, "|---|{}", "---|".repeat(names.len()));
+    let mut evaluations = 0;
+    let mut signs = 0;
+    let mut at_floor = 0;
+    let mut floor = f64::INFINITY;
+    for s in searches {
+        for p in s["params"].as_array().into_iter().flatten() {
+            for sign in ["up", "down"] {
+                if let Some(fails) = p[sign]["fails_at"].as_f64() {
+                    floor = floor.min(fails);
+                }
+            }
+        }
+    }
+    for scenario in &scenarios {
+        let cells: Vec<String> = names
+            .iter()
+            .map(|engine| {
+                let Some(s) = searches
+                    .iter()
+                    .find(|s| s["scenario"] == *scenario && s["engine"] == engine.as_str())
+                else {
+                    return "—".to_string();
+                };
+                if let Some(why) = s["undefined"].as_str() {
+                    return format!("not searched: {why}");
+                }
+                let mut range = (f64::INFINITY, f64::NEG_INFINITY);
+                let mut large = Vec::new();
+                let mut undetectable = Vec::new();
+                for p in s["params"].as_array().into_iter().flatten() {
+                    let param = p["param"].as_str().unwrap_or("?");
+                    for sign in ["up", "down"] {
+                        let side = &p[sign];
+                        signs += 1;
+                        evaluations += side["evaluations"].as_u64().unwrap_or(0);
+                        if side["fails_at"].as_f64() == Some(floor) && side["passes_at"].is_null() {
+                            at_floor += 1;
+                        }
+                    }
+                    if p["undetectable"] == true {
+                        undetectable.push(param.to_string());
+                        continue;
+                    }
+                    if let Some(t) = p["threshold"].as_f64() {
+                        range = (range.0.min(t), range.1.max(t));
+                        if t > 0.01 {
+                            large.push(format!("{param} {}", percent(t)));
+                        }
+                    }
+                }
+                let mut cell = if range.0 > range.1 {
+                    "none detected".to_string()
+                } else if range.0 == range.1 {
+                    percent(range.0)
+                } else {
+                    format!("{}–{}", number(range.0 * 100.0), percent(range.1))
+                };
+                if !large.is_empty() {
+                    let _ = write!(cell, " ({})", large.join(", "));
+                }
+                if !undetectable.is_empty() {
+                    let _ = write!(cell, "; undetectable: {}", undetectable.join(", "));
+                }
+                cell
+            })
+            .collect();
+        let _ = writeln!(out, "| {scenario} | {} |", cells.join(" | "));
+    }
+    let _ = writeln!(
+        out,
+        "\n{evaluations} mutant evaluations; {at_floor} of the {signs} searches (parameter \
+         and sign) end at the smallest factor tried, {}.",
+        percent(floor)
+    );
+    Ok(out)
+}
+
+/// A relative error as a percentage: three decimals below 1 %, one above.
+fn percent(fraction: f64) -> String {
+    format!("{} %", number(fraction * 100.0))
+}
+
+fn number(x: f64) -> String {
+    if x >= 1.0 {
+        format!("{x:.1}")
+    } else {
+        format!("{x:.3}")
+    }
+}
+
+/// Each of the paper's claims and whether it holds on each engine.
+pub fn claims(dir: &Path, input: &Input) -> Result<String> {
+    let m = metrics(dir)?;
+    let claims = m["claims"]
+        .as_object()
+        .context("metrics.json has no `claims`")?;
+    let names: Vec<&String> = claims.keys().collect();
+    let mut rows: Vec<(String, String)> = Vec::new();
+    for list in claims.values() {
+        for c in list.as_array().context("an engine's claims are a list")? {
+            let id = c["id"]
+                .as_str()
+                .context("a claim without an id")?
+                .to_string();
+            if !rows.iter().any(|(i, _)| *i == id) {
+                let text = c["claim"].as_str().unwrap_or("?").to_string();
+                rows.push((id, text));
+            }
+        }
+    }
+    let mut out = provenance::line(input, &m["provenance"])?;
+    let header: Vec<&str> = names.iter().map(|n| n.as_str()).collect();
+    let _ = writeln!(out, "| claim (section) | {} |", header.join(" | "));
+    let _ = writeln!(out, "|---|{}", "---|".repeat(names.len()));
+    for (id, text) in &rows {
+        let mut section = String::new();
+        let cells: Vec<&str> = names
+            .iter()
+            .map(|engine| {
+                let found = claims[*engine]
+                    .as_array()
+                    .into_iter()
+                    .flatten()
+                    .find(|c| c["id"] == id.as_str());
+                match found {
+                    Some(c) => {
+                        if let Some(s) = c["section"].as_str() {
+                            section = s.to_string();
+                        }
+                        if c["holds"] == true {
+                            "holds"
+                        } else {
+                            "**does not hold**"
+                        }
+                    }
+                    None => "—",
+                }
+            })
+            .collect();
+        let _ = writeln!(out, "| {text} ({section}) | {} |", cells.join(" | "));
+    }
+    Ok(out)
+}
+
+/// The order of convergence in dt each engine's error is fitted to, per
+/// scenario of the report's convergence studies.
+pub fn convergence(dir: &Path, input: &Input) -> Result<String> {
+    let m = metrics(dir)?;
+    let studies = m["convergence"]
+        .as_object()
+        .context("metrics.json has no `convergence`")?;
+    let names = engines(
+        studies
+            .values()
+            .flat_map(|s| s.as_array().into_iter().flatten()),
+        "engine",
+    );
+    let mut out = provenance::line(input, &m["provenance"])?;
+    let _ = writeln!(out, "| scenario | {} |", names.join(" | "));
+    let _ = writeln!(out, "|---|{}", "---|".repeat(names.len()));
+    for (scenario, study) in studies {
+        let cells: Vec<String> = names
+            .iter()
+            .map(|engine| {
+                let e = study
+                    .as_array()
+                    .into_iter()
+                    .flatten()
+                    .find(|e| e["engine"] == engine.as_str());
+                let Some(e) = e else {
+                    return "—".to_string();
+                };
+                let dts: Vec<f64> = e["points"]
+                    .as_array()
+                    .into_iter()
+                    .flatten()
+                    .filter_map(|p| p["dt"].as_f64())
+                    .collect();
+                let span = match (dts.first(), dts.last()) {
+                    (Some(a), Some(b)) => format!(" (dt {a:.1e} to {b:.1e})"),
+                    _ => String::new(),
+                };
+                match e["fitted_order"].as_f64() {
+                    Some(order) => format!("{order:.2}{span}"),
+                    None => format!("not fitted{span}"),
+                }
+            })
+            .collect();
+        let _ = writeln!(out, "| {scenario} | {} |", cells.join(" | "));
+    }
+    Ok(out)
+}
