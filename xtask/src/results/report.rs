@@ -247,7 +247,8 @@ pub fn claims(dir: &Path, input: &Input) -> Result<String> {
 }
 
 /// The order of convergence in dt each engine's error is fitted to, per
-/// scenario of the report's convergence studies.
+/// scenario of the report's convergence studies, with the order between
+/// each step and the one before it.
 pub fn convergence(dir: &Path, input: &Input) -> Result<String> {
     let m = metrics(dir)?;
     let studies = m["convergence"]
@@ -274,14 +275,17 @@ pub fn convergence(dir: &Path, input: &Input) -> Result<String> {
                 let Some(e) = e else {
                     return "—".to_string();
                 };
-                let dts: Vec<f64> = e["points"]
-                    .as_array()
-                    .into_iter()
-                    .flatten()
-                    .filter_map(|p| p["dt"].as_f64())
+                let points: Vec<&Value> = e["points"].as_array().into_iter().flatten().collect();
+                let orders: Vec<String> = points
+                    .iter()
+                    .filter_map(|p| p["order"].as_f64())
+                    .map(|o| format!("{o:.2}"))
                     .collect();
+                let dts: Vec<f64> = points.iter().filter_map(|p| p["dt"].as_f64()).collect();
                 let span = match (dts.first(), dts.last()) {
-                    (Some(a), Some(b)) => format!(" (dt {a:.1e} to {b:.1e})"),
+                    (Some(a), Some(b)) if !orders.is_empty() => {
+                        format!(" (per step: {}, dt {a:.1e} to {b:.1e})", orders.join(", "))
+                    }
                     _ => String::new(),
                 };
                 match e["fitted_order"].as_f64() {
