@@ -5,6 +5,7 @@
 use anyhow::{bail, Result};
 
 const OPEN: &str = "<!-- results:";
+const CLOSE: &str = "<!-- end results:";
 
 /// The page cut into hand-written text and named generated blocks.
 pub struct Page {
@@ -25,14 +26,18 @@ impl Page {
             let (before, from) = rest.split_at(at);
             line += before.matches('\n').count();
             parts.push(Part::Text(before.to_string()));
-            let name: String = from[OPEN.len()..]
-                .chars()
-                .take_while(|c| c.is_ascii_alphanumeric() || *c == '-')
-                .collect();
-            if name.is_empty() {
-                bail!("line {line}: a results marker without a name");
+            // The name runs to the first space or to the comment's end.
+            let after = &from[OPEN.len()..];
+            let word = after.split(char::is_whitespace).next().unwrap_or("");
+            let name = word.split("-->").next().unwrap_or("").to_string();
+            if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-') {
+                bail!("line {line}: a results marker without a name of letters, digits and `-`");
             }
-            let close = format!("<!-- end results:{name} -->");
+            if let Some(stray) = find_line_start(before, CLOSE) {
+                let at = line - before[stray..].matches('\n').count();
+                bail!("line {at}: an end marker with no results marker before it");
+            }
+            let close = format!("{CLOSE}{name} -->");
             let Some(end) = find_line_start(from, &close) else {
                 bail!("line {line}: results:{name} is not closed by `{close}`");
             };
@@ -43,6 +48,10 @@ impl Page {
             });
             line += from[..end].matches('\n').count();
             rest = &from[end..];
+        }
+        if let Some(stray) = find_line_start(rest, CLOSE) {
+            let at = line + rest[..stray].matches('\n').count();
+            bail!("line {at}: an end marker with no results marker before it");
         }
         parts.push(Part::Text(rest.to_string()));
         Ok(Page { parts })
@@ -137,5 +146,10 @@ mod tests {
         assert!(page.only(&["a", "b", "c"]).is_err(), "c is missing");
         let unclosed = Page::parse("<!-- results:a -->\ntext\n").err().unwrap();
         assert!(unclosed.to_string().contains("not closed"), "{unclosed}");
+        // A name ends where the comment does, and a lone end marker is refused.
+        let tight = Page::parse("<!-- results:a-->\n<!-- end results:a -->\n").unwrap();
+        tight.only(&["a"]).unwrap();
+        let lone = Page::parse("text\n<!-- end results:a -->\n").err().unwrap();
+        assert!(lone.to_string().contains("line 2: an end marker"), "{lone}");
     }
 }

@@ -214,7 +214,8 @@ fn block_text(table: &Table, body: &str) -> String {
 }
 
 /// Copies the kept files of a run's output directory `from` into `to`,
-/// replacing what was stored before.
+/// replacing what was stored before only once every file is there and
+/// each JSON file parses: a wrong DIR leaves the stored run as it was.
 fn store(input: &Input, from: &Path, to: &Path) -> Result<()> {
     let files: Vec<PathBuf> = if input.files.is_empty() {
         let mut found: Vec<_> = std::fs::read_dir(from)
@@ -234,15 +235,33 @@ fn store(input: &Input, from: &Path, to: &Path) -> Result<()> {
             from.display()
         );
     }
+    for file in &files {
+        if file.extension().is_some_and(|e| e == "json") {
+            provenance::read_json(file).with_context(|| format!("--store {}", input.name))?;
+        } else if !file.is_file() {
+            bail!("--store {}: {} is missing", input.name, file.display());
+        }
+    }
+    let parent = to.parent().context("a stored run has a parent directory")?;
+    std::fs::create_dir_all(parent)
+        .with_context(|| format!("cannot create {}", parent.display()))?;
+    let staged = parent.join(format!(".{}.new", input.name));
+    if staged.exists() {
+        std::fs::remove_dir_all(&staged)
+            .with_context(|| format!("cannot clear {}", staged.display()))?;
+    }
+    std::fs::create_dir_all(&staged)
+        .with_context(|| format!("cannot create {}", staged.display()))?;
+    for file in &files {
+        let name = file.file_name().context("a file has a name")?;
+        std::fs::copy(file, staged.join(name))
+            .with_context(|| format!("--store {}: cannot copy {}", input.name, file.display()))?;
+    }
     if to.exists() {
         std::fs::remove_dir_all(to).with_context(|| format!("cannot clear {}", to.display()))?;
     }
-    std::fs::create_dir_all(to).with_context(|| format!("cannot create {}", to.display()))?;
-    for file in &files {
-        let name = file.file_name().context("a file has a name")?;
-        std::fs::copy(file, to.join(name))
-            .with_context(|| format!("--store {}: cannot copy {}", input.name, file.display()))?;
-    }
+    std::fs::rename(&staged, to)
+        .with_context(|| format!("cannot move {} to {}", staged.display(), to.display()))?;
     eprintln!(
         "xtask: stored {} file(s) of {} as {}",
         files.len(),

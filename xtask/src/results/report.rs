@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use serde_json::Value;
 
 use super::provenance;
@@ -52,30 +52,35 @@ pub fn agreement(dir: &Path, input: &Input) -> Result<String> {
             (None, Some(d)) => format!("{name} ({d} s)"),
             _ => name.to_string(),
         };
-        let cells: Vec<String> = names
+        let cells = names
             .iter()
             .map(|engine| {
                 let e = &s["engines"][engine];
                 if e.is_null() {
-                    return "—".to_string();
+                    return Ok("—".to_string());
                 }
                 if let Some(failure) = e["failure"].as_str() {
-                    return format!("failed: {failure}");
+                    return Ok(format!("failed: {failure}"));
                 }
                 let err = &e["max_abs_error"];
                 let largest = ["j_lt", "j_rw", "theta"]
                     .iter()
-                    .filter_map(|q| err[q].as_f64())
-                    .fold(f64::NAN, f64::max);
+                    .map(|q| err[q].as_f64())
+                    .collect::<Option<Vec<f64>>>()
+                    .with_context(|| {
+                        format!("{name}, {engine}: no max_abs_error of J_LT, J_RW, θ")
+                    })?
+                    .into_iter()
+                    .fold(0.0, f64::max);
                 let slip = e["lateral_slip"]["max"].as_f64();
-                match slip {
+                Ok(match slip {
                     Some(slip) if open_loop && slip > 1e-12 => {
                         format!("{largest:.1e}, slip {slip:.1e}")
                     }
                     _ => format!("{largest:.1e}"),
-                }
+                })
             })
-            .collect();
+            .collect::<Result<Vec<String>>>()?;
         let _ = writeln!(out, "| {label} | {} |", cells.join(" | "));
     }
     Ok(out)
@@ -105,69 +110,89 @@ pub fn power(dir: &Path, input: &Input) -> Result<String> {
     let mut evaluations = 0;
     let mut signs = 0;
     let mut at_floor = 0;
-    let mut floor = f64::INFINITY;
-    for s in searches {
-        for p in s["params"].as_array().into_iter().flatten() {
-            for sign in ["up", "down"] {
-                if let Some(fails) = p[sign]["fails_at"].as_f64() {
-                    floor = floor.min(fails);
-                }
-            }
-        }
+    // Every search judges the smallest factor first, so the smallest
+    // factor any search records (failing or passing) is where they start.
+    let floor = searches
+        .iter()
+        .flat_map(|s| s["params"].as_array().into_iter().flatten())
+        .flat_map(|p| [&p["up"], &p["down"]])
+        .flat_map(|side| [side["fails_at"].as_f64(), side["passes_at"].as_f64()])
+        .flatten()
+        .fold(f64::INFINITY, f64::min);
+    if !floor.is_finite() {
+        bail!("metrics.json's `power` judged no mutant");
     }
     for scenario in &scenarios {
-        let cells: Vec<String> = names
-            .iter()
-            .map(|engine| {
-                let Some(s) = searches
-                    .iter()
-                    .find(|s| s["scenario"] == *scenario && s["engine"] == engine.as_str())
-                else {
-                    return "—".to_string();
-                };
-                if let Some(why) = s["undefined"].as_str() {
-                    return format!("not searched: {why}");
+        let mut cells = Vec::new();
+        for engine in &names {
+            let Some(s) = searches
+                .iter()
+                .find(|s| s["scenario"] == *scenario && s["engine"] == engine.as_str())
+            else {
+                cells.push("—".to_string());
+                continue;
+            };
+            if let Some(why) = s["undefined"].as_str() {
+                cells.push(format!("not searched: {why}"));
+                continue;
+            }
+            let mut range = (f64::INFINITY, f64::NEG_INFINITY);
+            let mut large = Vec::new();
+            let mut undetectable = Vec::new();
+            let mut unseen = Vec::new();
+            let params = s["params"]
+                .as_array()
+                .with_context(|| format!("{scenario}, {engine}: no `params`"))?;
+            for p in params {
+                let param = p["param"]
+                    .as_str()
+                    .with_context(|| format!("{scenario}, {engine}: a search without a param"))?;
+                if p["undetectable"] == true {
+                    undetectable.push(param.to_string());
+                    continue;
                 }
-                let mut range = (f64::INFINITY, f64::NEG_INFINITY);
-                let mut large = Vec::new();
-                let mut undetectable = Vec::new();
-                for p in s["params"].as_array().into_iter().flatten() {
-                    let param = p["param"].as_str().unwrap_or("?");
-                    for sign in ["up", "down"] {
-                        let side = &p[sign];
-                        signs += 1;
-                        evaluations += side["evaluations"].as_u64().unwrap_or(0);
-                        if side["fails_at"].as_f64() == Some(floor) && side["passes_at"].is_null() {
-                            at_floor += 1;
-                        }
+                for sign in ["up", "down"] {
+                    let side = &p[sign];
+                    signs += 1;
+                    evaluations += side["evaluations"].as_u64().with_context(|| {
+                        format!("{scenario}, {engine}, {param} {sign}: no evaluation count")
+                    })?;
+                    if side["fails_at"].as_f64() == Some(floor) && side["passes_at"].is_null() {
+                        at_floor += 1;
                     }
-                    if p["undetectable"] == true {
-                        undetectable.push(param.to_string());
-                        continue;
-                    }
-                    if let Some(t) = p["threshold"].as_f64() {
+                }
+                match p["threshold"].as_f64() {
+                    Some(t) => {
                         range = (range.0.min(t), range.1.max(t));
                         if t > 0.01 {
                             large.push(format!("{param} {}", percent(t)));
                         }
                     }
+                    None => unseen.push(param.to_string()),
                 }
-                let mut cell = if range.0 > range.1 {
-                    "none detected".to_string()
-                } else if range.0 == range.1 {
-                    percent(range.0)
-                } else {
-                    format!("{}–{}", number(range.0 * 100.0), percent(range.1))
-                };
-                if !large.is_empty() {
-                    let _ = write!(cell, " ({})", large.join(", "));
-                }
-                if !undetectable.is_empty() {
-                    let _ = write!(cell, "; undetectable: {}", undetectable.join(", "));
-                }
-                cell
-            })
-            .collect();
+            }
+            let mut cell = if range.0 > range.1 {
+                "none detected".to_string()
+            } else if range.0 == range.1 {
+                percent(range.0)
+            } else {
+                format!("{}–{}", number(range.0 * 100.0), percent(range.1))
+            };
+            if !large.is_empty() {
+                let _ = write!(cell, " ({})", large.join(", "));
+            }
+            if !unseen.is_empty() {
+                let _ = write!(
+                    cell,
+                    "; not caught up to the largest error searched: {}",
+                    unseen.join(", ")
+                );
+            }
+            if !undetectable.is_empty() {
+                let _ = write!(cell, "; undetectable: {}", undetectable.join(", "));
+            }
+            cells.push(cell);
+        }
         let _ = writeln!(out, "| {scenario} | {} |", cells.join(" | "));
     }
     let _ = writeln!(
@@ -297,4 +322,51 @@ pub fn convergence(dir: &Path, input: &Input) -> Result<String> {
         let _ = writeln!(out, "| {scenario} | {} |", cells.join(" | "));
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    fn with_power(power: Value) -> Result<String> {
+        let dir = tempfile::tempdir().unwrap();
+        let metrics = json!({
+            "provenance": {"git_commit": "0123456789", "git_dirty": "false",
+                           "time": "t", "cpu": "c", "threads": 2},
+            "power": power,
+        });
+        std::fs::write(dir.path().join("metrics.json"), metrics.to_string()).unwrap();
+        super::power(dir.path(), &super::super::REPORT)
+    }
+
+    fn side(fails_at: f64, passes_at: Option<f64>, evaluations: u64) -> Value {
+        json!({"fails_at": fails_at, "passes_at": passes_at, "evaluations": evaluations})
+    }
+
+    #[test]
+    fn the_power_table_counts_searches_and_floors_from_the_searches() {
+        let table = with_power(json!([{
+            "scenario": "sine", "engine": "rapier", "undefined": null,
+            "params": [
+                {"param": "m_t", "threshold": 1e-4, "undetectable": false,
+                 "up": side(1e-4, None, 1), "down": side(1e-4, None, 1)},
+                {"param": "b", "threshold": 0.03, "undetectable": false,
+                 "up": side(0.03, Some(0.025), 4), "down": side(2e-3, Some(1.8e-3), 3)},
+                {"param": "i_h", "threshold": null, "undetectable": true,
+                 "up": null, "down": null}
+            ]
+        }]))
+        .unwrap();
+        assert!(
+            table.contains("| sine | 0.010–3.0 % (b 3.0 %); undetectable: i_h |"),
+            "{table}"
+        );
+        assert!(
+            table.contains("9 mutant evaluations; 2 of the 4 searches (parameter and sign) end at the smallest factor tried, 0.010 %."),
+            "{table}"
+        );
+        let none = with_power(json!([])).unwrap_err();
+        assert!(format!("{none:#}").contains("judged no mutant"), "{none:#}");
+    }
 }
