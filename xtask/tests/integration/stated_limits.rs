@@ -1,22 +1,27 @@
 //! A hand-written page states no number for a limit that the code does
 //! not hold. The code's limits are docs/limits.md, which is `landfish
 //! limits`'s output (a test of the landfish crate fails when the two
-//! differ); the hand-written pages are README.md and docs/*.md, outside
-//! the tables `cargo xtask results` writes and outside code blocks (a
-//! program's quoted output).
+//! differ); the hand-written pages are README.md, ARCHITECTURE.md and
+//! docs/*.md, outside the tables `cargo xtask results` writes and outside
+//! code blocks (a program's quoted output).
 //!
-//! **What is a stated limit.** In a sentence that names one of the code's
-//! figures (agreement, position, lateral slip, hinge error, torque,
-//! work–energy residual, model error), a number that follows "limit",
-//! "bound", "figure" or "accuracy" (with "of", "is", "at", ":" or "≤"
-//! between) is a limit stated for that figure: "MuJoCo's position limit is
-//! 0.4", "a slip bound of 0.3". It must be one the code states for that figure on some
-//! engine, or one of the policy's constants. A limit made on one run (the
-//! amplified 1e-3 × A, a gate's limit from the run's own refinement) is
-//! quoted as the run's: "the run's limit", "its limit on that run", "the
-//! check's limit" (the words a program's answer uses for the limit its
-//! check made on the run), which this test leaves alone, since the code
-//! states no number for it.
+//! **What is a stated limit.** A page is cut into sentences (a list item
+//! or a table row starts a new one). In a sentence that names one of the
+//! code's figures (agreement, position, lateral slip, hinge error, torque,
+//! work–energy residual, model error), the numbers that follow "limit",
+//! "bound", "target", "figure" or "accuracy" (with "of", "is", "are", "at",
+//! "to", ":", "=", "<", "≤" or "(" between, and a list "X, Y and Z") are
+//! limits stated for that figure: "MuJoCo's position limit is 0.4", "a slip
+//! bound of 0.3". Each must be one the code states for that figure, on the
+//! engines the sentence names (on any engine where it names none). A
+//! policy constant counts only in a sentence that names it.
+//!
+//! A limit made on one run (the amplified 1e-3 × A, a gate's limit from the
+//! run's own refinement) is quoted as the run's: "the run's limit", "its
+//! limit on that run", "the check's limit" (the words a program's answer
+//! uses for the limit its check made on the run), which this test leaves
+//! alone, since the code states no number for it; so is a past limit, said
+//! with "was" or "were", which the connectors above do not take.
 
 use std::collections::BTreeMap;
 
@@ -40,44 +45,85 @@ const FIGURES: [(&str, &[&str]); 8] = [
     ("model error", &["model error"]),
 ];
 
-/// Every limit docs/limits.md states, per figure (over every engine), and
-/// the policy's constants under "constant".
-fn code_limits() -> BTreeMap<String, Vec<f64>> {
+/// What docs/limits.md states: per engine and figure its limit, and the
+/// policy's constants by name.
+struct CodeLimits {
+    by_engine: BTreeMap<String, BTreeMap<String, f64>>,
+    constants: BTreeMap<String, f64>,
+}
+
+fn code_limits() -> CodeLimits {
     let page =
         std::fs::read_to_string(workspace::root().join("docs/limits.md")).expect("docs/limits.md");
-    let mut limits: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+    let mut by_engine: BTreeMap<String, BTreeMap<String, f64>> = BTreeMap::new();
+    let mut constants = BTreeMap::new();
+    let mut section = String::new();
     for line in page.lines() {
+        if let Some(name) = line.strip_prefix("## ") {
+            section = name.trim().to_string();
+            continue;
+        }
         let cells: Vec<&str> = line.split('|').map(str::trim).collect();
-        // "| figure | limit | basis |" or "| constant | value | where |"
+        // "| figure | limit | basis |" or "| `CONSTANT` | value | where |"
         if cells.len() < 4 {
             continue;
         }
         let Ok(value) = cells[2].parse::<f64>() else {
             continue;
         };
-        let key = if cells[1].starts_with('`') {
-            "constant".to_string()
+        if let Some(constant) = cells[1].strip_prefix('`') {
+            let name = constant.split(['`', ' ']).next().unwrap_or(constant);
+            constants.insert(name.to_lowercase(), value);
         } else {
-            cells[1].to_string()
-        };
-        limits.entry(key).or_default().push(value);
+            by_engine
+                .entry(section.clone())
+                .or_default()
+                .insert(cells[1].to_string(), value);
+        }
     }
-    assert!(
-        limits.len() >= FIGURES.len(),
-        "docs/limits.md lists fewer figures than this test knows: {:?}",
-        limits.keys()
-    );
-    limits
+    for engine in ["rapier", "rapier-impulse", "mujoco"] {
+        let figures = by_engine.get(engine).map_or(0, BTreeMap::len);
+        assert!(
+            figures >= FIGURES.len(),
+            "docs/limits.md states {figures} figures for {engine}, fewer than this test knows"
+        );
+    }
+    assert!(!constants.is_empty(), "docs/limits.md lists no constant");
+    CodeLimits {
+        by_engine,
+        constants,
+    }
+}
+
+/// The engines a sentence names (lower case), `rapier` apart from
+/// `rapier-impulse`.
+fn engines_named(lower: &str) -> Vec<&'static str> {
+    let mut named = Vec::new();
+    if lower.contains("rapier-impulse") {
+        named.push("rapier-impulse");
+    }
+    if lower.replace("rapier-impulse", "").contains("rapier") {
+        named.push("rapier");
+    }
+    if lower.contains("mujoco") {
+        named.push("mujoco");
+    }
+    if lower.contains("analytic") || lower.contains("rk4") {
+        named.push("analytic");
+    }
+    named
 }
 
 /// The hand-written text of a page: without generated blocks and code
-/// blocks, as paragraphs with their first line's number.
-fn paragraphs(text: &str) -> Vec<(usize, String)> {
-    let mut out = Vec::new();
+/// blocks, as sentences with their first line's number. A blank line, a
+/// list item and a table row start a new sentence.
+fn sentences(text: &str) -> Vec<(usize, String)> {
+    let mut blocks = Vec::new();
     let mut current = String::new();
     let mut first = 0;
     let mut in_code = false;
     let mut in_generated = false;
+    let item = Regex::new(r"^(?:[-*+]\s|\d+\.\s|\|)").unwrap();
     for (i, line) in text.lines().enumerate() {
         let t = line.trim_start();
         if t.starts_with("<!-- results:") {
@@ -94,10 +140,10 @@ fn paragraphs(text: &str) -> Vec<(usize, String)> {
         if in_code || in_generated {
             continue;
         }
+        if (t.is_empty() || item.is_match(t)) && !current.is_empty() {
+            blocks.push((first, std::mem::take(&mut current)));
+        }
         if t.is_empty() {
-            if !current.is_empty() {
-                out.push((first, std::mem::take(&mut current)));
-            }
             continue;
         }
         if current.is_empty() {
@@ -107,62 +153,83 @@ fn paragraphs(text: &str) -> Vec<(usize, String)> {
         current.push(' ');
     }
     if !current.is_empty() {
-        out.push((first, current));
+        blocks.push((first, current));
+    }
+    let end = Regex::new(r"[.;]\s+(?:[A-Z(*`]|$)").unwrap();
+    let mut out = Vec::new();
+    for (line, block) in blocks {
+        let mut start = 0;
+        let mut cuts: Vec<usize> = end.find_iter(&block).map(|m| m.start() + 1).collect();
+        cuts.push(block.len());
+        for cut in cuts {
+            out.push((line, block[start..cut].trim().to_string()));
+            start = cut;
+        }
     }
     out
 }
 
 /// Each stated limit of `text` that the code does not hold, as
-/// "line N: `sentence`: NUMBER is no limit of FIGURE".
-fn unheld(text: &str, limits: &BTreeMap<String, Vec<f64>>) -> Vec<String> {
-    let claim = Regex::new(
-        r"(?i)\b(?:limits?|bound|figure|accuracy)\s+(?:(?:of|is|at|is now|to)\s+|:\s*|≤\s*)?(\d+(?:\.\d+)?(?:e[-−+]?\d+)?)\b",
-    )
+/// "line N: `sentence`: NUMBER is no limit …".
+fn unheld(text: &str, limits: &CodeLimits) -> Vec<String> {
+    const NUMBER: &str = r"\d+(?:\.\d+)?(?:e[-−+]?\d+)?";
+    let claim = Regex::new(&format!(
+        r"(?i)\b(?:limits?|bounds?|targets?|figure|accuracy)\s*(?:(?:of|is now|is|are|at|to)\s+)?[:=<≤(]?\s*({NUMBER}(?:\s*(?:,|and|or)\s*{NUMBER})*)\b"
+    ))
     .unwrap();
-    let sentence_end = Regex::new(r"[.;]\s+(?:[A-Z(*`]|$)").unwrap();
+    let number = Regex::new(NUMBER).unwrap();
     let mut found = Vec::new();
-    for (line, paragraph) in paragraphs(text) {
-        let mut start = 0;
-        let mut ends: Vec<usize> = sentence_end
-            .find_iter(&paragraph)
-            .map(|m| m.start() + 1)
+    for (line, sentence) in sentences(text) {
+        let lower = sentence.to_lowercase();
+        if ["run's limit", "on that run", "check's limit"]
+            .iter()
+            .any(|p| lower.contains(p))
+        {
+            continue;
+        }
+        let figures: Vec<&str> = FIGURES
+            .iter()
+            .filter(|(_, words)| words.iter().any(|w| lower.contains(w)))
+            .map(|(figure, _)| *figure)
             .collect();
-        ends.push(paragraph.len());
-        for end in ends {
-            let sentence = &paragraph[start..end];
-            start = end;
-            let lower = sentence.to_lowercase();
-            if ["run's limit", "on that run", "check's limit"]
-                .iter()
-                .any(|p| lower.contains(p))
-            {
-                continue;
-            }
-            let named: Vec<&str> = FIGURES
-                .iter()
-                .filter(|(_, words)| words.iter().any(|w| lower.contains(w)))
-                .map(|(figure, _)| *figure)
-                .collect();
-            if named.is_empty() {
-                continue;
-            }
-            for c in claim.captures_iter(sentence) {
-                let number: f64 = c[1].replace('−', "-").parse().expect("a number");
-                let held = |values: Option<&Vec<f64>>| {
-                    values
-                        .into_iter()
-                        .flatten()
-                        .any(|v| (v - number).abs() <= 1e-12 * v.abs().max(number.abs()))
-                };
-                if held(limits.get("constant")) || named.iter().any(|f| held(limits.get(*f))) {
-                    continue;
+        if figures.is_empty() {
+            continue;
+        }
+        let named = engines_named(&lower);
+        let engines: Vec<&String> = limits
+            .by_engine
+            .keys()
+            .filter(|e| named.is_empty() || named.contains(&e.as_str()))
+            .collect();
+        let constants: Vec<f64> = limits
+            .constants
+            .iter()
+            .filter(|(name, _)| lower.contains(name.as_str()))
+            .map(|(_, v)| *v)
+            .collect();
+        for c in claim.captures_iter(&sentence) {
+            for n in number.find_iter(&c[1]) {
+                let value: f64 = n.as_str().replace('−', "-").parse().expect("a number");
+                let same = |v: &f64| (v - value).abs() <= 1e-12 * v.abs().max(value.abs());
+                let held = constants.iter().any(same)
+                    || engines.iter().any(|e| {
+                        figures
+                            .iter()
+                            .filter_map(|f| limits.by_engine[*e].get(*f))
+                            .any(same)
+                    });
+                if !held {
+                    found.push(format!(
+                        "line {line}: `{sentence}`: {} is no limit the code states for {} on {}",
+                        n.as_str(),
+                        figures.join(" or "),
+                        if named.is_empty() {
+                            "any engine".to_string()
+                        } else {
+                            named.join(" or ")
+                        }
+                    ));
                 }
-                found.push(format!(
-                    "line {line}: `{}`: {} is no limit the code states for {}",
-                    sentence.trim(),
-                    &c[1],
-                    named.join(" or ")
-                ));
             }
         }
     }
@@ -173,7 +240,7 @@ fn unheld(text: &str, limits: &BTreeMap<String, Vec<f64>>) -> Vec<String> {
 fn no_hand_written_page_states_a_limit_the_code_does_not_hold() {
     let limits = code_limits();
     let root = workspace::root();
-    let mut pages = vec![root.join("README.md")];
+    let mut pages = vec![root.join("README.md"), root.join("ARCHITECTURE.md")];
     let mut docs: Vec<_> = std::fs::read_dir(root.join("docs"))
         .expect("docs/")
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -194,28 +261,40 @@ fn no_hand_written_page_states_a_limit_the_code_does_not_hold() {
     );
 }
 
-/// The rule catches the drifts it is for, and leaves measured values and a
-/// run's own limits alone.
+/// The rule catches the drifts it is for, every number of a list, and a
+/// limit held by another engine or figure than the sentence's; it leaves
+/// measured values, the code's own limits and a run's limits alone.
 #[test]
 fn a_limit_the_code_does_not_hold_is_found_and_a_measured_value_is_not() {
     let limits = code_limits();
     let caught = [
-        "MuJoCo's position figure 0.76 stands.",
-        "Its position limits 1.2 and 1.5 were raised.",
-        "The slip bound of 1.05 holds.",
-        "The open-loop target is met: agreement limit 1e-4.",
+        ("MuJoCo's position figure 0.76 stands.", 1),
+        ("Its position limits 1.2 and 1.5 were raised.", 2),
+        ("The slip bound of 1.05 holds.", 1),
+        ("The open-loop target is 1e-4 for the agreement.", 1),
+        // 0.5 is rapier's position limit, not MuJoCo's.
+        ("MuJoCo's position limit is 0.5.", 1),
+        // 3 is a policy constant and a work–energy limit, not a torque limit.
+        ("The torque limit = 3 on rapier.", 1),
+        (
+            "- The run's limit 0.367 holds.\n- The agreement bound 2e-3 holds.",
+            1,
+        ),
     ];
-    for text in caught {
-        assert_eq!(unheld(text, &limits).len(), 1, "not caught: {text}");
+    for (text, n) in caught {
+        let found = unheld(text, &limits);
+        assert_eq!(found.len(), n, "{text}: {found:#?}");
     }
     let left = [
         "MuJoCo's position limit is 0.4.",
         "Rapier's slip, measured 0.500, against the limit 0.55.",
-        "The agreement limit 1e-3 × A of that scenario.",
         "The median window's model error, 3.14e-3 against the run's limit of 9.3e-5.",
         "A limit of 5 minutes holds.",
+        "Its position limit was 0.76 before the substeps.",
+        "The outcomes' margin, OUTCOME_MARGIN, sets the position limit at 3.",
     ];
     for text in left {
-        assert!(unheld(text, &limits).is_empty(), "flagged: {text}");
+        let found = unheld(text, &limits);
+        assert!(found.is_empty(), "{text}: {found:#?}");
     }
 }
