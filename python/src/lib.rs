@@ -239,7 +239,7 @@ fn watching_signals<T: Send>(
 /// is released; Ctrl-C stops the engine's runs at their next sample and
 /// raises KeyboardInterrupt.
 #[pyfunction]
-#[pyo3(signature = (scenario, engine = None, trajectory = None, name = None, params = None, window = None, torque = true, refine = true, max_iterations = ::compare::fit::DEFAULT_MAX_ITERATIONS))]
+#[pyo3(signature = (scenario, engine = None, trajectory = None, name = None, params = None, window = None, torque = true, refine = true, max_iterations = ::compare::fit::DEFAULT_MAX_ITERATIONS as i64))]
 #[allow(clippy::too_many_arguments)]
 fn fit(
     py: Python<'_>,
@@ -251,7 +251,9 @@ fn fit(
     window: Option<f64>,
     torque: bool,
     refine: bool,
-    max_iterations: usize,
+    // Signed, so that a negative bound is the same InputError as 0, not
+    // PyO3's OverflowError.
+    max_iterations: i64,
 ) -> PyResult<Py<PyAny>> {
     use landfish::commands::fit as fit_command;
     let scenario = scenario_of(scenario)?;
@@ -260,7 +262,14 @@ fn fit(
             .map_err(errors::to_py)?,
         window: window.unwrap_or(::compare::shadow::DEFAULT_WINDOW),
         torque,
-        max_iterations,
+        max_iterations: usize::try_from(max_iterations)
+            .ok()
+            .filter(|&n| n >= 1)
+            .ok_or_else(|| {
+                errors::input(format!(
+                    "max_iterations: {max_iterations} must be at least 1"
+                ))
+            })?,
     };
     let cancel = Arc::new(AtomicBool::new(false));
     let fitted = match (engine, trajectory) {

@@ -193,6 +193,9 @@ def test_fit_gives_the_clis_fit(cli, schema_validator, tmp_path):
     # Held to two iterations, the fit does not converge, and says so.
     with pytest.raises(landfish.RunError, match="did not converge in 2 iterations"):
         landfish.fit(sc, engine=engine, refine=False, max_iterations=2)
+    for bound in (0, -1):
+        with pytest.raises(landfish.InputError, match="max_iterations: .* must be at least 1"):
+            landfish.fit(sc, engine=engine, max_iterations=bound)
 
 
 def test_without_refinement_a_step_error_engine_is_inconclusive_unless_held(cli):

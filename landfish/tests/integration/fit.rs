@@ -130,8 +130,9 @@ fn bad_input_is_one_line_and_exit_2() {
 
 #[test]
 fn a_fit_that_does_not_converge_names_its_last_step_and_residual_and_exits_1() {
-    // Every fit of the open-loop built-ins needs more than two iterations
-    // (9 to 21): held to two, a 5 % head-mass mutant's does not converge.
+    // Started at the scenario's parameters, a 5 % head-mass mutant's fit
+    // needs more than two Levenberg–Marquardt steps: held to two, it stops
+    // unconverged.
     let o = landfish(&[
         "fit",
         "--scenario",
@@ -163,8 +164,10 @@ fn a_fit_that_does_not_converge_names_its_last_step_and_residual_and_exits_1() {
         "--max-iterations",
         "0",
     ]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("--max-iterations"), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("--max-iterations"), "{err}");
 }
 
 #[test]
