@@ -13,8 +13,9 @@
 //!   differs from what its generator writes (a test runs it);
 //! - `--store INPUT=DIR` first copies a run's outputs from DIR into
 //!   docs/results-data/ as INPUT (`report`: a report's directory;
-//!   `calibration-set`, `validation-subset`, `validation-60`: a calibration
-//!   study's; `fits`: `cargo xtask fit`'s), then rewrites;
+//!   `calibration-set`, `validation-subset`, `validation-60`,
+//!   `validation-set`: a calibration study's; `fits`: `cargo xtask fit`'s),
+//!   then rewrites;
 //! - `--docs DIR` works on DIR/results.md and DIR/results-data/ instead
 //!   of the workspace's docs/.
 
@@ -59,17 +60,23 @@ const VALIDATION_60: Input = Input {
     files: &["calibration.json", "calibration.md"],
     command: "landfish calibrate --set validation --count 60",
 };
+const VALIDATION_SET: Input = Input {
+    name: "validation-set",
+    files: &["calibration.json", "calibration.md"],
+    command: "landfish calibrate --set validation --count 360",
+};
 const FITS: Input = Input {
     name: "fits",
     files: &[],
     command: "cargo xtask fit",
 };
 
-const INPUTS: [&Input; 5] = [
+const INPUTS: [&Input; 6] = [
     &REPORT,
     &CALIBRATION_SET,
     &VALIDATION_SUBSET,
     &VALIDATION_60,
+    &VALIDATION_SET,
     &FITS,
 ];
 
@@ -81,7 +88,7 @@ struct Table {
     write: fn(&Path, &Input) -> Result<String>,
 }
 
-const TABLES: [Table; 8] = [
+const TABLES: [Table; 9] = [
     Table {
         name: "agreement",
         input: &REPORT,
@@ -115,6 +122,11 @@ const TABLES: [Table; 8] = [
     Table {
         name: "validation-60",
         input: &VALIDATION_60,
+        write: calibration::table,
+    },
+    Table {
+        name: "validation-set",
+        input: &VALIDATION_SET,
         write: calibration::table,
     },
     Table {
