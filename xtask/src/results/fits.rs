@@ -92,8 +92,9 @@ pub fn table(dir: &Path, input: &Input) -> Result<String> {
             .as_f64()
             .ok_or_else(|| bad("no remaining.at_zero_step"))?;
         let residual = match m["falls_like_step_error"].as_bool() {
-            Some(true) => format!("explained down to its step error ({left:.1e} left at dt → 0)"),
-            Some(false) => format!("{left:.1e} left that does not fall with dt"),
+            // The words of the report's "which landfish each engine is".
+            Some(true) => format!("explained down to its step error (left at dt → 0: {left:.1e})"),
+            Some(false) => format!("{left:.1e} left that no parameter explains"),
             None => return Err(bad("no remaining.falls_like_step_error")),
         };
         let _ = writeln!(
