@@ -33,10 +33,7 @@ impl Page {
             if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-') {
                 bail!("line {line}: a results marker without a name of letters, digits and `-`");
             }
-            if let Some(stray) = find_line_start(before, CLOSE) {
-                let at = line - before[stray..].matches('\n').count();
-                bail!("line {at}: an end marker with no results marker before it");
-            }
+            no_stray_end(before, line - before.matches('\n').count())?;
             let close = format!("{CLOSE}{name} -->");
             let Some(end) = find_line_start(from, &close) else {
                 bail!("line {line}: results:{name} is not closed by `{close}`");
@@ -49,10 +46,7 @@ impl Page {
             line += from[..end].matches('\n').count();
             rest = &from[end..];
         }
-        if let Some(stray) = find_line_start(rest, CLOSE) {
-            let at = line + rest[..stray].matches('\n').count();
-            bail!("line {at}: an end marker with no results marker before it");
-        }
+        no_stray_end(rest, line)?;
         parts.push(Part::Text(rest.to_string()));
         Ok(Page { parts })
     }
@@ -100,6 +94,18 @@ impl Page {
                 Part::Text(t) | Part::Block { text: t, .. } => t.as_str(),
             })
             .collect()
+    }
+}
+
+/// Fails where a line of `text`, hand-written text starting on line
+/// `first`, is an end marker: it closes no block.
+fn no_stray_end(text: &str, first: usize) -> Result<()> {
+    match find_line_start(text, CLOSE) {
+        Some(at) => {
+            let line = first + text[..at].matches('\n').count();
+            bail!("line {line}: an end marker with no results marker before it")
+        }
+        None => Ok(()),
     }
 }
 

@@ -40,6 +40,9 @@ pub struct Input {
     pub command: &'static str,
 }
 
+/// What a calibration study leaves that its table is written from.
+const STUDY_FILES: &[&str] = &["calibration.json", "calibration.md"];
+
 const REPORT: Input = Input {
     name: "report",
     files: &["metrics.json"],
@@ -47,22 +50,22 @@ const REPORT: Input = Input {
 };
 const CALIBRATION_SET: Input = Input {
     name: "calibration-set",
-    files: &["calibration.json", "calibration.md"],
+    files: STUDY_FILES,
     command: "landfish calibrate --set calibration --count 60",
 };
 const VALIDATION_SUBSET: Input = Input {
     name: "validation-subset",
-    files: &["calibration.json", "calibration.md"],
+    files: STUDY_FILES,
     command: "landfish calibrate --set validation --count 24 --no-mutants",
 };
 const VALIDATION_60: Input = Input {
     name: "validation-60",
-    files: &["calibration.json", "calibration.md"],
+    files: STUDY_FILES,
     command: "landfish calibrate --set validation --count 60",
 };
 const VALIDATION_SET: Input = Input {
     name: "validation-set",
-    files: &["calibration.json", "calibration.md"],
+    files: STUDY_FILES,
     command: "landfish calibrate --set validation --count 360",
 };
 const FITS: Input = Input {

@@ -33,6 +33,13 @@ fn engines<'a>(rows: impl Iterator<Item = &'a Value>, field: &str) -> Vec<String
     names
 }
 
+/// A table's header row and rule: the first column, then one per engine.
+fn header(out: &mut String, first: &str, engines: &[impl AsRef<str>]) {
+    let names: Vec<&str> = engines.iter().map(AsRef::as_ref).collect();
+    let _ = writeln!(out, "| {first} | {} |", names.join(" | "));
+    let _ = writeln!(out, "|---|{}", "---|".repeat(names.len()));
+}
+
 /// Max over the run of |ΔJ_LT|, |ΔJ_RW|, |Δθ| against the reference per
 /// scenario and engine, with the largest lateral slip in open loop.
 pub fn agreement(dir: &Path, input: &Input) -> Result<String> {
@@ -42,8 +49,7 @@ pub fn agreement(dir: &Path, input: &Input) -> Result<String> {
         .context("metrics.json has no `scenarios`")?;
     let names = engines(scenarios.iter(), "engines");
     let mut out = provenance::line(input, &m["provenance"])?;
-    let _ = writeln!(out, "| scenario | {} |", names.join(" | "));
-    let _ = writeln!(out, "|---|{}", "---|".repeat(names.len()));
+    header(&mut out, "scenario", &names);
     for s in scenarios {
         let name = s["name"].as_str().context("a scenario without a name")?;
         let open_loop = s["kind"] == "open_loop";
@@ -105,8 +111,7 @@ pub fn power(dir: &Path, input: &Input) -> Result<String> {
         }
     }
     let mut out = provenance::line(input, &m["provenance"])?;
-    let _ = writeln!(out, "| scenario | {} |", names.join(" | "));
-    let _ = writeln!(out, "|---|{}", "---|".repeat(names.len()));
+    header(&mut out, "scenario", &names);
     let mut evaluations = 0;
     let mut signs = 0;
     let mut at_floor = 0;
@@ -238,9 +243,7 @@ pub fn claims(dir: &Path, input: &Input) -> Result<String> {
         }
     }
     let mut out = provenance::line(input, &m["provenance"])?;
-    let header: Vec<&str> = names.iter().map(|n| n.as_str()).collect();
-    let _ = writeln!(out, "| claim (section) | {} |", header.join(" | "));
-    let _ = writeln!(out, "|---|{}", "---|".repeat(names.len()));
+    header(&mut out, "claim (section)", &names);
     for (id, text) in &rows {
         let mut section = String::new();
         let cells: Vec<&str> = names
@@ -286,8 +289,7 @@ pub fn convergence(dir: &Path, input: &Input) -> Result<String> {
         "engine",
     );
     let mut out = provenance::line(input, &m["provenance"])?;
-    let _ = writeln!(out, "| scenario | {} |", names.join(" | "));
-    let _ = writeln!(out, "|---|{}", "---|".repeat(names.len()));
+    header(&mut out, "scenario", &names);
     for (scenario, study) in studies {
         let cells: Vec<String> = names
             .iter()
