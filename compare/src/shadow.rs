@@ -125,7 +125,7 @@ pub fn shadow(
 /// that time on; the clock of the restarted scenario starts at 0.
 /// `scenario` must already replay the run's switches
 /// ([`Scenario::replaying`]).
-pub(crate) fn restart(scenario: &Scenario, start: &State, momenta: Momenta, end: f64) -> Scenario {
+pub fn restart(scenario: &Scenario, start: &State, momenta: Momenta, end: f64) -> Scenario {
     let t0 = start.t;
     Scenario {
         name: format!("{} from {t0} s", scenario.name),

@@ -228,6 +228,30 @@ impl Control {
         }
     }
 
+    /// This controller over a run of `duration` s: a two-step stage that
+    /// ends at or after the run's end (within half a step `dt`) becomes the
+    /// last, so that a window cut out of a longer run is a valid scenario
+    /// of its own, whose stages all run.
+    pub fn within(&self, duration: f64, dt: f64) -> Control {
+        match self {
+            Control::TwoStep { stages } => {
+                let mut stages = stages.clone();
+                let ends_after = |s: &Stage| {
+                    s.until
+                        .and_then(Until::time)
+                        .is_some_and(|t| t >= duration - 0.5 * dt)
+                };
+                if let Some(last) = stages.iter().position(ends_after) {
+                    stages.truncate(last + 1);
+                    stages[last].until = None;
+                    stages[last].deadline = None;
+                }
+                Control::TwoStep { stages }
+            }
+            other => other.clone(),
+        }
+    }
+
     /// This controller as a whole run of it went: each stage that ended
     /// when settled ends instead at the time (s) of `times` in its place
     /// (the switches the run took, in stage order), and the stage in force
@@ -435,6 +459,42 @@ mod tests {
         };
         assert_eq!(stages.len(), 1);
         assert_eq!(stages[0].k, 1.0);
+    }
+
+    #[test]
+    fn a_window_before_the_switch_keeps_only_the_stage_it_runs() {
+        let run = crate::builtin("two-step-20s").expect("a built-in");
+        let Control::TwoStep { stages } = &run.control else {
+            panic!("two-step is two-step")
+        };
+        let switch = stages[0]
+            .until
+            .and_then(Until::time)
+            .expect("a fixed switch");
+        let window = |t0: f64| crate::Scenario {
+            duration: 1.0,
+            control: run.control.after(t0),
+            ..run.clone()
+        };
+        // A 1 s window from 5 s before the switch: the scenario of the
+        // window is invalid with a second stage that never runs.
+        let before = window(switch - 5.0);
+        assert!(before.validate().is_err());
+        let clipped = before.control.within(1.0, run.dt);
+        let Control::TwoStep { stages: kept } = &clipped else {
+            panic!("stays two-step")
+        };
+        assert_eq!(kept.len(), 1);
+        assert_eq!((kept[0].k, kept[0].until), (stages[0].k, None));
+        let clipped = crate::Scenario {
+            control: clipped,
+            ..before
+        };
+        assert!(clipped.validate().is_ok());
+        // A window the switch falls inside keeps both stages as they were.
+        let across = window(switch - 0.5);
+        assert_eq!(across.control.within(1.0, run.dt), across.control);
+        assert!(across.validate().is_ok());
     }
 
     fn stage(until: Option<Until>, deadline: Option<f64>) -> Stage {
