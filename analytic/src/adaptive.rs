@@ -55,7 +55,7 @@ impl Engine for AdaptiveEngine {
         Self::NAME
     }
 
-    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
+    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation + '_>, EngineError> {
         let params = scenario.params;
         Ok(Box::new(AdaptiveSimulation {
             system: ReducedSystem::new(params, scenario.schedule().law_at(0)),

@@ -59,7 +59,7 @@ impl Engine for Rk4Engine {
         "analytic"
     }
 
-    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
+    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation + '_>, EngineError> {
         Ok(Box::new(Rk4Simulation::new(scenario)))
     }
 }

@@ -53,7 +53,7 @@ pub fn scenario(dt: f64) -> Scenario {
 }
 
 /// Starts `engine` on `scenario`, panicking with the engine's message.
-pub fn start(engine: &dyn Engine, scenario: &Scenario) -> Box<dyn Simulation> {
+pub fn start<'a>(engine: &'a dyn Engine, scenario: &Scenario) -> Box<dyn Simulation + 'a> {
     engine
         .start(scenario)
         .unwrap_or_else(|e| panic!("{} does not start: {e}", engine.name()))

@@ -15,6 +15,7 @@ use crate::gates::{
 };
 use crate::metrics::{self, EngineMetrics, Outcome};
 use crate::reference;
+use crate::restarted::Restarted;
 use crate::scales::{motion_rate, path_length, variation};
 use crate::shadow::{self, Shadow};
 use crate::store::{Kept, Storage};
@@ -64,8 +65,14 @@ pub struct FinerRun {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Steps {
-    /// dt/2 and dt/4: six runs' cost on top of the run at dt.
+    /// In open loop as [`Steps::Halving`]; in closed loop dt, dt/2 and dt/4
+    /// over windows restarted at the reference's state
+    /// ([`crate::restarted`]), which a loop's amplification cannot part:
+    /// seven runs' cost on top of the run at dt.
     #[default]
+    Windows,
+    /// dt/2 and dt/4 over the whole run: six runs' cost on top of the run
+    /// at dt.
     Halving,
     /// In open loop, two coarser multiples of dt on the sample grid
     /// ([`Levels::coarse`]: 5·dt and 2·dt on the built-ins' grid), 0.7 of a
@@ -97,7 +104,7 @@ impl Default for Settings {
         Settings {
             window: crate::shadow::DEFAULT_WINDOW,
             refine: true,
-            steps: Steps::Halving,
+            steps: Steps::Windows,
             storage: Storage::Auto,
             policy: Policy::default(),
         }
@@ -378,7 +385,8 @@ fn refine(
     let (scenario, settings) = (run.scenario, run.settings);
     let at = |levels| refine_at(levels, run);
     let fallback = match settings.steps {
-        Steps::Halving => None,
+        Steps::Windows if Kind::of(scenario) == Kind::ClosedLoop => return refine_restarted(run),
+        Steps::Windows | Steps::Halving => None,
         // Measured on the calibration set (docs/results.md, "Cheaper
         // refinement"): with coarser steps every open loop kept its verdict
         // and every mutant its detection, while correct engines disagreed on
@@ -493,6 +501,7 @@ fn refine_at(
         shadow_median: Scalar::new(levels, shadows.map(|s| s.median), order),
         outcomes,
         fallback: None,
+        restarted_windows: None,
     };
     a.check()?;
     b.check()?;
@@ -512,6 +521,107 @@ fn refine_at(
         _ => Vec::new(),
     };
     Ok(Ok((refinement, finer)))
+}
+
+/// The refinement of a closed loop from the engine's runs at dt, dt/2 and
+/// dt/4 over windows restarted at the reference's state
+/// ([`crate::restarted`]): the trajectory's model error over them and their
+/// windows' largest and median error, extrapolated. The restarted runs have
+/// no outcome of a whole run, so none is refined.
+fn refine_restarted(
+    run: &Refining,
+) -> Result<Result<(Refinement, Vec<FinerRun>), models::EngineError>, CompareError> {
+    let Refining {
+        engine,
+        scenario,
+        reference,
+        order,
+        settings,
+        ..
+    } = *run;
+    let restarted = Restarted::new(engine, scenario, reference, settings.window)?;
+    let levels = Levels::HALVING;
+    let scenarios = levels.scenarios(&restarted.replaying(scenario))?;
+    let run = |s: &Scenario| metrics::timed_run(&restarted, s, settings.storage);
+    // Side by side in memory; one after the other on disk, so that no more
+    // runs are on disk at once than there are cores.
+    let [a, b, c] = if settings.storage.on_disk(&scenarios[2]) {
+        [run(&scenarios[0]), run(&scenarios[1]), run(&scenarios[2])]
+    } else {
+        let ((a, b), c) = rayon::join(
+            || rayon::join(|| run(&scenarios[0]), || run(&scenarios[1])),
+            || run(&scenarios[2]),
+        );
+        [a, b, c]
+    };
+    let runs = match (a?.result, b?.result, c?.result) {
+        (Ok(a), Ok(b), Ok(c)) => [a, b, c],
+        (Err(e), _, _) | (_, Err(e), _) | (_, _, Err(e)) => {
+            return Ok(Err(restarted_failure(e, settings.window)))
+        }
+    };
+    let per_window = crate::shadow::samples_per_window(scenario, settings.window)?;
+    let windows = runs
+        .each_ref()
+        .map(|r| window_errors(r, reference, per_window));
+    let trajectory = extrapolation::model_error(
+        levels,
+        runs.each_ref().map(|r| r as &dyn Recorded),
+        reference,
+        order,
+    );
+    for r in &runs {
+        r.check()?;
+    }
+    Ok(Ok((
+        Refinement {
+            trajectory,
+            shadow: Scalar::new(levels, windows.each_ref().map(|w| w.0), order),
+            shadow_median: Scalar::new(levels, windows.map(|w| w.1), order),
+            outcomes: Vec::new(),
+            fallback: None,
+            restarted_windows: Some(settings.window),
+        },
+        Vec::new(),
+    )))
+}
+
+/// A restarted run's failure, saying that it was in a window started at
+/// the reference's state: where the reference runs through states its own
+/// run never reached.
+fn restarted_failure(e: models::EngineError, window: f64) -> models::EngineError {
+    let engine = match &e {
+        models::EngineError::Failed { engine, .. }
+        | models::EngineError::Diverged { engine, .. } => engine.clone(),
+    };
+    let said = e.to_string();
+    let reason = said
+        .strip_prefix(&format!("{engine}: "))
+        .unwrap_or(&said)
+        .to_string();
+    models::EngineError::Failed {
+        engine,
+        reason: format!("{reason}, in a {window} s window restarted at the reference's state"),
+    }
+}
+
+/// The largest and the median of the windows' errors (max |ΔJ_LT|,
+/// |ΔJ_RW|, |Δθ| inside each window of `per_window` samples) of a run
+/// restarted at the reference's state every window.
+fn window_errors(run: &dyn Recorded, reference: &dyn Recorded, per_window: usize) -> (f64, f64) {
+    let mut errors = Vec::new();
+    for (i, (a, r)) in run.samples().zip(reference.samples()).enumerate().skip(1) {
+        // Sample i ends window (i − 1) / per_window.
+        let w = (i - 1) / per_window;
+        if errors.len() <= w {
+            errors.push(0.0f64);
+        }
+        errors[w] =
+            errors[w].max(crate::difference::PerQuantity::between(&a, &r).momentum_heading());
+    }
+    let largest = errors.iter().copied().fold(0.0, f64::max);
+    errors.sort_by(f64::total_cmp);
+    (largest, crate::shadow::median(&errors))
 }
 
 /// Whether the reference ends settled on the final θ_d

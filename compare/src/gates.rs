@@ -32,16 +32,22 @@
 //!   trajectory extrapolated to dt → 0, [`crate::extrapolation`]) and its
 //!   shadow windows' model error (the largest and the median window error
 //!   extrapolated to dt → 0, [`crate::shadow`]) may not exceed the stated model error (× A
-//!   for the trajectory in closed loop) plus [`EXTRAPOLATION_MARGIN`] times
+//!   for a whole run's trajectory in closed loop) plus [`EXTRAPOLATION_MARGIN`] times
 //!   the extrapolation's own uncertainty plus [`EXTRAPOLATION_RESOLUTION`]
 //!   (the windows: [`WINDOW_RESOLUTION`]) times the error extrapolated
 //!   away. These separate a wrong model from a
 //!   coarse step. The trajectory's is judged only in the asymptotic range;
-//!   the windows', short enough to be amplified little, always;
-//! - in closed loop, each outcome (final θ, final J_LT, final |φ̇|, J_RW's
-//!   late amplitude, settling time) may differ from the reference's by at
-//!   most [`OUTCOME_MARGIN`] × its own Richardson estimate of its step error
-//!   at dt, where it converges steadily.
+//!   the windows', short enough to be amplified little, always. A closed
+//!   loop is refined by default over windows restarted at the reference's
+//!   state ([`crate::restarted`]): the trajectory and the windows are then
+//!   those of the restarted runs, which the loop cannot part, and its
+//!   stated model error is not scaled by A;
+//! - in closed loop refined over whole runs, each outcome (final θ, final
+//!   J_LT, final |φ̇|, J_RW's late amplitude, settling time) may differ
+//!   from the reference's by at most [`OUTCOME_MARGIN`] × its own
+//!   Richardson estimate of its step error at dt, where it converges
+//!   steadily; refined over restarted windows, which have no whole run's
+//!   outcome, they are not judged.
 //!
 //! A check that cannot be made is *not judged* and says why
 //! ([`GateResult::not_judged`]): an extrapolation outside the asymptotic
@@ -467,6 +473,12 @@ pub struct Refinement {
     /// Why coarser steps were asked for and dt/2 and dt/4 run instead;
     /// `None` where the refinement is from the steps asked for.
     pub fallback: Option<String>,
+    /// The window (s), where the runs at dt, dt/2 and dt/4 were restarted
+    /// at the reference's state every window ([`crate::restarted`]): their
+    /// trajectory and windows are then the restarted runs', not amplified
+    /// by the loop, and no outcome of a whole run is refined. `None` where
+    /// the runs are whole.
+    pub restarted_windows: Option<f64>,
 }
 
 /// What a run offers the gates beyond its metrics.
@@ -544,6 +556,12 @@ fn why_not(g: &Gate, scenario: &Scenario, e: &Evidence, accuracy: &Accuracy) -> 
         }
         q if OUTCOMES.contains(&q) => no_refinement().or_else(|| {
             let r = e.refinement.expect("checked above");
+            if r.restarted_windows.is_some() {
+                return Some(
+                    "refined over windows restarted at the reference's state, which have no outcome of a whole run"
+                        .to_string(),
+                );
+            }
             (!r.outcomes.iter().any(|o| o.name == outcome_of(q))).then(|| {
                 "the outcome is not defined on every run (settling time needs all to settle)"
                     .to_string()
@@ -778,8 +796,19 @@ fn model_error(g: &Gate, scenario: &Scenario, e: &Evidence) -> Measurement {
         .refinement
         .expect("judged only with a refinement")
         .trajectory;
+    let refinement = e.refinement.expect("judged only with a refinement");
     let mut basis = g.bound.basis.to_string();
-    let stated = amplified(g.bound.limit, scenario, e, &mut basis);
+    // Restarted at the reference's state every window, the runs are
+    // amplified over one window only, not over the loop's whole run.
+    let stated = match refinement.restarted_windows {
+        Some(w) => {
+            basis.push_str(&format!(
+                ", over {w} s windows restarted at the reference's state"
+            ));
+            g.bound.limit
+        }
+        None => amplified(g.bound.limit, scenario, e, &mut basis),
+    };
     basis.push_str(&format!(
         " + {EXTRAPOLATION_MARGIN} × the extrapolation's uncertainty {:.2e} + {EXTRAPOLATION_RESOLUTION} × the step error {:.2e}",
         m.uncertainty, m.step_error

@@ -65,6 +65,7 @@ pub mod metrics;
 pub mod mutant;
 pub mod power;
 pub mod reference;
+pub mod restarted;
 pub mod scales;
 pub mod series;
 pub mod shadow;

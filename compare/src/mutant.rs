@@ -118,7 +118,7 @@ impl Engine for Mutant {
         &self.name
     }
 
-    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
+    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation + '_>, EngineError> {
         let mut mutated = scenario.clone();
         mutated.params = self.scaled(&scenario.params);
         mutated.validate().map_err(|e| EngineError::Failed {

@@ -144,7 +144,8 @@ pub fn restart(scenario: &Scenario, start: &State, momenta: Momenta, end: f64) -
     }
 }
 
-fn median(sorted: &[f64]) -> f64 {
+/// The median of sorted values (0 of none).
+pub(crate) fn median(sorted: &[f64]) -> f64 {
     match sorted.len() {
         0 => 0.0,
         n if n % 2 == 1 => sorted[n / 2],
@@ -153,7 +154,7 @@ fn median(sorted: &[f64]) -> f64 {
 }
 
 /// `window` as a whole number (≥ 1) of the scenario's samples.
-pub(crate) fn samples_per_window(scenario: &Scenario, window: f64) -> Result<usize, CompareError> {
+pub fn samples_per_window(scenario: &Scenario, window: f64) -> Result<usize, CompareError> {
     let ratio = window / scenario.sample;
     let n = ratio.round();
     if !(window.is_finite() && window > 0.0) || n < 1.0 || (ratio - n).abs() > 1e-9 * ratio {

@@ -209,7 +209,7 @@ impl Engine for Named {
         &self.name
     }
 
-    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, models::EngineError> {
+    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation + '_>, models::EngineError> {
         self.inner.start(scenario)
     }
 

@@ -35,7 +35,7 @@ pub trait Engine: Send + Sync {
     /// The name users select it by (`--engine NAME`).
     fn name(&self) -> &str;
     /// Builds the engine's model of the scenario at its initial state.
-    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError>;
+    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation + '_>, EngineError>;
     /// The parameters the engine's model of `scenario` is built with, through
     /// which its samples' momenta, slip and energy are computed: the
     /// scenario's own, unless the engine deliberately runs others (a mutant

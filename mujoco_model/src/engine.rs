@@ -29,7 +29,7 @@ impl Engine for MujocoEngine {
         ENGINE
     }
 
-    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
+    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation + '_>, EngineError> {
         let built = build(scenario, &self.settings).map_err(failed)?;
         Ok(Box::new(MujocoSimulation::new(
             scenario,

@@ -27,7 +27,7 @@ impl Engine for Cancellable {
         self.inner.name()
     }
 
-    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
+    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation + '_>, EngineError> {
         Ok(Box::new(CancellableRun {
             engine: self.inner.name().to_string(),
             inner: self.inner.start(scenario)?,
@@ -40,13 +40,13 @@ impl Engine for Cancellable {
     }
 }
 
-struct CancellableRun {
+struct CancellableRun<'a> {
     engine: String,
-    inner: Box<dyn Simulation>,
+    inner: Box<dyn Simulation + 'a>,
     flag: Arc<AtomicBool>,
 }
 
-impl Simulation for CancellableRun {
+impl Simulation for CancellableRun<'_> {
     fn advance(&mut self, steps: u64) -> Result<(), EngineError> {
         if self.flag.load(Ordering::Relaxed) {
             return Err(EngineError::Failed {

@@ -162,7 +162,7 @@ fn compare_engines(
     let settings = Settings {
         window: window.unwrap_or(::compare::shadow::DEFAULT_WINDOW),
         refine,
-        steps: ::compare::Steps::Halving,
+        steps: ::compare::Steps::default(),
         storage: ::compare::Storage::Auto,
         policy: ::compare::Policy { hold_accuracy },
     };

@@ -25,7 +25,7 @@ impl Engine for RapierImpulseEngine {
         "rapier-impulse"
     }
 
-    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
+    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation + '_>, EngineError> {
         Ok(Box::new(self.simulation(scenario)))
     }
 }

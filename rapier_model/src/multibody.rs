@@ -90,7 +90,7 @@ impl Engine for RapierEngine {
         "rapier"
     }
 
-    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
+    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation + '_>, EngineError> {
         let sim = MultibodySimulation {
             model: self.build(scenario)?,
             dt: scenario.dt,

@@ -60,7 +60,7 @@ pub struct CalibrateArgs {
     pub no_mutants: bool,
     /// The steps every comparison refines with, as `compare --refinement`;
     /// one per directory.
-    #[arg(long, value_enum, default_value_t = RefinementArg::Halving)]
+    #[arg(long, value_enum, default_value_t = RefinementArg::Windows)]
     pub refinement: RefinementArg,
     /// Run only the seeds whose index ≡ I (mod N), for a cluster's array
     /// job; the summary pools whatever shards the directory holds.

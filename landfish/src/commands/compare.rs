@@ -32,12 +32,15 @@ pub struct CompareArgs {
     /// inconclusive).
     #[arg(long)]
     pub no_refine: bool,
-    /// The two steps the refinement runs beside dt: `halving` (dt/2 and
-    /// dt/4, six runs' cost) or `coarse` (two coarser multiples of dt on
-    /// the sample grid, 5·dt and 2·dt on the built-ins', under one run's
-    /// cost, falling back to halving where they are not in the asymptotic
-    /// range, and saying so).
-    #[arg(long, value_enum, default_value_t = RefinementArg::Halving)]
+    /// The runs the refinement makes beside the run at dt: `windows` (dt/2
+    /// and dt/4 in open loop; in closed loop dt, dt/2 and dt/4 over windows
+    /// of --window seconds restarted at the reference's state, which the
+    /// loop's amplification cannot part, seven runs' cost), `halving` (dt/2
+    /// and dt/4 over the whole run, six runs' cost) or `coarse` (two
+    /// coarser multiples of dt on the sample grid, 5·dt and 2·dt on the
+    /// built-ins', under one run's cost, in open loop, falling back to
+    /// halving where they are not in the asymptotic range, and saying so).
+    #[arg(long, value_enum, default_value_t = RefinementArg::Windows)]
     pub refinement: RefinementArg,
     /// Hold each engine to the accuracy it states at this dt (agreement,
     /// position, slip, hinge, torque, work–energy, measured on the
@@ -55,6 +58,7 @@ pub struct CompareArgs {
 /// `--refinement`: which steps the refinement runs beside dt.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum RefinementArg {
+    Windows,
     Halving,
     Coarse,
 }
@@ -62,6 +66,7 @@ pub enum RefinementArg {
 impl RefinementArg {
     pub fn steps(self) -> compare::Steps {
         match self {
+            RefinementArg::Windows => compare::Steps::Windows,
             RefinementArg::Halving => compare::Steps::Halving,
             RefinementArg::Coarse => compare::Steps::Coarse,
         }

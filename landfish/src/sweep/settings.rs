@@ -158,7 +158,7 @@ impl Engine for CpuTimed {
         self.inner.name()
     }
 
-    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation>, EngineError> {
+    fn start(&self, scenario: &Scenario) -> Result<Box<dyn Simulation + '_>, EngineError> {
         let t0 = thread_cpu();
         let inner = self.inner.start(scenario)?;
         Ok(Box::new(CpuTimedRun {
@@ -174,14 +174,14 @@ impl Engine for CpuTimed {
     }
 }
 
-struct CpuTimedRun {
-    inner: Box<dyn Simulation>,
+struct CpuTimedRun<'a> {
+    inner: Box<dyn Simulation + 'a>,
     dt: f64,
     cpu: f64,
     spent: Arc<Mutex<Vec<(f64, f64)>>>,
 }
 
-impl CpuTimedRun {
+impl CpuTimedRun<'_> {
     fn timed<T>(&mut self, f: impl FnOnce(&mut dyn Simulation) -> T) -> T {
         let t0 = thread_cpu();
         let out = f(self.inner.as_mut());
@@ -190,7 +190,7 @@ impl CpuTimedRun {
     }
 }
 
-impl Simulation for CpuTimedRun {
+impl Simulation for CpuTimedRun<'_> {
     fn advance(&mut self, steps: u64) -> Result<(), EngineError> {
         self.timed(|s| s.advance(steps))
     }
@@ -208,7 +208,7 @@ impl Simulation for CpuTimedRun {
     }
 }
 
-impl Drop for CpuTimedRun {
+impl Drop for CpuTimedRun<'_> {
     fn drop(&mut self) {
         let mut spent = self.spent.lock().unwrap_or_else(|e| e.into_inner());
         spent.push((self.dt, self.cpu));

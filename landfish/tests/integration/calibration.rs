@@ -8,16 +8,10 @@ use crate::common::{landfish, stderr, stdout};
 /// seeds, four of each control kind, every physics engine at its defaults.
 /// A disagreement is allowed only where it persists at a quarter of the
 /// step (a finding: the engine's landfish differs from the paper's there);
-/// one that goes away is a false alarm, and fails this test, but for the
-/// one known and listed among the README's known limits, pinned here so
-/// that it cannot hide and a new one cannot join it.
+/// one that goes away is a false alarm, and fails this test. (Until closed
+/// loops were refined over windows restarted at the reference's state,
+/// MuJoCo's largest shadow window on `family-heading-1000017` was one.)
 const SUBSET: &str = "24";
-
-/// The known false alarm: MuJoCo's largest shadow window on
-/// `family-heading-1000017` (A = 1.6e4) extrapolates to 1.33e-2 against a
-/// limit of 6.7e-3, and falls by more than half at a quarter of the step.
-const KNOWN_FALSE_ALARMS: [(&str, &str, &str); 1] =
-    [("mujoco", "family-heading-1000017", "shadow_model_error")];
 
 #[test]
 fn the_validation_subset_has_no_false_alarm_and_resumes() {
@@ -61,22 +55,61 @@ fn the_validation_subset_has_no_false_alarm_and_resumes() {
                 (a[0].as_str().unwrap().to_string(), checks.join(","))
             })
             .collect();
-        let known: Vec<(String, String)> = KNOWN_FALSE_ALARMS
-            .iter()
-            .filter(|(engine, _, _)| *engine == name)
-            .map(|(_, scenario, check)| (scenario.to_string(), check.to_string()))
-            .collect();
-        assert_eq!(alarms, known, "{name}: {e}");
+        assert_eq!(alarms, [], "{name}: {e}");
         // As measured: the reference integrates all 24, and every engine
         // has a check it could fail on each.
         assert_eq!(e["scenarios"], 24, "{e}");
         assert_eq!(e["inconclusive"], 0, "{e}");
     }
-    // --strict turns any false alarm into exit 3.
+    // --strict fails on a false alarm only: none here, so it exits 0; with
+    // one engine's record turned into a disagreement that went away at a
+    // quarter of the step, the same summary exits 3 and names it.
     let mut strict = args.to_vec();
     strict.push("--strict");
     let o = landfish(&strict);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let alarmed = tempfile::tempdir().unwrap();
+    let records = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|f| f.unwrap().path())
+        .find(|p| p.extension().is_some_and(|x| x == "jsonl"))
+        .expect("the study's records");
+    let mut lines: Vec<String> = std::fs::read_to_string(&records)
+        .unwrap()
+        .lines()
+        .map(str::to_string)
+        .collect();
+    let mut first: serde_json::Value = serde_json::from_str(&lines[0]).unwrap();
+    let scenario = first["scenario"].as_str().unwrap().to_string();
+    let engine = &mut first["engines"][0];
+    engine["verdict"] = "disagrees".into();
+    engine["failed"] = serde_json::json!(["model_error"]);
+    engine["persists"] = false.into();
+    let alarm = (scenario, engine["engine"].as_str().unwrap().to_string());
+    lines[0] = first.to_string();
+    std::fs::write(
+        alarmed.path().join(records.file_name().unwrap()),
+        lines.join("\n") + "\n",
+    )
+    .unwrap();
+    let o = landfish(&[
+        "calibrate",
+        "--set",
+        "validation",
+        "--count",
+        SUBSET,
+        "--no-mutants",
+        "--summarize",
+        "--strict",
+        "--out",
+        alarmed.path().to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains(&format!("{} false alarms: {}", alarm.1, alarm.0)),
+        "{}",
+        stdout(&o)
+    );
     // A second run finds every seed done and runs none of them again.
     let again = landfish(&args);
     assert_eq!(again.status.code(), Some(0), "{}", stderr(&again));

@@ -113,7 +113,8 @@ fn a_run_from_the_file_matches_the_in_process_run() {
     let mut a = MujocoSimulation::new(&s, from_disk, &Default::default()).unwrap();
     let mut b = MujocoSimulation::new(&s, in_process, &Default::default()).unwrap();
     // The engine's own path (mujoco_model::MujocoEngine) builds the same text.
-    let mut c = models::Engine::start(&mujoco_model::MujocoEngine::default(), &s).unwrap();
+    let engine = mujoco_model::MujocoEngine::default();
+    let mut c = models::Engine::start(&engine, &s).unwrap();
     for _ in 0..50 {
         a.advance(100).unwrap();
         b.advance(100).unwrap();

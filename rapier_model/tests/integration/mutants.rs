@@ -2,8 +2,9 @@
 //! engines at their defaults pass every gate, and the same engines with one
 //! parameter 2 % off (`compare::mutant`) fail one, on every built-in and on
 //! random scenarios of every control kind. What catches the closed-loop
-//! mutants are the model-error gates (runs at dt/2 and dt/4), since
-//! pointwise agreement there cannot fail.
+//! mutants are the model-error gates (runs at dt, dt/2 and dt/4 over
+//! windows restarted at the reference's state), since pointwise agreement
+//! there cannot fail.
 
 use compare::gates::Quantity;
 use compare::mutant::{Mutant, Param};
@@ -85,26 +86,44 @@ fn two_percent_mutants_fail_on_every_builtin() {
 }
 
 /// The 2 % error of one sign rapier-impulse's correctness checks do not
-/// see on two-step-20s, pinned as measured (docs/results.md, "Detection
-/// power", and the known limits): b × 0.98 (caught from 2.3 %), whose
-/// other sign is caught at 0.03 %. The runs at dt, dt/2, dt/4 part after the
-/// switch. If one of them starts to be caught, the known limit is to be
-/// revisited.
+/// see on two-step-20s when the loop is refined over whole runs
+/// (`Steps::Halving`), pinned as measured: b × 0.98, whose other sign is
+/// caught at 0.03 %. The whole runs at dt, dt/2, dt/4 part after the
+/// switch. Refined over windows restarted at the reference's state (the
+/// default), the same mutant fails its model error hundreds of times over
+/// its limit.
 #[test]
-fn the_known_two_step_misses_still_agree() {
+fn the_two_step_miss_of_whole_runs_is_caught_over_restarted_windows() {
     let s = builtins()
         .into_iter()
         .find(|s| s.name == "two-step-20s")
         .expect("a built-in");
-    let known = [EngineUnderTest {
-        engine: Box::new(Mutant::new(
-            Box::new(RapierImpulseEngine::default()),
-            vec![(Param::B, 0.98)],
-            None,
-        )),
-        accuracy: IMPULSE_ACCURACY,
-    }];
-    assert_eq!(passing(&s, &known).len(), 1);
+    let known = || {
+        [EngineUnderTest {
+            engine: Box::new(Mutant::new(
+                Box::new(RapierImpulseEngine::default()),
+                vec![(Param::B, 0.98)],
+                None,
+            )),
+            accuracy: IMPULSE_ACCURACY,
+        }]
+    };
+    let whole = Settings {
+        steps: compare::Steps::Halving,
+        ..Settings::default()
+    };
+    let c = comparison::run(&s, &known(), &whole).expect("it runs");
+    assert_eq!(c.engines[0].verdict(), Verdict::Agrees);
+    let c = comparison::run(&s, &known(), &Settings::default()).expect("it runs");
+    let e = &c.engines[0];
+    assert_eq!(e.verdict(), Verdict::Disagrees);
+    let model = e
+        .gates
+        .iter()
+        .find(|g| g.quantity() == Quantity::ModelError)
+        .expect("a model-error check");
+    // Measured 812 × its limit.
+    assert!(model.exceeded() && model.ratio() > 100.0, "{model:?}");
 }
 
 /// On random scenarios of every control kind (locked, sine, heading,
