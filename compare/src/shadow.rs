@@ -125,7 +125,7 @@ pub fn shadow(
 /// that time on; the clock of the restarted scenario starts at 0.
 /// `scenario` must already replay the run's switches
 /// ([`Scenario::replaying`]).
-pub fn restart(scenario: &Scenario, start: &State, momenta: Momenta, end: f64) -> Scenario {
+pub(crate) fn restart(scenario: &Scenario, start: &State, momenta: Momenta, end: f64) -> Scenario {
     let t0 = start.t;
     Scenario {
         name: format!("{} from {t0} s", scenario.name),
@@ -154,7 +154,7 @@ pub(crate) fn median(sorted: &[f64]) -> f64 {
 }
 
 /// `window` as a whole number (≥ 1) of the scenario's samples.
-pub fn samples_per_window(scenario: &Scenario, window: f64) -> Result<usize, CompareError> {
+pub(crate) fn samples_per_window(scenario: &Scenario, window: f64) -> Result<usize, CompareError> {
     let ratio = window / scenario.sample;
     let n = ratio.round();
     if !(window.is_finite() && window > 0.0) || n < 1.0 || (ratio - n).abs() > 1e-9 * ratio {

@@ -11,9 +11,6 @@
 //!   with the reference like `landfish compare`;
 //! - `mujoco-variants`: the MuJoCo engine with other substeps, command rule
 //!   or integrator, beside rapier;
-//! - `restarted-windows`: each engine's model error from runs restarted at
-//!   the reference's state every window, a candidate closed-loop check
-//!   whose three steps cannot part;
 //! - `fit-coverage`: whether `landfish fit` recovers known mutants at
 //!   dt → 0 and its intervals cover them.
 
@@ -58,10 +55,6 @@ pub enum Measurement {
     /// Each engine's model error: its runs at dt, dt/2, dt/4 extrapolated to
     /// dt → 0 and compared with the reference.
     ModelError(ModelErrorArgs),
-    /// Each engine's model error from windows restarted at the reference's
-    /// own states: its runs at dt, dt/2, dt/4 over each window, from the
-    /// same state at every step, extrapolated to dt → 0.
-    RestartedWindows(ModelErrorArgs),
     /// The MuJoCo engine with other substeps, command rule or integrator,
     /// beside rapier, against the reference.
     MujocoVariants(MujocoVariantsArgs),
@@ -148,7 +141,6 @@ pub fn run(args: &MeasureArgs) -> Result<(), CliError> {
         Measurement::Sensitivity(a) => sensitivity(a),
         Measurement::RapierVariants(a) => rapier_variants(a),
         Measurement::ModelError(a) => model_error(a),
-        Measurement::RestartedWindows(a) => restarted_windows(a),
         Measurement::MujocoVariants(a) => mujoco_variants(a),
         Measurement::FitCoverage(a) => fit_coverage::run(a),
     }
@@ -300,97 +292,6 @@ fn rapier_variants(args: &RapierVariantsArgs) -> Result<(), CliError> {
         }
         let result = compare::comparison::run(&scenario, &engines, &compare::Settings::default())?;
         print!("{}", compare_command::text(&result));
-    }
-    Ok(())
-}
-
-/// The engine's runs over windows of [`compare::shadow::DEFAULT_WINDOW`],
-/// each started from the reference's state at the window's start, at dt,
-/// dt/2 and dt/4: the three levels start every window from the same state,
-/// so they cannot part however much the loop amplifies a change.
-fn restarted_windows(args: &ModelErrorArgs) -> Result<(), CliError> {
-    let engines = landfish::engines::selected(args.engines.as_deref())?;
-    println!(
-        "scenario engine ratio asymptotic step_error model_error uncertainty limit value/limit"
-    );
-    for scenario in scenarios(&args.scenarios)? {
-        let reference = compare::reference::run(&scenario)?;
-        let replay = scenario.replaying(&reference.switches);
-        let per_window = (compare::shadow::DEFAULT_WINDOW / scenario.sample).round() as usize;
-        'engines: for e in &engines {
-            let engine = e.engine.as_ref();
-            let mut runs = Vec::new();
-            for divisor in [1.0, 2.0, 4.0] {
-                let s = compare::extrapolation::at(&replay, scenario.dt / divisor)?;
-                let refs = &reference.samples;
-                let mut samples = Vec::with_capacity(refs.len());
-                let mut k = 0;
-                while k + 1 < refs.len() {
-                    let end = (k + per_window).min(refs.len() - 1);
-                    let start = &refs[k];
-                    let mut w = compare::shadow::restart(
-                        &s,
-                        &start.state,
-                        start.momenta,
-                        refs[end].state.t,
-                    );
-                    w.control = w.control.within(w.duration, w.dt);
-                    let run = match models::run(engine, &w) {
-                        Ok(run) => run,
-                        Err(e) => {
-                            println!(
-                                "{} {} failed at {:.2} s + {e}",
-                                scenario.name,
-                                engine.name(),
-                                start.state.t
-                            );
-                            continue 'engines;
-                        }
-                    };
-                    for (i, mut sample) in run.samples.into_iter().enumerate() {
-                        if i == 0 && k > 0 {
-                            continue;
-                        }
-                        sample.state.t += start.state.t;
-                        samples.push(sample);
-                    }
-                    k = end;
-                }
-                runs.push(models::Trajectory {
-                    engine: engine.name().to_string(),
-                    scenario: scenario.name.clone(),
-                    samples,
-                    switches: reference.switches.clone(),
-                });
-            }
-            let m = compare::extrapolation::model_error(
-                compare::extrapolation::Levels::HALVING,
-                [&runs[0], &runs[1], &runs[2]],
-                &reference,
-                args.order,
-            );
-            // The limit the model-error check sets on a trajectory, without
-            // the closed loop's amplification: every window starts on the
-            // reference.
-            let stated = e.accuracy.convergence.map_or(0.0, |c| c.model_error.limit);
-            let limit = stated
-                + compare::gates::EXTRAPOLATION_MARGIN * m.uncertainty
-                + compare::gates::EXTRAPOLATION_RESOLUTION * m.step_error;
-            println!(
-                "{} {} {:.3} {} {:.3e} {} {:.3e} {:.3e} {}",
-                scenario.name,
-                engine.name(),
-                m.ratio,
-                m.asymptotic,
-                m.step_error,
-                m.model_error
-                    .map_or("-".to_string(), |v| format!("{v:.3e}")),
-                m.uncertainty,
-                limit,
-                m.model_error
-                    .map_or("-".to_string(), |v| format!("{:.3}", v / limit)),
-            );
-        }
     }
     Ok(())
 }
