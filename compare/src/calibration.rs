@@ -65,11 +65,18 @@ pub struct Record {
     pub reference_failure: Option<String>,
     pub engines: Vec<EngineRecord>,
     /// The steps every comparison was refined with (records written before
-    /// the choice existed were refined by halving).
-    #[serde(default)]
+    /// the choice existed were refined by halving, whatever the default is
+    /// now).
+    #[serde(default = "refined_by_halving")]
     pub steps: Steps,
     /// Wall time of the scenario's whole evaluation (s).
     pub wall_time: f64,
+}
+
+/// What a record written before the refinement was a choice was refined
+/// with.
+fn refined_by_halving() -> Steps {
+    Steps::Halving
 }
 
 /// One engine on one scenario: at its defaults, then its mutants.

@@ -90,8 +90,9 @@ pub struct Settings {
     /// Also run each engine that states its convergence at two more steps,
     /// for the model-error gates.
     pub refine: bool,
-    /// Which two steps: dt/2 and dt/4 (7× the engine's run time), or
-    /// coarser ones where they serve.
+    /// Which runs ([`Steps`]): dt/2 and dt/4 (7× the engine's run time),
+    /// in closed loop by default over restarted windows (8×), or coarser
+    /// steps where they serve.
     pub steps: Steps,
     /// Where the runs are kept while they are measured.
     pub storage: Storage,
@@ -163,8 +164,8 @@ impl Context {
     }
 
     /// [`Context::judge`], where the gates judged on the run at dt alone
-    /// settle the outcome when `settled` says so of them: then the runs at
-    /// dt/2 and dt/4 (six times the run's cost) are not made, and the
+    /// settle the outcome when `settled` says so of them: then the
+    /// refinement's runs (six or seven times the run's cost) are not made, and the
     /// outcome has no refinement and none of its gates. For a search that
     /// needs only whether some gate fails.
     pub fn judge_unless(

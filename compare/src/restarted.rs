@@ -33,8 +33,11 @@ pub struct Restarted<'a> {
     /// The reference's sample at each window's start, in order; the first
     /// at t = 0.
     starts: Vec<Sample>,
-    /// The reference's switches (the scenario replays them).
+    /// The reference's switches (the scenario replays them), in steps of
+    /// `reference_dt`.
     switches: Vec<Switch>,
+    /// The step (s) the reference's switches count in: the scenario's.
+    reference_dt: f64,
     /// The window (s).
     window: f64,
 }
@@ -52,12 +55,14 @@ impl<'a> Restarted<'a> {
         let starts = reference
             .samples()
             .step_by(per_window)
-            .take_while(|s| s.state.t < scenario.duration - 0.5 * scenario.sample)
+            // A last sample shorter than the others still gets its window.
+            .take_while(|s| s.state.t < scenario.duration - 0.5 * scenario.dt)
             .collect();
         Ok(Restarted {
             engine,
             starts,
             switches: reference.switches().to_vec(),
+            reference_dt: scenario.dt,
             window,
         })
     }
@@ -172,9 +177,18 @@ impl Simulation for Windows<'_> {
         self.inner().hinge_torque()
     }
 
-    /// The reference's switches, which every window replays.
+    /// The reference's switches, which every window replays, in steps of
+    /// this run's dt.
     fn switches(&self) -> Vec<Switch> {
-        self.restarted.switches.clone()
+        let per_step = self.restarted.reference_dt / self.scenario.dt;
+        self.restarted
+            .switches
+            .iter()
+            .map(|s| Switch {
+                step: (s.step as f64 * per_step).round() as u64,
+                ..*s
+            })
+            .collect()
     }
 
     fn hinge_error(&self) -> f64 {
@@ -188,16 +202,16 @@ mod tests {
 
     #[test]
     fn the_reference_restarted_on_itself_is_itself() {
-        // RK4 at rounding level, restarted every second on the reference's
-        // state: every sample is the reference's to the two integrators'
-        // difference, and the windows' ends land on the sample grid.
+        // RK4 at rounding level, restarted every 0.7 s on the reference's
+        // state, at dt and dt/2: every sample is the reference's to the two
+        // integrators' difference, the windows' ends land on the sample
+        // grid, the switch at 20 s falls inside a window (19.6–20.3 s), and
+        // a last sample shorter than the others gets its window.
         let mut s = models::builtin("two-step-20s").expect("a built-in");
-        s.duration = 22.5;
+        s.duration = 22.505;
         let reference = crate::reference::run(&s).expect("the reference runs");
         let engine = analytic::Rk4Engine;
-        let restarted = Restarted::new(&engine, &s, &reference, 1.0).expect("whole samples");
-        let run = models::run(&restarted, &restarted.replaying(&s)).expect("it runs");
-        assert_eq!(run.samples.len(), reference.samples.len());
+        let restarted = Restarted::new(&engine, &s, &reference, 0.7).expect("whole samples");
         let whole = models::run(&engine, &s).expect("it runs");
         let worst = |r: &models::Trajectory| {
             r.samples
@@ -211,11 +225,24 @@ mod tests {
                 })
                 .fold(0.0, f64::max)
         };
-        // Restarted, RK4's error grows over one second only; over the whole
-        // run (across the switch at 20 s, A ≈ 3.5e4) it grows over all 22.5.
-        let (restarted, whole) = (worst(&run), worst(&whole));
-        assert!(restarted < 1e-9, "{restarted:e}");
-        assert!(restarted < whole, "{restarted:e} against {whole:e}");
-        assert_eq!(run.switches, reference.switches);
+        let whole = worst(&whole);
+        for divisor in [1.0, 2.0] {
+            let at =
+                crate::extrapolation::at(&restarted.replaying(&s), s.dt / divisor).expect("valid");
+            let run = models::run(&restarted, &at).expect("it runs");
+            assert_eq!(run.samples.len(), reference.samples.len());
+            // Restarted, RK4's error grows over one window only; over the
+            // whole run (across the switch, A ≈ 3.5e4) over all 22.5 s.
+            let restarted = worst(&run);
+            assert!(restarted < 1e-9, "{restarted:e}");
+            assert!(restarted < whole, "{restarted:e} against {whole:e}");
+            // The switch where the reference took it, counted in this run's
+            // steps.
+            let times = |r: &models::Trajectory, dt: f64| -> Vec<f64> {
+                r.switches.iter().map(|w| w.time(dt)).collect()
+            };
+            assert_eq!(times(&run, at.dt), times(&reference, s.dt));
+            assert_eq!(run.switches.len(), 1);
+        }
     }
 }

@@ -94,7 +94,12 @@ pub fn line(outcome: &EngineOutcome, scenario: &str) -> String {
         }
         Verdict::RunFailed => unreachable!("a failed run has a failure"),
     };
-    let mut out = format!("{name}: {head} — {} checks judged", counts.judged);
+    let checks = if counts.judged == 1 {
+        "check"
+    } else {
+        "checks"
+    };
+    let mut out = format!("{name}: {head} — {} {checks} judged", counts.judged);
     let failed: Vec<&&GateResult> = binding.iter().filter(|g| g.exceeded()).collect();
     if !failed.is_empty() {
         let list: Vec<String> = failed

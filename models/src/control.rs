@@ -229,9 +229,11 @@ impl Control {
     }
 
     /// This controller over a run of `duration` s: a two-step stage that
-    /// ends at or after the run's end (within half a step `dt`) becomes the
-    /// last, so that a window cut out of a longer run is a valid scenario
-    /// of its own, whose stages all run.
+    /// ends at a fixed time at or after the run's end (within half a step
+    /// `dt`) becomes the last, so that a window cut out of a longer run
+    /// whose switches are fixed ([`Control::with_switch_times`]) is a valid
+    /// scenario of its own, whose stages all run. A stage that ends when
+    /// settled is left as it is.
     pub fn within(&self, duration: f64, dt: f64) -> Control {
         match self {
             Control::TwoStep { stages } => {

@@ -128,7 +128,9 @@ fn run_scenario(
 /// against the reference on `scenario`: the same metrics and gates as
 /// `landfish compare --json` and the report's `metrics.json`, as a dict.
 /// `window` is the shadow window (s); `refine=False` skips the runs at
-/// dt/2 and dt/4 that separate model error from step error;
+/// dt/2 and dt/4 that separate model error from step error (in closed
+/// loop, as `compare`'s default, made over windows restarted at the
+/// reference's state);
 /// `hold_accuracy=True` holds each engine to the accuracy it states at this
 /// dt (`--hold-accuracy`). A verdict that is not "agrees" is a result
 /// (each engine's `verdict` and `summary`), not an exception. The GIL

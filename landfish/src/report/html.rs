@@ -205,10 +205,11 @@ fn summary_section(h: &mut String, results: &Results) {
 
 fn gates_section(h: &mut String, results: &Results) {
     h.push_str("<h2>Gates</h2>\n<p>Each engine states its measured accuracy in its own crate; one policy \
-                (<code>compare/src/gates.rs</code>) turns it into limits. Closed-loop limits are scaled by the \
-                scenario's measured amplification A of a change of θ0. Correctness checks (model error, shadow \
-                windows and outcomes extrapolated to dt → 0 from the engine's own runs at dt, dt/2, dt/4) decide \
-                the verdict; the accuracy figures at this dt are held against what the engine states of itself but \
+                (<code>compare/src/gates.rs</code>) turns it into limits. Closed-loop agreement limits are scaled by the \
+                scenario's measured amplification A of a change of θ0. Correctness checks (model error and shadow \
+                windows extrapolated to dt → 0 from the engine's own runs at dt, dt/2, dt/4; in closed loop those runs \
+                are restarted at the reference's state every window, so that the loop cannot part them, and the \
+                outcomes of whole runs are not judged) decide the verdict; the accuracy figures at this dt are held against what the engine states of itself but \
                 decide nothing. A check that cannot be made (outside the asymptotic range, a limit beyond the \
                 range the reference sweeps) is <em>not judged</em>, never counted as a pass.</p>\n<table><tr><th>scenario</th>");
     let engines: Vec<String> = results

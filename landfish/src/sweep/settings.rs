@@ -40,9 +40,12 @@ impl Contexts {
     }
 }
 
-/// How a settings map compares: the comparison's defaults, refined at dt/2
-/// and dt/4 (the calibrated plan), the runs kept in memory so that their
-/// creep can be read.
+/// How a settings map compares: the comparison's defaults but for the
+/// refinement, which is over whole runs at dt/2 and dt/4 in closed loop too
+/// (`compare --refinement halving`), the runs kept in memory so that their
+/// creep can be read; `compare`'s default refines a closed loop over
+/// restarted windows instead, so a closed-loop cell's model-error verdict
+/// may differ from it.
 fn settings() -> Settings {
     Settings {
         refine: true,

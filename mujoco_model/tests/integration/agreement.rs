@@ -223,3 +223,46 @@ fn random_sine_gaits_agree_within_the_stated_accuracy_at_quarter_dt() {
         );
     }
 }
+
+/// MuJoCo's model error over windows restarted at the reference's state on
+/// the closed-loop built-ins, as a fraction of its limit (the model error
+/// it states from the open-loop built-ins + 3 × the extrapolation's
+/// uncertainty + 1e-3 × the step error), pinned as measured (±[`BAND`]):
+/// 0.376 (heading-k5), 0.604 (heading-k10), 0.964 (two-step-20s) and 1.045
+/// (two-step). On `two-step` its soft wheel departs from the paper's wheel
+/// by more than it states: 1.30e-4 with an uncertainty of 5.6e-6, so the
+/// excess stays as dt → 0 (a finding, and a known limit).
+#[test]
+fn closed_loop_model_error_over_restarted_windows_as_measured() {
+    let measured = [
+        ("heading-k5", 0.3757),
+        ("heading-k10", 0.6039),
+        ("two-step", 1.0449),
+        ("two-step-20s", 0.9644),
+    ];
+    for (name, ratio) in measured {
+        let engines = [compare::EngineUnderTest {
+            engine: Box::new(mujoco_model::MujocoEngine::default()),
+            accuracy: mujoco_model::ACCURACY,
+        }];
+        let c = compare::comparison::run(&builtin(name), &engines, &compare::Settings::default())
+            .expect("runs");
+        let e = &c.engines[0];
+        let r = e.refinement.as_ref().expect("refined");
+        assert_eq!(r.restarted_windows, Some(compare::shadow::DEFAULT_WINDOW));
+        assert!(r.trajectory.asymptotic, "{name}: {:?}", r.trajectory);
+        let g = e
+            .gates
+            .iter()
+            .find(|g| g.quantity() == compare::gates::Quantity::ModelError)
+            .expect("a model-error check");
+        assert!(g.judged(), "{name}: {g:?}");
+        assert_at_measured(name, g.ratio(), ratio);
+        let expected = if g.exceeded() {
+            compare::Verdict::Disagrees
+        } else {
+            compare::Verdict::Agrees
+        };
+        assert_eq!(e.verdict(), expected, "{name}");
+    }
+}

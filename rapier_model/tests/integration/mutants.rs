@@ -71,12 +71,10 @@ fn both_engines_pass_every_gate_on_every_builtin() {
     }
 }
 
-/// Measured at dt = 1e-3: every 2 % mutant fails on every built-in.
-/// rapier-impulse's mutant of i_t on two-step-20s escapes the largest
-/// window's extrapolation (its runs at dt, dt/2, dt/4 part, the largest
-/// window moves, the ratio is −8.4 and the uncertainty 2.75e-2 covers its
-/// model error) and is caught by the median window's: 3.14e-3 against a
-/// limit of 9.3e-5.
+/// Measured at dt = 1e-3: every 2 % mutant fails on every built-in. (With
+/// whole runs, rapier-impulse's mutant of i_t on two-step-20s escaped the
+/// largest window's extrapolation, its runs at dt, dt/2, dt/4 parting, and
+/// was caught by the median window's alone.)
 #[test]
 fn two_percent_mutants_fail_on_every_builtin() {
     for s in builtins() {
