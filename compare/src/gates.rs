@@ -792,11 +792,8 @@ fn position(g: &Gate, scenario: &Scenario, e: &Evidence) -> Measurement {
 }
 
 fn model_error(g: &Gate, scenario: &Scenario, e: &Evidence) -> Measurement {
-    let m = &e
-        .refinement
-        .expect("judged only with a refinement")
-        .trajectory;
     let refinement = e.refinement.expect("judged only with a refinement");
+    let m = &refinement.trajectory;
     let mut basis = g.bound.basis.to_string();
     // Restarted at the reference's state every window, the runs are
     // amplified over one window only, not over the loop's whole run.
