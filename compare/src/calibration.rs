@@ -129,6 +129,10 @@ pub struct MutantRecord {
     /// Its verdict, where judged.
     pub verdict: Option<Verdict>,
     pub caught_by: Option<Quantity>,
+    /// Caught on the unmutated engine's refinement ([`crate::borrowed`]),
+    /// at one run of the mutant (records written before it existed: not).
+    #[serde(default)]
+    pub borrowed: bool,
 }
 
 /// What the study does per scenario.
@@ -187,6 +191,7 @@ pub fn study(seed: u64, subjects: &[Subject], plan: Plan) -> Result<Record, Comp
                 if drawn.subject == index {
                     engine.mutants.push(mutant(
                         &context,
+                        &outcome,
                         subject,
                         &settings,
                         size,
@@ -302,6 +307,7 @@ fn persists(
 
 fn mutant(
     context: &Context,
+    unmutated: &EngineOutcome,
     subject: &Subject,
     settings: &Settings,
     size: f64,
@@ -321,6 +327,7 @@ fn mutant(
         detected: None,
         verdict: None,
         caught_by: None,
+        borrowed: false,
     };
     if !record.sensitive {
         return Ok(record);
@@ -335,7 +342,11 @@ fn mutant(
     };
     let settled =
         |gates: &[crate::gates::GateResult]| gates.iter().any(|g| g.binding() && g.exceeded());
-    let outcome = context.judge_unless(&under_test, settings, &settled)?;
+    let outcome = context.judge_mutant(&under_test, unmutated, settings, &settled)?;
+    record.borrowed = outcome
+        .refinement
+        .as_ref()
+        .is_some_and(|r| r.borrowed.is_some());
     let verdict = outcome.verdict();
     record.verdict = Some(verdict);
     record.detected = Some(matches!(verdict, Verdict::Disagrees | Verdict::RunFailed));

@@ -8,6 +8,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::amplification::amplification;
+use crate::borrowed::{self, LevelRuns};
 use crate::error::CompareError;
 use crate::extrapolation::{self, Levels, Scalar};
 use crate::gates::{
@@ -50,6 +51,11 @@ pub struct EngineOutcome {
     /// a comparison's memory stays that of the runs it is measuring.
     #[serde(skip)]
     pub finer: Vec<FinerRun>,
+    /// The runs the refinement was made from, for a mutant of the engine
+    /// to borrow ([`crate::borrowed`]); `None` where none was made or the
+    /// refinement was itself borrowed.
+    #[serde(skip)]
+    pub levels: Option<LevelRuns>,
 }
 
 /// One of an engine's runs at a finer step than the scenario's.
@@ -182,6 +188,33 @@ impl Context {
             &self.facts,
             settings,
             settled,
+            None,
+        )
+    }
+
+    /// A mutant of the engine whose outcome is `unmutated`, judged like
+    /// [`Context::judge_unless`] but first on the unmutated engine's
+    /// refinement ([`crate::borrowed`]), where it has one: one run of the
+    /// mutant (two in closed loop over restarted windows) instead of a
+    /// refinement's seven or eight. A mutant that fails there is caught;
+    /// one that passes is judged on its own runs, so that only a failure
+    /// is ever taken from borrowed runs.
+    pub fn judge_mutant(
+        &self,
+        mutant: &EngineUnderTest,
+        unmutated: &EngineOutcome,
+        settings: &Settings,
+        settled: &dyn Fn(&[GateResult]) -> bool,
+    ) -> Result<EngineOutcome, CompareError> {
+        outcome(
+            mutant,
+            &self.scenario,
+            &self.reference,
+            self.amplification,
+            &self.facts,
+            settings,
+            settled,
+            unmutated.levels.as_ref(),
         )
     }
 }
@@ -253,6 +286,9 @@ pub fn run(
     })
 }
 
+/// `borrow`: the unmutated engine's runs, for a mutant to be judged on
+/// first ([`Context::judge_mutant`]).
+#[allow(clippy::too_many_arguments)]
 fn outcome(
     under_test: &EngineUnderTest,
     scenario: &Scenario,
@@ -261,6 +297,7 @@ fn outcome(
     facts: &ReferenceFacts,
     settings: &Settings,
     settled: &dyn Fn(&[GateResult]) -> bool,
+    borrow: Option<&LevelRuns>,
 ) -> Result<EngineOutcome, CompareError> {
     let engine = under_test.engine.as_ref();
     let run = metrics::timed_run(engine, scenario, settings.storage)?;
@@ -285,23 +322,43 @@ fn outcome(
             settings.policy,
         ))
     };
-    let (refinement, finer) = match (settings.refine, under_test.accuracy.convergence) {
-        (true, Some(_)) if at_dt_alone() => (None, Vec::new()),
-        (true, Some(c)) => {
-            match refine(&Refining {
-                engine,
-                scenario,
-                base: &trajectory,
-                reference,
-                base_shadow: &shadow,
-                order: c.order,
-                settings,
-            })? {
-                Ok((r, finer)) => (Some(r), finer),
-                Err(e) => return Ok(failed(engine, format!("at a finer step: {e}"))),
+    let refining = |order| Refining {
+        engine,
+        scenario,
+        base: &trajectory,
+        reference,
+        base_shadow: &shadow,
+        order,
+        settings,
+    };
+    let caught = |refinement: &Refinement| {
+        let evidence = Evidence {
+            metrics: &m,
+            amplification,
+            reference: facts,
+            refinement: Some(refinement),
+        };
+        gates::evaluate(&under_test.accuracy, scenario, &evidence, settings.policy)
+            .iter()
+            .any(|g| g.binding() && g.exceeded())
+    };
+    let borrowed = match (settings.refine, under_test.accuracy.convergence, borrow) {
+        (true, Some(c), Some(levels)) if !at_dt_alone() => {
+            match borrow_refinement(&refining(c.order), levels, &shadow)? {
+                Ok(r) => caught(&r).then_some(r),
+                Err(e) => return Ok(failed(engine, e.to_string())),
             }
         }
-        _ => (None, Vec::new()),
+        _ => None,
+    };
+    let (refinement, finer, levels) = match (settings.refine, under_test.accuracy.convergence) {
+        _ if borrowed.is_some() => (borrowed, Vec::new(), None),
+        (true, Some(_)) if at_dt_alone() => (None, Vec::new(), None),
+        (true, Some(c)) => match refine(&refining(c.order))? {
+            Ok(r) => (Some(r.refinement), r.finer, Some(r.levels)),
+            Err(e) => return Ok(failed(engine, format!("at a finer step: {e}"))),
+        },
+        _ => (None, Vec::new(), None),
     };
     trajectory.check()?;
     reference.check()?;
@@ -320,6 +377,7 @@ fn outcome(
         settings.policy,
     );
     outcome.finer = finer;
+    outcome.levels = levels;
     Ok(outcome)
 }
 
@@ -357,6 +415,7 @@ fn judged(
         trajectory: run.trajectory,
         shadow: Some(run.shadow),
         finer: Vec::new(),
+        levels: None,
     }
 }
 
@@ -370,6 +429,7 @@ fn failed(engine: &dyn Engine, failure: String) -> EngineOutcome {
         trajectory: None,
         shadow: None,
         finer: Vec::new(),
+        levels: None,
     }
 }
 
@@ -380,9 +440,7 @@ fn failed(engine: &dyn Engine, failure: String) -> EngineOutcome {
 /// why) in closed loop and where those are not in the asymptotic range,
 /// fail, or do not exist. The halving
 /// runs are returned too where they are in memory.
-fn refine(
-    run: &Refining,
-) -> Result<Result<(Refinement, Vec<FinerRun>), models::EngineError>, CompareError> {
+fn refine(run: &Refining) -> Result<Result<Refined, models::EngineError>, CompareError> {
     let (scenario, settings) = (run.scenario, run.settings);
     let at = |levels| refine_at(levels, run);
     let fallback = match settings.steps {
@@ -404,27 +462,40 @@ fn refine(
                 scenario.steps_per_sample()
             )),
             Some(levels) => match at(levels)? {
-                Ok((r, _)) if r.trajectory.asymptotic => return Ok(Ok((r, Vec::new()))),
-                Ok((r, _)) => Some(format!(
+                Ok(r) if r.refinement.trajectory.asymptotic => {
+                    return Ok(Ok(Refined {
+                        finer: Vec::new(),
+                        ..r
+                    }))
+                }
+                Ok(r) => Some(format!(
                     "the runs at {} are not in the asymptotic range (ratio {:.2})",
                     levels.names(),
-                    r.trajectory.ratio
+                    r.refinement.trajectory.ratio
                 )),
                 Err(e) => Some(format!("a run at {} failed: {e}", levels.names())),
             },
         },
     };
-    Ok(at(Levels::HALVING)?.map(|(mut r, finer)| {
-        r.fallback = fallback;
-        (r, finer)
+    Ok(at(Levels::HALVING)?.map(|mut r| {
+        r.refinement.fallback = fallback;
+        r
     }))
+}
+
+/// A refinement, the runs it was made from and, where they are whole runs
+/// at dt/2 and dt/4 in memory, those for a convergence study.
+struct Refined {
+    refinement: Refinement,
+    finer: Vec<FinerRun>,
+    levels: LevelRuns,
 }
 
 /// An engine's run at dt, to be refined.
 struct Refining<'a> {
     engine: &'a dyn Engine,
     scenario: &'a Scenario,
-    base: &'a dyn Recorded,
+    base: &'a Kept,
     reference: &'a dyn Recorded,
     base_shadow: &'a Shadow,
     order: u32,
@@ -435,7 +506,7 @@ struct Refining<'a> {
 fn refine_at(
     levels: Levels,
     run: &Refining,
-) -> Result<Result<(Refinement, Vec<FinerRun>), models::EngineError>, CompareError> {
+) -> Result<Result<Refined, models::EngineError>, CompareError> {
     let Refining {
         engine,
         scenario,
@@ -466,7 +537,7 @@ fn refine_at(
     let shadow_a = shadow::shadow(first, &a, settings.window)?;
     let shadow_b = shadow::shadow(second, &b, settings.window)?;
     // The runs and their shadows in the levels' order, coarse to fine.
-    let mut runs: [&dyn Recorded; 3] = [base; 3];
+    let mut runs: [&dyn Recorded; 3] = [base as &dyn Recorded; 3];
     let mut shadows: [&Shadow; 3] = [base_shadow; 3];
     runs[others[0]] = &a;
     runs[others[1]] = &b;
@@ -503,25 +574,33 @@ fn refine_at(
         outcomes,
         fallback: None,
         restarted_windows: None,
+        borrowed: None,
     };
     a.check()?;
     b.check()?;
-    let finer = match (levels == Levels::HALVING, settings.storage, a, b) {
+    let finer = match (levels == Levels::HALVING, settings.storage, &a, &b) {
         (true, Storage::Memory, Kept::Memory(h), Kept::Memory(q)) => vec![
             FinerRun {
                 scenario: scenarios[1].clone(),
-                trajectory: h,
+                trajectory: h.clone(),
                 wall_time: a_run.wall_time,
             },
             FinerRun {
                 scenario: scenarios[2].clone(),
-                trajectory: q,
+                trajectory: q.clone(),
                 wall_time: b_run.wall_time,
             },
         ],
         _ => Vec::new(),
     };
-    Ok(Ok((refinement, finer)))
+    let mut kept = [base.clone(), base.clone(), base.clone()];
+    kept[others[0]] = a;
+    kept[others[1]] = b;
+    Ok(Ok(Refined {
+        refinement,
+        finer,
+        levels: LevelRuns { levels, runs: kept },
+    }))
 }
 
 /// The refinement of a closed loop from the engine's runs at dt, dt/2 and
@@ -529,9 +608,7 @@ fn refine_at(
 /// ([`crate::restarted`]): the trajectory's model error over them and their
 /// windows' largest and median error, extrapolated. The restarted runs have
 /// no outcome of a whole run, so none is refined.
-fn refine_restarted(
-    run: &Refining,
-) -> Result<Result<(Refinement, Vec<FinerRun>), models::EngineError>, CompareError> {
+fn refine_restarted(run: &Refining) -> Result<Result<Refined, models::EngineError>, CompareError> {
     let Refining {
         engine,
         scenario,
@@ -574,17 +651,73 @@ fn refine_restarted(
     for r in &runs {
         r.check()?;
     }
-    Ok(Ok((
-        Refinement {
+    Ok(Ok(Refined {
+        refinement: Refinement {
             trajectory,
             shadow: Scalar::new(levels, windows.each_ref().map(|w| w.0), order),
             shadow_median: Scalar::new(levels, windows.map(|w| w.1), order),
             outcomes: Vec::new(),
             fallback: None,
             restarted_windows: Some(settings.window),
+            borrowed: None,
         },
-        Vec::new(),
-    )))
+        finer: Vec::new(),
+        levels: LevelRuns { levels, runs },
+    }))
+}
+
+/// A mutant's refinement borrowed from the unmutated engine's runs
+/// (`unmutated`, [`crate::borrowed`]): its trajectory's model error from
+/// its own run at dt — whole, or over the same windows restarted at the
+/// reference's state, the one run made here — and the unmutated runs' step
+/// correction, the uncertainty widened by what borrowing leaves out. Its
+/// largest and median window errors are the mutant's at dt, shown at every
+/// level and not judged; no outcome is refined.
+fn borrow_refinement(
+    run: &Refining,
+    unmutated: &LevelRuns,
+    shadow_at_dt: &Shadow,
+) -> Result<Result<Refinement, models::EngineError>, CompareError> {
+    let Refining {
+        engine,
+        scenario,
+        base,
+        reference,
+        order,
+        settings,
+        ..
+    } = *run;
+    let levels = unmutated.levels;
+    let restarted_at_dt;
+    let (at_dt, windows): (&dyn Recorded, _) = match (settings.steps, Kind::of(scenario)) {
+        (Steps::Windows, Kind::ClosedLoop) => {
+            let restarted = Restarted::new(engine, scenario, reference, settings.window)?;
+            let replaying = restarted.replaying(scenario);
+            match metrics::timed_run(&restarted, &replaying, settings.storage)?.result {
+                Ok(r) => restarted_at_dt = r,
+                Err(e) => return Ok(Err(restarted_failure(e, settings.window))),
+            }
+            (&restarted_at_dt, Some(settings.window))
+        }
+        _ => (base as &dyn Recorded, None),
+    };
+    let (trajectory, borrowed) = borrowed::widened(unmutated, at_dt, reference, order);
+    let at_dt_windows = match windows {
+        Some(w) => {
+            let per_window = crate::shadow::samples_per_window(scenario, w)?;
+            window_errors(at_dt, reference, per_window)
+        }
+        None => (shadow_at_dt.max, shadow_at_dt.median),
+    };
+    Ok(Ok(Refinement {
+        trajectory,
+        shadow: Scalar::new(levels, [at_dt_windows.0; 3], order),
+        shadow_median: Scalar::new(levels, [at_dt_windows.1; 3], order),
+        outcomes: Vec::new(),
+        fallback: None,
+        restarted_windows: windows,
+        borrowed: Some(borrowed),
+    }))
 }
 
 /// A restarted run's failure, saying that it was in a window started at

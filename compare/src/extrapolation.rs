@@ -286,6 +286,25 @@ pub fn model_error(
     }
 }
 
+/// max |q(dt) − q*| over J_LT, J_RW, θ: how far the extrapolation moves
+/// the run at dt (its step error, as far as the levels can tell).
+pub fn step_correction(levels: Levels, runs: [&dyn Recorded; 3], order: u32) -> f64 {
+    let (estimate, _) = levels.pairs();
+    let weight = levels.weight(estimate, order);
+    let at_dt = levels.at_dt();
+    let mut correction = Differences::default();
+    let rows = runs[0]
+        .samples()
+        .zip(runs[1].samples())
+        .zip(runs[2].samples());
+    for ((a, b), c) in rows {
+        let q = [a, b, c];
+        let star = extrapolate(&q[estimate.0], &q[estimate.1], weight);
+        correction.push(&q[at_dt], &star);
+    }
+    correction.momentum_heading()
+}
+
 /// The scenario at step `dt`, sampled as before.
 pub fn at(scenario: &Scenario, dt: f64) -> Result<Scenario, CompareError> {
     let s = Scenario {

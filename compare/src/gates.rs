@@ -479,6 +479,12 @@ pub struct Refinement {
     /// by the loop, and no outcome of a whole run is refined. `None` where
     /// the runs are whole.
     pub restarted_windows: Option<f64>,
+    /// Where the refinement is a mutant's borrowed from its unmutated
+    /// engine's runs ([`crate::borrowed`]): only its trajectory's model
+    /// error is judged. In no output: only the failures of mutants whose
+    /// comparisons are not written carry one.
+    #[serde(skip)]
+    pub borrowed: Option<crate::borrowed::Borrowed>,
 }
 
 /// What a run offers the gates beyond its metrics.
@@ -514,6 +520,10 @@ fn belongs(g: &Gate, scenario: &Scenario, relative_agreement: bool) -> bool {
         _ => true,
     }
 }
+
+/// Why a mutant's shadow windows and outcomes are not judged on a refinement
+/// borrowed from its unmutated engine.
+const BORROWED: &str = "refined on the unmutated engine's runs, which are not the mutant's windows or outcomes (judged on the mutant's own runs where nothing else fails)";
 
 /// Why a check that belongs cannot be made on this run, if it cannot.
 fn why_not(g: &Gate, scenario: &Scenario, e: &Evidence, accuracy: &Accuracy) -> Option<String> {
@@ -551,11 +561,19 @@ fn why_not(g: &Gate, scenario: &Scenario, e: &Evidence, accuracy: &Accuracy) -> 
         Quantity::FinalHeadingError if !e.reference.settles => {
             Some("the reference does not end settled".to_string())
         }
-        Quantity::ModelError | Quantity::ShadowModelError | Quantity::ShadowMedianModelError => {
-            no_refinement()
+        Quantity::ModelError => no_refinement(),
+        Quantity::ShadowModelError | Quantity::ShadowMedianModelError => {
+            no_refinement().or_else(|| {
+                e.refinement
+                    .and_then(|r| r.borrowed)
+                    .map(|_| BORROWED.to_string())
+            })
         }
         q if OUTCOMES.contains(&q) => no_refinement().or_else(|| {
             let r = e.refinement.expect("checked above");
+            if r.borrowed.is_some() {
+                return Some(BORROWED.to_string());
+            }
             if r.restarted_windows.is_some() {
                 return Some(
                     "refined over windows restarted at the reference's state, which have no outcome of a whole run"
@@ -814,6 +832,14 @@ fn model_error(g: &Gate, scenario: &Scenario, e: &Evidence) -> Measurement {
         stated + EXTRAPOLATION_MARGIN * m.uncertainty + EXTRAPOLATION_RESOLUTION * m.step_error;
     if let Some(why) = &e.refinement.expect("checked above").fallback {
         basis.push_str(&format!("; refined at dt/2 and dt/4: {why}"));
+    }
+    if let Some(b) = &refinement.borrowed {
+        basis.push_str(&format!(
+            "; the mutant's run at dt refined on the unmutated engine's runs, the uncertainty including {} × its relative effect {:.2e} × their step correction {:.2e}",
+            crate::borrowed::SPREAD,
+            b.relative_effect,
+            b.step_correction
+        ));
     }
     match m.model_error {
         Some(v) => Measurement {

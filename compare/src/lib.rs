@@ -49,6 +49,7 @@
 //!   runs; [`series`]: the small statistics they use.
 
 pub mod amplification;
+pub mod borrowed;
 pub mod calibration;
 pub mod claims;
 pub mod comparison;

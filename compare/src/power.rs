@@ -74,6 +74,9 @@ pub struct Search {
     pub gate: Option<Quantity>,
     /// Mutant evaluations made.
     pub evaluations: usize,
+    /// Of them, the failures caught on the unmutated engine's refinement
+    /// ([`crate::borrowed`]), at one run of the mutant.
+    pub borrowed: usize,
 }
 
 /// One parameter's detection power on one engine and scenario.
@@ -164,8 +167,8 @@ pub fn power(
                 });
             }
             let (up, down) = rayon::join(
-                || search(context, build, accuracy, settings, param, 1.0),
-                || search(context, build, accuracy, settings, param, -1.0),
+                || search(context, &unmutated, build, accuracy, settings, param, 1.0),
+                || search(context, &unmutated, build, accuracy, settings, param, -1.0),
             );
             let (up, down) = (up?, down?);
             done();
@@ -222,12 +225,14 @@ fn gate_margin(gates: &[GateResult]) -> (f64, Option<Quantity>) {
 
 fn search(
     context: &Context,
+    unmutated: &EngineOutcome,
     build: &(dyn Fn() -> Box<dyn Engine> + Sync),
     accuracy: &Accuracy,
     settings: &Settings,
     param: Param,
     sign: f64,
 ) -> Result<Search, CompareError> {
+    let borrowed = std::sync::atomic::AtomicUsize::new(0);
     let judge =
         |delta: f64, ends_if_fails: bool| -> Result<(f64, Option<Quantity>), CompareError> {
             let mutant = EngineUnderTest {
@@ -243,9 +248,26 @@ fn search(
             // such gate passes. Elsewhere the full m(δ) is needed: it predicts
             // the next error to try.
             let settled = |gates: &[GateResult]| ends_if_fails && gate_margin(gates).0 > 1.0;
-            Ok(margin(&context.judge_unless(&mutant, settings, &settled)?))
+            // Where only whether it fails matters, the mutant is judged on
+            // the unmutated engine's refinement first: a failure there is
+            // caught at one run, a pass is judged again on its own runs.
+            let outcome = if ends_if_fails {
+                context.judge_mutant(&mutant, unmutated, settings, &settled)?
+            } else {
+                context.judge_unless(&mutant, settings, &settled)?
+            };
+            if outcome
+                .refinement
+                .as_ref()
+                .is_some_and(|r| r.borrowed.is_some())
+            {
+                borrowed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            }
+            Ok(margin(&outcome))
         };
-    bisect(judge)
+    let mut found = bisect(judge)?;
+    found.borrowed = borrowed.into_inner();
+    Ok(found)
 }
 
 /// The search of one parameter and sign, `judge(δ, ends_if_fails)` giving
@@ -259,6 +281,7 @@ fn bisect(
         passes_at: None,
         gate: None,
         evaluations: 0,
+        borrowed: 0,
     };
     let mut delta = SMALLEST;
     for _ in 0..=ROUNDS + 1 {

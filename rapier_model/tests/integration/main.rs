@@ -9,6 +9,8 @@
 //!   hinge's separation;
 //! - [`multibody_designs`]: the two multibody trees give the same run;
 //! - [`mutants`]: the defaults pass every gate, 2 % parameter mutants fail;
+//! - [`borrowed`]: a mutant's failure on its unmutated engine's refinement
+//!   is one on its own;
 //! - [`rapier_defects`]: reproductions of the two rapier 0.36.1 behaviours
 //!   the multibody works around.
 //!
@@ -17,6 +19,7 @@
 
 mod common;
 
+mod borrowed;
 mod closed_loop;
 mod convergence;
 mod diagnostics;
