@@ -12,8 +12,11 @@
 //! - `mujoco-variants`: the MuJoCo engine with other substeps, command rule
 //!   or integrator, beside rapier;
 //! - `fit-coverage`: whether `landfish fit` recovers known mutants at
-//!   dt → 0 and its intervals cover them.
+//!   dt → 0 and its intervals cover them;
+//! - `borrowing`: how far a mutant's refinement borrowed from its
+//!   unmutated engine lands from its own.
 
+mod borrowing;
 mod fit_coverage;
 
 use clap::{Args, Subcommand};
@@ -61,6 +64,9 @@ pub enum Measurement {
     /// Whether `landfish fit` recovers known mutants at dt → 0 within 1e-3
     /// and inside its 95 % intervals, per control kind.
     FitCoverage(fit_coverage::FitCoverageArgs),
+    /// How far a mutant's refinement borrowed from its unmutated engine
+    /// lands from its own, on a seed set.
+    Borrowing(borrowing::BorrowingArgs),
 }
 
 #[derive(Debug, Args)]
@@ -143,6 +149,7 @@ pub fn run(args: &MeasureArgs) -> Result<(), CliError> {
         Measurement::ModelError(a) => model_error(a),
         Measurement::MujocoVariants(a) => mujoco_variants(a),
         Measurement::FitCoverage(a) => fit_coverage::run(a),
+        Measurement::Borrowing(a) => borrowing::run(a),
     }
 }
 

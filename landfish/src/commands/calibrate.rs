@@ -34,7 +34,7 @@ pub enum SetArg {
 }
 
 impl SetArg {
-    fn set(self) -> SeedSet {
+    pub fn set(self) -> SeedSet {
         match self {
             SetArg::Calibration => SeedSet::Calibration,
             SetArg::Validation => SeedSet::Validation,
