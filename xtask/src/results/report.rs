@@ -115,6 +115,9 @@ pub fn power(dir: &Path, input: &Input) -> Result<String> {
     let mut evaluations = 0;
     let mut signs = 0;
     let mut at_floor = 0;
+    // Runs made before mutants were judged on borrowed refinements first
+    // carry no count of them.
+    let mut borrowed: Option<u64> = None;
     // Every search judges the smallest factor first, so the smallest
     // factor any search records (failing or passing) is where they start.
     let floor = searches
@@ -162,6 +165,9 @@ pub fn power(dir: &Path, input: &Input) -> Result<String> {
                     evaluations += side["evaluations"].as_u64().with_context(|| {
                         format!("{scenario}, {engine}, {param} {sign}: no evaluation count")
                     })?;
+                    if let Some(b) = side["borrowed"].as_u64() {
+                        *borrowed.get_or_insert(0) += b;
+                    }
                     if side["fails_at"].as_f64() == Some(floor) && side["passes_at"].is_null() {
                         at_floor += 1;
                     }
@@ -200,12 +206,20 @@ pub fn power(dir: &Path, input: &Input) -> Result<String> {
         }
         let _ = writeln!(out, "| {scenario} | {} |", cells.join(" | "));
     }
-    let _ = writeln!(
+    let _ = write!(
         out,
         "\n{evaluations} mutant evaluations; {at_floor} of the {signs} searches (parameter \
          and sign) end at the smallest factor tried, {}.",
         percent(floor)
     );
+    if let Some(b) = borrowed {
+        let _ = write!(
+            out,
+            " {b} of the evaluations failed on the unmutated engine's refinement, at one run \
+             of the mutant."
+        );
+    }
+    out.push('\n');
     Ok(out)
 }
 
@@ -346,6 +360,27 @@ mod tests {
         json!({"fails_at": fails_at, "passes_at": passes_at, "evaluations": evaluations})
     }
 
+    fn borrowed(fails_at: f64, evaluations: u64, borrowed: u64) -> Value {
+        json!({"fails_at": fails_at, "passes_at": null, "evaluations": evaluations,
+               "borrowed": borrowed})
+    }
+
+    #[test]
+    fn the_power_table_counts_the_failures_on_borrowed_refinements_where_recorded() {
+        let table = with_power(json!([{
+            "scenario": "sine", "engine": "rapier", "undefined": null,
+            "params": [
+                {"param": "m_t", "threshold": 1e-4, "undetectable": false,
+                 "up": borrowed(1e-4, 1, 1), "down": borrowed(1e-4, 2, 0)}
+            ]
+        }]))
+        .unwrap();
+        assert!(
+            table.contains("3 mutant evaluations; 2 of the 2 searches (parameter and sign) end at the smallest factor tried, 0.010 %. 1 of the evaluations failed on the unmutated engine's refinement, at one run of the mutant.\n"),
+            "{table}"
+        );
+    }
+
     #[test]
     fn the_power_table_counts_searches_and_floors_from_the_searches() {
         let table = with_power(json!([{
@@ -368,6 +403,7 @@ mod tests {
             table.contains("9 mutant evaluations; 2 of the 4 searches (parameter and sign) end at the smallest factor tried, 0.010 %."),
             "{table}"
         );
+        assert!(!table.contains("unmutated engine's refinement"), "{table}");
         let none = with_power(json!([])).unwrap_err();
         assert!(format!("{none:#}").contains("judged no mutant"), "{none:#}");
     }
