@@ -180,16 +180,7 @@ impl Context {
         settings: &Settings,
         settled: &dyn Fn(&[GateResult]) -> bool,
     ) -> Result<EngineOutcome, CompareError> {
-        outcome(
-            under_test,
-            &self.scenario,
-            &self.reference,
-            self.amplification,
-            &self.facts,
-            settings,
-            settled,
-            None,
-        )
+        self.outcome(under_test, settings, settled, None)
     }
 
     /// A mutant of the engine whose outcome is `unmutated`, judged like
@@ -206,15 +197,25 @@ impl Context {
         settings: &Settings,
         settled: &dyn Fn(&[GateResult]) -> bool,
     ) -> Result<EngineOutcome, CompareError> {
+        self.outcome(mutant, settings, settled, unmutated.levels.as_ref())
+    }
+
+    fn outcome(
+        &self,
+        under_test: &EngineUnderTest,
+        settings: &Settings,
+        settled: &dyn Fn(&[GateResult]) -> bool,
+        borrow: Option<&LevelRuns>,
+    ) -> Result<EngineOutcome, CompareError> {
         outcome(
-            mutant,
+            under_test,
             &self.scenario,
             &self.reference,
             self.amplification,
             &self.facts,
             settings,
             settled,
-            unmutated.levels.as_ref(),
+            borrow,
         )
     }
 }
