@@ -43,8 +43,12 @@ pub const SPREAD: f64 = 10.0;
 pub struct LevelRuns {
     pub levels: Levels,
     /// Whole runs, or runs over windows restarted at the reference's state
-    /// where the refinement says so.
+    /// where `restarted_windows` says so.
     pub runs: [Kept; 3],
+    /// The window (s) the runs were restarted at the reference's state
+    /// every, as the refinement's own; `None` where they are whole. A
+    /// mutant's run at dt is made the same way.
+    pub restarted_windows: Option<f64>,
 }
 
 /// How a borrowed refinement was made.
@@ -70,17 +74,16 @@ struct Shifted<'a> {
 
 fn shift(base: Sample, to: &Sample, from: &Sample) -> Sample {
     let mut s = base;
-    let d = |a: f64, b: f64| a - b;
-    s.state.x += d(to.state.x, from.state.x);
-    s.state.y += d(to.state.y, from.state.y);
-    s.state.theta += d(to.state.theta, from.state.theta);
-    s.state.phi += d(to.state.phi, from.state.phi);
-    s.state.alpha += d(to.state.alpha, from.state.alpha);
-    s.state.x_dot += d(to.state.x_dot, from.state.x_dot);
-    s.state.y_dot += d(to.state.y_dot, from.state.y_dot);
-    s.state.theta_dot += d(to.state.theta_dot, from.state.theta_dot);
-    s.momenta.j_lt += d(to.momenta.j_lt, from.momenta.j_lt);
-    s.momenta.j_rw += d(to.momenta.j_rw, from.momenta.j_rw);
+    s.state.x += to.state.x - from.state.x;
+    s.state.y += to.state.y - from.state.y;
+    s.state.theta += to.state.theta - from.state.theta;
+    s.state.phi += to.state.phi - from.state.phi;
+    s.state.alpha += to.state.alpha - from.state.alpha;
+    s.state.x_dot += to.state.x_dot - from.state.x_dot;
+    s.state.y_dot += to.state.y_dot - from.state.y_dot;
+    s.state.theta_dot += to.state.theta_dot - from.state.theta_dot;
+    s.momenta.j_lt += to.momenta.j_lt - from.momenta.j_lt;
+    s.momenta.j_rw += to.momenta.j_rw - from.momenta.j_rw;
     s
 }
 
@@ -234,6 +237,7 @@ mod tests {
         let unmutated = LevelRuns {
             levels: Levels::HALVING,
             runs: [u(1.0), u(0.5), u(0.25)],
+            restarted_windows: None,
         };
         let mutant = run(|t| 1.01 * t.sin() + 0.3 * t * h);
         let reference = run(f64::sin);

@@ -594,13 +594,17 @@ fn refine_at(
         ],
         _ => Vec::new(),
     };
-    let mut kept = [base.clone(), base.clone(), base.clone()];
-    kept[others[0]] = a;
-    kept[others[1]] = b;
+    let mut made = [None, None, None];
+    made[others[0]] = Some(a);
+    made[others[1]] = Some(b);
     Ok(Ok(Refined {
         refinement,
         finer,
-        levels: LevelRuns { levels, runs: kept },
+        levels: LevelRuns {
+            levels,
+            runs: made.map(|r| r.unwrap_or_else(|| base.clone())),
+            restarted_windows: None,
+        },
     }))
 }
 
@@ -663,7 +667,11 @@ fn refine_restarted(run: &Refining) -> Result<Result<Refined, models::EngineErro
             borrowed: None,
         },
         finer: Vec::new(),
-        levels: LevelRuns { levels, runs },
+        levels: LevelRuns {
+            levels,
+            runs,
+            restarted_windows: Some(settings.window),
+        },
     }))
 }
 
@@ -689,18 +697,19 @@ fn borrow_refinement(
         ..
     } = *run;
     let levels = unmutated.levels;
+    let windows = unmutated.restarted_windows;
     let restarted_at_dt;
-    let (at_dt, windows): (&dyn Recorded, _) = match (settings.steps, Kind::of(scenario)) {
-        (Steps::Windows, Kind::ClosedLoop) => {
-            let restarted = Restarted::new(engine, scenario, reference, settings.window)?;
+    let at_dt: &dyn Recorded = match windows {
+        Some(w) => {
+            let restarted = Restarted::new(engine, scenario, reference, w)?;
             let replaying = restarted.replaying(scenario);
             match metrics::timed_run(&restarted, &replaying, settings.storage)?.result {
                 Ok(r) => restarted_at_dt = r,
-                Err(e) => return Ok(Err(restarted_failure(e, settings.window))),
+                Err(e) => return Ok(Err(restarted_failure(e, w))),
             }
-            (&restarted_at_dt, Some(settings.window))
+            &restarted_at_dt
         }
-        _ => (base as &dyn Recorded, None),
+        None => base,
     };
     let (trajectory, borrowed) = borrowed::widened(unmutated, at_dt, reference, order);
     let at_dt_windows = match windows {
