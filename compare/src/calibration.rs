@@ -98,6 +98,11 @@ pub struct EngineRecord {
     pub persists: Option<bool>,
     /// Why the run failed, where it did.
     pub failure: Option<String>,
+    /// Where the run at dt failed and the engine was judged at a quarter
+    /// of the step instead ([`crate::comparison::FailedAtDt`]): what the
+    /// run at dt did (records written before the choice existed: none).
+    #[serde(default)]
+    pub failed_at_dt: Option<String>,
     pub mutants: Vec<MutantRecord>,
 }
 
@@ -246,6 +251,7 @@ fn engine_record(name: &str, outcome: &EngineOutcome) -> EngineRecord {
         not_judged: binding.iter().filter(|g| !g.judged()).count(),
         persists: None,
         failure: outcome.failure.clone(),
+        failed_at_dt: outcome.failed_at_dt.as_ref().map(|f| f.failure.clone()),
         mutants: Vec::new(),
     }
 }
@@ -456,6 +462,9 @@ pub struct EngineSummary {
     /// checks that failed (none for a failed run).
     pub false_alarm_scenarios: Vec<(String, Vec<Quantity>)>,
     pub finding_scenarios: Vec<(String, Vec<Quantity>)>,
+    /// The scenarios whose run at dt failed and that were judged at a
+    /// quarter of the step instead, with what the run at dt did.
+    pub judged_at_a_quarter: Vec<(String, String)>,
     /// Per check: how often it raised a false alarm, and how often a
     /// finding.
     pub by_check: Vec<(Quantity, usize, usize)>,
@@ -578,6 +587,17 @@ impl Summary {
                     }),
                     false_alarm_scenarios: scenarios(name, &|e| e.false_alarm()),
                     finding_scenarios: scenarios(name, &|e| e.finding()),
+                    judged_at_a_quarter: judged
+                        .iter()
+                        .flat_map(|r| {
+                            r.engines
+                                .iter()
+                                .filter(|e| e.engine == *name)
+                                .filter_map(|e| {
+                                    e.failed_at_dt.clone().map(|f| (r.scenario.clone(), f))
+                                })
+                        })
+                        .collect(),
                     inconclusive,
                     run_failures,
                     by_check,

@@ -39,6 +39,10 @@ pub struct EngineOutcome {
     pub refinement: Option<Refinement>,
     pub gates: Vec<GateResult>,
     pub failure: Option<String>,
+    /// Where the run at the scenario's dt, or one of its refinement's runs,
+    /// failed and the engine was judged at a quarter of the step instead:
+    /// the metrics, refinement and gates are then that run's.
+    pub failed_at_dt: Option<FailedAtDt>,
     /// The run, where it was kept in memory ([`Storage`]).
     #[serde(skip)]
     pub trajectory: Option<Trajectory>,
@@ -65,6 +69,23 @@ pub struct FinerRun {
     pub scenario: Scenario,
     pub trajectory: Trajectory,
     pub wall_time: Duration,
+}
+
+/// A run that failed at the scenario's step and ran at a quarter of it. A
+/// step too coarse for a loop that spins up (the wheel's velocity
+/// constraint outrun, a window that diverges) is the engine's accuracy at
+/// that step, not its landfish: the finer run says which landfish it is,
+/// and the failure stays in the outcome, its line and its JSON. Under
+/// [`Policy::hold_accuracy`] the run at dt must finish, and no finer run
+/// is made.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FailedAtDt {
+    /// The scenario's step (s).
+    pub dt: f64,
+    /// The step the engine was judged at instead (s).
+    pub judged_at: f64,
+    /// What the run at dt did.
+    pub failure: String,
 }
 
 /// Which steps a refinement runs beside the scenario's dt.
@@ -104,6 +125,11 @@ pub struct Settings {
     pub storage: Storage,
     /// Which checks decide the verdict beyond the correctness checks.
     pub policy: Policy,
+    /// Judge the engine again at a quarter of the step where the only
+    /// checks that fail are ones a step error alone can fail
+    /// ([`gates::unconfirmed`]), or the run fails ([`FailedAtDt`]); off for
+    /// the confirming run itself.
+    pub confirm: bool,
 }
 
 impl Default for Settings {
@@ -114,6 +140,7 @@ impl Default for Settings {
             steps: Steps::Windows,
             storage: Storage::Auto,
             policy: Policy::default(),
+            confirm: true,
         }
     }
 }
@@ -304,7 +331,7 @@ fn outcome(
     let run = metrics::timed_run(engine, scenario, settings.storage)?;
     let trajectory = match run.result {
         Ok(trajectory) => trajectory,
-        Err(e) => return Ok(failed(engine, e.to_string())),
+        Err(e) => return at_a_quarter(under_test, scenario, settings, e.to_string()),
     };
     let mut m = metrics::measure(scenario, &trajectory, reference, run.wall_time);
     let shadow = shadow::shadow(scenario, &trajectory, settings.window)?;
@@ -352,15 +379,30 @@ fn outcome(
         }
         _ => None,
     };
-    let (refinement, finer, levels) = match (settings.refine, under_test.accuracy.convergence) {
+    let (mut refinement, finer, levels) = match (settings.refine, under_test.accuracy.convergence) {
         _ if borrowed.is_some() => (borrowed, Vec::new(), None),
         (true, Some(_)) if at_dt_alone() => (None, Vec::new(), None),
         (true, Some(c)) => match refine(&refining(c.order))? {
             Ok(r) => (Some(r.refinement), r.finer, Some(r.levels)),
-            Err(e) => return Ok(failed(engine, format!("at a finer step: {e}"))),
+            Err(e) => {
+                let failure = format!("at a finer step: {e}");
+                return at_a_quarter(under_test, scenario, settings, failure);
+            }
         },
         _ => (None, Vec::new(), None),
     };
+    if let Some(r) = refinement.as_mut() {
+        let evidence = Evidence {
+            metrics: &m,
+            amplification,
+            reference: facts,
+            refinement: Some(r),
+        };
+        let gates = gates::evaluate(&under_test.accuracy, scenario, &evidence, settings.policy);
+        if settings.confirm && gates::unconfirmed(&gates, r) {
+            r.confirmation = Some(confirm(under_test, scenario, settings)?);
+        }
+    }
     trajectory.check()?;
     reference.check()?;
     let mut outcome = judged(
@@ -380,6 +422,91 @@ fn outcome(
     outcome.finer = finer;
     outcome.levels = levels;
     Ok(outcome)
+}
+
+/// The engine judged at a quarter of the scenario's step, against the
+/// reference at that step, with the same settings but no confirmation of
+/// its own; `Err` with why where it cannot be (the quarter step is not on
+/// the sample grid, the reference cannot be integrated there).
+fn quarter(
+    under_test: &EngineUnderTest,
+    scenario: &Scenario,
+    settings: &Settings,
+) -> Result<Result<EngineOutcome, String>, CompareError> {
+    let mut finer = scenario.clone();
+    finer.dt /= 4.0;
+    if let Err(e) = finer.validate() {
+        return Ok(Err(e.to_string()));
+    }
+    let context = match Context::new(&finer, settings.storage) {
+        Ok(c) => c,
+        Err(e @ CompareError::Reference { .. }) => return Ok(Err(e.to_string())),
+        Err(e) => return Err(e),
+    };
+    let settings = Settings {
+        confirm: false,
+        ..*settings
+    };
+    context.judge(under_test, &settings).map(Ok)
+}
+
+/// The confirmation at a quarter of the step of checks a step error alone
+/// can fail ([`gates::Confirmation`]).
+fn confirm(
+    under_test: &EngineUnderTest,
+    scenario: &Scenario,
+    settings: &Settings,
+) -> Result<gates::Confirmation, CompareError> {
+    let dt = scenario.dt / 4.0;
+    Ok(match quarter(under_test, scenario, settings)? {
+        Ok(outcome) => gates::Confirmation {
+            dt,
+            gates: outcome.gates,
+            failure: outcome.failure,
+        },
+        Err(why) => gates::Confirmation {
+            dt,
+            gates: Vec::new(),
+            failure: Some(why),
+        },
+    })
+}
+
+/// A run that failed at dt (`failure`, or one of its refinement's runs),
+/// judged at a quarter of the step where it runs there ([`FailedAtDt`]);
+/// failed, saying so, where it fails there too or cannot be made.
+fn at_a_quarter(
+    under_test: &EngineUnderTest,
+    scenario: &Scenario,
+    settings: &Settings,
+    failure: String,
+) -> Result<EngineOutcome, CompareError> {
+    let engine = under_test.engine.as_ref();
+    if !settings.confirm || settings.policy.hold_accuracy {
+        return Ok(failed(engine, failure));
+    }
+    let dt = scenario.dt / 4.0;
+    Ok(match quarter(under_test, scenario, settings)? {
+        Ok(outcome) if outcome.failure.is_none() => EngineOutcome {
+            failed_at_dt: Some(FailedAtDt {
+                dt: scenario.dt,
+                judged_at: dt,
+                failure,
+            }),
+            ..outcome
+        },
+        Ok(outcome) => failed(
+            engine,
+            format!(
+                "{failure}; at dt/4 = {dt:.3e} s too: {}",
+                outcome.failure.unwrap_or_default()
+            ),
+        ),
+        Err(why) => failed(
+            engine,
+            format!("{failure}; not run at dt/4 = {dt:.3e} s: {why}"),
+        ),
+    })
 }
 
 /// A run measured, before its gates.
@@ -413,6 +540,7 @@ fn judged(
         refinement: run.refinement,
         gates,
         failure: None,
+        failed_at_dt: None,
         trajectory: run.trajectory,
         shadow: Some(run.shadow),
         finer: Vec::new(),
@@ -427,6 +555,7 @@ fn failed(engine: &dyn Engine, failure: String) -> EngineOutcome {
         refinement: None,
         gates: Vec::new(),
         failure: Some(failure),
+        failed_at_dt: None,
         trajectory: None,
         shadow: None,
         finer: Vec::new(),
@@ -576,6 +705,7 @@ fn refine_at(
         fallback: None,
         restarted_windows: None,
         borrowed: None,
+        confirmation: None,
     };
     a.check()?;
     b.check()?;
@@ -665,6 +795,7 @@ fn refine_restarted(run: &Refining) -> Result<Result<Refined, models::EngineErro
             fallback: None,
             restarted_windows: Some(settings.window),
             borrowed: None,
+            confirmation: None,
         },
         finer: Vec::new(),
         levels: LevelRuns {
@@ -727,6 +858,7 @@ fn borrow_refinement(
         fallback: None,
         restarted_windows: windows,
         borrowed: Some(borrowed),
+        confirmation: None,
     }))
 }
 

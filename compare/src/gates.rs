@@ -485,6 +485,60 @@ pub struct Refinement {
     /// comparisons are not written carry one.
     #[serde(skip)]
     pub borrowed: Option<crate::borrowed::Borrowed>,
+    /// The engine judged again at a quarter of the step, where the only
+    /// checks that failed were ones a step error alone can fail
+    /// ([`unconfirmed`]); `None` where none was needed.
+    pub confirmation: Option<Confirmation>,
+}
+
+/// The same engine on the same scenario judged at a quarter of the step
+/// (its run there refined at the quarter's half and quarter in turn, not
+/// confirmed again), for checks a step error alone can fail at dt
+/// ([`unconfirmed`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Confirmation {
+    /// The step of the confirming run (s).
+    pub dt: f64,
+    /// Its checks.
+    pub gates: Vec<GateResult>,
+    /// Why it could not be made, where it could not (the run failed, the
+    /// quarter step is not on the sample grid, the reference cannot be
+    /// integrated there).
+    pub failure: Option<String>,
+}
+
+/// The correctness checks a step error alone can fail at dt, so that a
+/// failure of theirs is confirmed at a quarter of the step
+/// ([`unconfirmed`]). A window error is a maximum (or median) over windows
+/// whose worst one can move with the step: where a loop spins up inside
+/// one window, three steps can agree on a trend (ratio within
+/// [`crate::extrapolation::STEADY_RATIO`]) that a fourth does not continue.
+/// The final heading error is held to the settling band, a limit no
+/// refinement scales: a loop the step slows settles late. The trajectory's
+/// model error, which catches every power threshold on the built-ins, has
+/// its own asymptotic test and decides at once.
+fn confirmable(quantity: Quantity) -> bool {
+    matches!(
+        quantity,
+        Quantity::ShadowModelError | Quantity::ShadowMedianModelError | Quantity::FinalHeadingError
+    )
+}
+
+/// Whether `gates`, judged on `refinement`, fail only on checks a step
+/// error alone can fail ([`confirmable`]), not yet confirmed at a quarter
+/// of the step: then the comparison judges the engine there
+/// ([`Refinement::confirmation`]) before it says the engine disagrees. A
+/// borrowed refinement is never confirmed: a mutant that passes on it is
+/// judged on its own runs.
+pub fn unconfirmed(gates: &[GateResult], refinement: &Refinement) -> bool {
+    let mut failed = gates
+        .iter()
+        .filter(|g| g.binding() && g.exceeded())
+        .peekable();
+    refinement.confirmation.is_none()
+        && refinement.borrowed.is_none()
+        && failed.peek().is_some()
+        && failed.all(|g| confirmable(g.quantity))
 }
 
 /// What a run offers the gates beyond its metrics.
@@ -611,10 +665,20 @@ pub fn evaluate(
                 },
                 None => measure(g, accuracy, scenario, e),
             };
+            // Over its limit (NaN fails, as the judge fails it), a check the
+            // runs at dt cannot settle stands on the engine's runs at a
+            // quarter of the step, where they were made.
+            let passes = m.value <= m.limit;
+            let m = match e.refinement.and_then(|r| r.confirmation.as_ref()) {
+                Some(c) if m.not_judged.is_none() && !passes && confirmable(g.quantity) => {
+                    confirmed(m, g.quantity, c)
+                }
+                _ => m,
+            };
             judge(
                 g,
                 m,
-                e,
+                e.reference.range,
                 g.family == Family::Correctness || policy.hold_accuracy,
             )
         })
@@ -622,6 +686,7 @@ pub fn evaluate(
 }
 
 /// A check's measurement, before it is judged.
+#[derive(Clone)]
 struct Measurement {
     value: f64,
     limit: f64,
@@ -664,7 +729,7 @@ fn measure(g: &Gate, accuracy: &Accuracy, scenario: &Scenario, e: &Evidence) -> 
 /// The one place a [`GateResult`] is made: `m` judged against its limit,
 /// unless it could not be made or its limit exceeds what the reference
 /// sweeps.
-fn judge(g: &Gate, m: Measurement, e: &Evidence, binding: bool) -> GateResult {
+fn judge(g: &Gate, m: Measurement, range: f64, binding: bool) -> GateResult {
     let Measurement {
         value,
         limit,
@@ -678,10 +743,9 @@ fn judge(g: &Gate, m: Measurement, e: &Evidence, binding: bool) -> GateResult {
             | Quantity::ShadowModelError
             | Quantity::ShadowMedianModelError
     );
-    if not_judged.is_none() && bounded_by_range && limit >= e.reference.range {
+    if not_judged.is_none() && bounded_by_range && limit >= range {
         not_judged = Some(format!(
-            "the limit {limit:.2e} exceeds the range the reference sweeps ({:.2e}), so it could not fail",
-            e.reference.range
+            "the limit {limit:.2e} exceeds the range the reference sweeps ({range:.2e}), so it could not fail"
         ));
     }
     if let Some(reason) = &not_judged {
@@ -891,6 +955,7 @@ fn shadow_model_error(g: &Gate, e: &Evidence) -> Measurement {
     // do not fall steadily the uncertainty is large and the limit with it;
     // where they do not fall at all (a wrong model) the uncertainty is
     // small and the extrapolated value is the window error itself.
+    let value = s.extrapolated.abs();
     if !s.asymptotic {
         basis.push_str(&format!(
             "; outside the asymptotic range (ratio {:.2})",
@@ -898,10 +963,48 @@ fn shadow_model_error(g: &Gate, e: &Evidence) -> Measurement {
         ));
     }
     Measurement {
-        value: s.extrapolated.abs(),
+        value,
         limit,
         basis,
         not_judged: None,
+    }
+}
+
+/// A check over its limit at dt, standing on the engine's own runs at a
+/// quarter of the step ([`Confirmation`]): judged there where it could be
+/// made and passed; failed, with its value at dt, where it failed there
+/// too; not judged where it could not be made there.
+fn confirmed(at_dt: Measurement, quantity: Quantity, c: &Confirmation) -> Measurement {
+    let (value, limit) = (at_dt.value, at_dt.limit);
+    let at = format!("at dt/4 = {:.3e} s", c.dt);
+    let not_judged = |why: String| Measurement {
+        not_judged: Some(why),
+        ..at_dt.clone()
+    };
+    match (&c.failure, c.gates.iter().find(|q| q.quantity == quantity)) {
+        (Some(why), _) => not_judged(format!(
+            "not confirmed at a quarter of the step: {value:.2e} exceeds {limit:.1e} at dt, and {at} {why}"
+        )),
+        (None, Some(q)) if q.passed == Some(true) => Measurement {
+            value: q.value,
+            limit: q.limit,
+            basis: format!(
+                "judged {at}, where the runs at dt ({value:.2e} against {limit:.1e}) failed it: {}",
+                q.basis
+            ),
+            not_judged: None,
+        },
+        (None, Some(q)) if q.passed == Some(false) => Measurement {
+            basis: format!(
+                "{}; confirmed {at}: {:.2e} exceeds {:.1e}",
+                at_dt.basis, q.value, q.limit
+            ),
+            ..at_dt
+        },
+        (None, q) => not_judged(format!(
+            "not confirmed at a quarter of the step: {value:.2e} exceeds {limit:.1e} at dt, and {at} it is not judged ({})",
+            q.and_then(|q| q.not_judged()).unwrap_or("no such check")
+        )),
     }
 }
 
@@ -1032,5 +1135,94 @@ mod tests {
             ..EXACT
         };
         assert_eq!(gates_for(&full).len(), 15);
+    }
+
+    /// A binding correctness result, as the judge makes it; not judged
+    /// where `value` is NaN.
+    fn result(quantity: Quantity, value: f64, limit: f64) -> GateResult {
+        let gate = Gate {
+            quantity,
+            bound: Measured::new(0.0, "test"),
+            family: Family::Correctness,
+        };
+        let m = Measurement {
+            value,
+            limit,
+            basis: "test".into(),
+            not_judged: value.is_nan().then(|| "no such runs".to_string()),
+        };
+        judge(&gate, m, f64::INFINITY, true)
+    }
+
+    fn refinement(confirmation: Option<Confirmation>) -> Refinement {
+        let scalar = Scalar::new(Levels::HALVING, [4.0, 2.0, 1.0], 1);
+        Refinement {
+            trajectory: ModelError {
+                order: 1,
+                steps: Levels::HALVING.steps,
+                ratio: 2.0,
+                asymptotic: true,
+                step_error: 1.0,
+                model_error: Some(0.0),
+                uncertainty: 0.0,
+            },
+            shadow: scalar,
+            shadow_median: scalar,
+            outcomes: Vec::new(),
+            fallback: None,
+            restarted_windows: Some(1.0),
+            borrowed: None,
+            confirmation,
+        }
+    }
+
+    #[test]
+    fn only_checks_a_step_error_can_fail_ask_for_a_finer_step() {
+        let r = refinement(None);
+        let window = result(Quantity::ShadowModelError, 2.0, 1.0);
+        let median = result(Quantity::ShadowMedianModelError, 0.5, 1.0);
+        let model = result(Quantity::ModelError, 2.0, 1.0);
+        assert!(unconfirmed(&[window.clone(), median.clone()], &r));
+        let heading = result(Quantity::FinalHeadingError, 0.04, 0.02);
+        assert!(unconfirmed(&[window.clone(), heading], &r));
+        // A trajectory's model error decides without the finer runs.
+        assert!(!unconfirmed(&[window.clone(), model], &r));
+        // Nothing failed: nothing to confirm.
+        assert!(!unconfirmed(std::slice::from_ref(&median), &r));
+        // Confirmed once, never again.
+        let done = refinement(Some(Confirmation {
+            dt: 2.5e-4,
+            gates: vec![median],
+            failure: None,
+        }));
+        assert!(!unconfirmed(&[window], &done));
+    }
+
+    #[test]
+    fn a_window_check_stands_on_what_the_quarter_step_says() {
+        let at_dt = || Measurement {
+            value: 2.0,
+            limit: 1.0,
+            basis: "at dt".into(),
+            not_judged: None,
+        };
+        let q = Quantity::ShadowModelError;
+        let with = |gates: Vec<GateResult>, failure: Option<String>| Confirmation {
+            dt: 2.5e-4,
+            gates,
+            failure,
+        };
+        // Passes at dt/4: judged there, on its value and limit there.
+        let m = confirmed(at_dt(), q, &with(vec![result(q, 0.3, 0.9)], None));
+        assert_eq!((m.value, m.limit, m.not_judged), (0.3, 0.9, None));
+        // Fails there too: fails, on its value at dt.
+        let m = confirmed(at_dt(), q, &with(vec![result(q, 3.0, 0.9)], None));
+        assert_eq!((m.value, m.limit, m.not_judged), (2.0, 1.0, None));
+        assert!(m.basis.contains("confirmed at dt/4"), "{}", m.basis);
+        // Could not be made there: not judged, never passed.
+        let m = confirmed(at_dt(), q, &with(Vec::new(), Some("the run fails".into())));
+        assert!(m.not_judged.unwrap().contains("the run fails"));
+        let m = confirmed(at_dt(), q, &with(vec![result(q, f64::NAN, f64::NAN)], None));
+        assert!(m.not_judged.unwrap().contains("no such runs"));
     }
 }

@@ -86,6 +86,11 @@ pub fn line(outcome: &EngineOutcome, scenario: &str) -> String {
     }
     let binding: Vec<&GateResult> = outcome.gates.iter().filter(|g| g.binding()).collect();
     let counts = Counts::of(binding.iter().copied());
+    // Judged at a quarter of the step where the run at dt failed.
+    let scenario = match &outcome.failed_at_dt {
+        Some(f) => format!("{scenario} at dt/4 = {:.3e} s", f.judged_at),
+        None => scenario.to_string(),
+    };
     let head = match outcome.verdict() {
         Verdict::Agrees => format!("the paper's landfish on {scenario}"),
         Verdict::Disagrees => format!("NOT the paper's landfish on {scenario}"),
@@ -141,9 +146,20 @@ pub fn line(outcome: &EngineOutcome, scenario: &str) -> String {
         .filter(|g| g.family() == Family::Accuracy && !g.binding() && g.exceeded())
         .map(|g| format!("{} at {:.2}", g.quantity().name(), g.ratio()))
         .collect();
-    if !over.is_empty() {
+    if let Some(f) = &outcome.failed_at_dt {
         out.push_str(&format!(
-            "; accuracy at this dt beyond what it states (not held): {}",
+            "; its comparison at dt = {:.3e} s could not be made (its accuracy at that step, not held): {}",
+            f.dt, f.failure
+        ));
+    }
+    if !over.is_empty() {
+        let at = if outcome.failed_at_dt.is_some() {
+            "at dt/4"
+        } else {
+            "at this dt"
+        };
+        out.push_str(&format!(
+            "; accuracy {at} beyond what it states (not held): {}",
             over.join(", ")
         ));
     }

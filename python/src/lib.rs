@@ -167,6 +167,7 @@ fn compare_engines(
         steps: ::compare::Steps::default(),
         storage: ::compare::Storage::Auto,
         policy: ::compare::Policy { hold_accuracy },
+        ..Settings::default()
     };
     let cancel = Arc::new(AtomicBool::new(false));
     let under_test: Vec<EngineUnderTest> =

@@ -334,12 +334,38 @@ pub fn text(s: &Summary) -> String {
             out.push_str(&format!("\n{} {what}: {}\n", e.engine, items.join("; ")));
         }
     }
+    for e in s
+        .engines
+        .iter()
+        .filter(|e| !e.judged_at_a_quarter.is_empty())
+    {
+        let list: Vec<String> = e
+            .judged_at_a_quarter
+            .iter()
+            .map(|(scenario, failure)| format!("{scenario} ({failure})"))
+            .collect();
+        out.push_str(&format!(
+            "\n{} judged at a quarter of the step, its run at dt having failed: {}\n",
+            e.engine,
+            list.join("; ")
+        ));
+    }
     for e in s.engines.iter().filter(|e| !e.by_check.is_empty()) {
         let list: Vec<String> = e
             .by_check
             .iter()
             .map(|(q, alarms, findings)| {
-                format!("{}: {alarms} false alarms, {findings} findings", q.name())
+                let alarm = if *alarms == 1 {
+                    "false alarm"
+                } else {
+                    "false alarms"
+                };
+                let finding = if *findings == 1 {
+                    "finding"
+                } else {
+                    "findings"
+                };
+                format!("{}: {alarms} {alarm}, {findings} {finding}", q.name())
             })
             .collect();
         out.push_str(&format!("\n{}: {}\n", e.engine, list.join("; ")));

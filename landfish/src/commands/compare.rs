@@ -161,6 +161,7 @@ pub fn run(args: &CompareArgs) -> Result<(), CliError> {
         policy: Policy {
             hold_accuracy: args.hold_accuracy,
         },
+        ..Settings::default()
     };
     let mut result = comparison::run(&scenario, &engines, &settings)?;
     if let Some(external) = external {
@@ -287,6 +288,12 @@ pub fn text(c: &Comparison) -> String {
     for e in &c.engines {
         if let Some(reason) = &e.failure {
             out.push_str(&format!("{}: run failed: {reason}\n", e.engine));
+        }
+        if let Some(f) = &e.failed_at_dt {
+            out.push_str(&format!(
+                "{}: its comparison at dt = {:.3e} s could not be made ({}); its row and checks are its comparison at dt/4 = {:.3e} s\n",
+                e.engine, f.dt, f.failure, f.judged_at
+            ));
         }
         for g in &e.gates {
             let family = match (g.family(), g.binding()) {

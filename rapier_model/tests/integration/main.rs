@@ -27,4 +27,5 @@ mod lyapunov;
 mod multibody_designs;
 mod mutants;
 mod open_loop;
+mod quarter_step;
 mod rapier_defects;
