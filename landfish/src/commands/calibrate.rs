@@ -52,6 +52,10 @@ pub struct CalibrateArgs {
     /// a fixed and with a settled switch).
     #[arg(long, default_value_t = 360)]
     pub count: u64,
+    /// Leave out the set's first SKIP seeds, so that COUNT seeds after them
+    /// run: a study extended with seeds no earlier run has seen.
+    #[arg(long, default_value_t = 0)]
+    pub skip: u64,
     /// Comma-separated engines (default: rapier, rapier-impulse, mujoco).
     #[arg(long)]
     pub engines: Option<String>,
@@ -126,7 +130,7 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
         let journal = dir.join(format!("records-{}-of-{}.jsonl", shard.index, shard.count));
         let done: Vec<u64> = read_records(&journal)?.iter().map(|r| r.seed).collect();
         let set = args.set.set();
-        let pending: Vec<u64> = (0..args.count)
+        let pending: Vec<u64> = (args.skip..args.skip.saturating_add(args.count))
             .filter(|i| shard.runs(*i as usize))
             .map(|i| set.seed(i))
             .filter(|s| !done.contains(s))
