@@ -14,7 +14,8 @@
 //! - `--store INPUT=DIR` first copies a run's outputs from DIR into
 //!   docs/results-data/ as INPUT (`report`: a report's directory;
 //!   `calibration-set`, `validation-subset`, `validation-60`,
-//!   `validation-set`: a calibration study's; `fits`: `cargo xtask fit`'s),
+//!   `validation-set`, `validation-fresh`: a calibration study's; `fits`:
+//!   `cargo xtask fit`'s),
 //!   then rewrites;
 //! - `--docs DIR` works on DIR/results.md and DIR/results-data/ instead
 //!   of the workspace's docs/.
@@ -68,18 +69,24 @@ const VALIDATION_SET: Input = Input {
     files: STUDY_FILES,
     command: "landfish calibrate --set validation --count 360",
 };
+const VALIDATION_FRESH: Input = Input {
+    name: "validation-fresh",
+    files: STUDY_FILES,
+    command: "landfish calibrate --set validation --skip 360 --count 60",
+};
 const FITS: Input = Input {
     name: "fits",
     files: &[],
     command: "cargo xtask fit",
 };
 
-const INPUTS: [&Input; 6] = [
+const INPUTS: [&Input; 7] = [
     &REPORT,
     &CALIBRATION_SET,
     &VALIDATION_SUBSET,
     &VALIDATION_60,
     &VALIDATION_SET,
+    &VALIDATION_FRESH,
     &FITS,
 ];
 
@@ -91,7 +98,7 @@ struct Table {
     write: fn(&Path, &Input) -> Result<String>,
 }
 
-const TABLES: [Table; 9] = [
+const TABLES: [Table; 10] = [
     Table {
         name: "agreement",
         input: &REPORT,
@@ -130,6 +137,11 @@ const TABLES: [Table; 9] = [
     Table {
         name: "validation-set",
         input: &VALIDATION_SET,
+        write: calibration::table,
+    },
+    Table {
+        name: "validation-fresh",
+        input: &VALIDATION_FRESH,
         write: calibration::table,
     },
     Table {
