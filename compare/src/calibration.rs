@@ -108,7 +108,8 @@ pub struct EngineRecord {
 
 impl EngineRecord {
     /// A disagreement whose value fell like a step error at a quarter of
-    /// the step, or a run that failed at dt and not at a quarter of it.
+    /// the step (a run that fails at dt and not at a quarter of it is
+    /// judged there by the comparison itself, and is neither).
     pub fn false_alarm(&self) -> bool {
         self.persists == Some(false)
     }
@@ -273,20 +274,31 @@ fn persists(
     at_dt: &EngineOutcome,
     settings: &Settings,
 ) -> Result<Option<bool>, CompareError> {
+    // A quarter of the step the outcome was judged at: the scenario's, or
+    // the quarter of it where its run at dt failed.
     let mut finer = scenario.clone();
-    finer.dt /= 4.0;
+    finer.dt = at_dt
+        .failed_at_dt
+        .as_ref()
+        .map_or(scenario.dt, |f| f.judged_at)
+        / 4.0;
     finer.validate()?;
     let context = match Context::new(&finer, Storage::Auto) {
         Ok(c) => c,
         Err(CompareError::Reference { .. }) => return Ok(None),
         Err(e) => return Err(e),
     };
+    // Not confirmed again: a check already confirmed at the quarter step
+    // is compared there, with its value at dt.
     let outcome = context.judge(
         &EngineUnderTest {
             engine: (subject.build)(),
             accuracy: subject.accuracy,
         },
-        settings,
+        &Settings {
+            confirm: false,
+            ..*settings
+        },
     )?;
     // A run that fails at dt fails at dt/4 too, or the step made it fail.
     if at_dt.failure.is_some() || outcome.failure.is_some() {

@@ -343,12 +343,10 @@ fn outcome(
             reference: facts,
             refinement: None,
         };
-        settled(&gates::evaluate(
-            &under_test.accuracy,
-            scenario,
-            &evidence,
-            settings.policy,
-        ))
+        let gates = gates::evaluate(&under_test.accuracy, scenario, &evidence, settings.policy);
+        // A failure a step error alone can make is confirmed at a quarter
+        // of the step, which needs the refinement: it settles nothing here.
+        settled(&gates) && !(settings.confirm && gates::step_error_alone(&gates))
     };
     let refining = |order| Refining {
         engine,
@@ -366,15 +364,15 @@ fn outcome(
             reference: facts,
             refinement: Some(refinement),
         };
-        gates::evaluate(&under_test.accuracy, scenario, &evidence, settings.policy)
-            .iter()
-            .any(|g| g.binding() && g.exceeded())
+        let gates = gates::evaluate(&under_test.accuracy, scenario, &evidence, settings.policy);
+        gates.iter().any(|g| g.binding() && g.exceeded())
+            && !(settings.confirm && gates::step_error_alone(&gates))
     };
     let borrowed = match (settings.refine, under_test.accuracy.convergence, borrow) {
         (true, Some(c), Some(levels)) if !at_dt_alone() => {
             match borrow_refinement(&refining(c.order), levels, &shadow)? {
                 Ok(r) => caught(&r).then_some(r),
-                Err(e) => return Ok(failed(engine, e.to_string())),
+                Err(e) => return at_a_quarter(under_test, scenario, settings, e.to_string()),
             }
         }
         _ => None,
@@ -462,12 +460,14 @@ fn confirm(
         Ok(outcome) => gates::Confirmation {
             dt,
             gates: outcome.gates,
-            failure: outcome.failure,
+            run_failure: outcome.failure,
+            not_made: None,
         },
         Err(why) => gates::Confirmation {
             dt,
             gates: Vec::new(),
-            failure: Some(why),
+            run_failure: None,
+            not_made: Some(why),
         },
     })
 }
@@ -487,12 +487,18 @@ fn at_a_quarter(
     }
     let dt = scenario.dt / 4.0;
     Ok(match quarter(under_test, scenario, settings)? {
+        // Its runs are at dt/4 and finer: none is offered as a run at dt
+        // (to a convergence study, a plot, a mutant's borrowed refinement).
         Ok(outcome) if outcome.failure.is_none() => EngineOutcome {
             failed_at_dt: Some(FailedAtDt {
                 dt: scenario.dt,
                 judged_at: dt,
                 failure,
             }),
+            trajectory: None,
+            shadow: None,
+            finer: Vec::new(),
+            levels: None,
             ..outcome
         },
         Ok(outcome) => failed(

@@ -501,10 +501,13 @@ pub struct Confirmation {
     pub dt: f64,
     /// Its checks.
     pub gates: Vec<GateResult>,
-    /// Why it could not be made, where it could not (the run failed, the
-    /// quarter step is not on the sample grid, the reference cannot be
-    /// integrated there).
-    pub failure: Option<String>,
+    /// Why the engine's run (or its refinement) failed at dt/4, where it
+    /// did: the check then fails, as the run failed.
+    pub run_failure: Option<String>,
+    /// Why it could not be made, where it could not (the quarter step is
+    /// not on the sample grid, the reference cannot be integrated there):
+    /// the check is then not judged.
+    pub not_made: Option<String>,
 }
 
 /// The correctness checks a step error alone can fail at dt, so that a
@@ -531,14 +534,18 @@ fn confirmable(quantity: Quantity) -> bool {
 /// borrowed refinement is never confirmed: a mutant that passes on it is
 /// judged on its own runs.
 pub fn unconfirmed(gates: &[GateResult], refinement: &Refinement) -> bool {
+    refinement.confirmation.is_none() && refinement.borrowed.is_none() && step_error_alone(gates)
+}
+
+/// Some binding check fails, and every one that does is one a step error
+/// alone can fail ([`confirmable`]): the run at dt cannot say the engine
+/// disagrees until they are confirmed at a quarter of the step.
+pub fn step_error_alone(gates: &[GateResult]) -> bool {
     let mut failed = gates
         .iter()
         .filter(|g| g.binding() && g.exceeded())
         .peekable();
-    refinement.confirmation.is_none()
-        && refinement.borrowed.is_none()
-        && failed.peek().is_some()
-        && failed.all(|g| confirmable(g.quantity))
+    failed.peek().is_some() && failed.all(|g| confirmable(g.quantity))
 }
 
 /// What a run offers the gates beyond its metrics.
@@ -665,22 +672,17 @@ pub fn evaluate(
                 },
                 None => measure(g, accuracy, scenario, e),
             };
-            // Over its limit (NaN fails, as the judge fails it), a check the
-            // runs at dt cannot settle stands on the engine's runs at a
-            // quarter of the step, where they were made.
-            let passes = m.value <= m.limit;
-            let m = match e.refinement.and_then(|r| r.confirmation.as_ref()) {
-                Some(c) if m.not_judged.is_none() && !passes && confirmable(g.quantity) => {
-                    confirmed(m, g.quantity, c)
+            let binding = g.family == Family::Correctness || policy.hold_accuracy;
+            let at_dt = judge(g, m.clone(), e.reference.range, binding);
+            // Failed at dt (judged, over its limit), a check a step error
+            // alone can fail stands on the engine's runs at a quarter of
+            // the step, where they were made.
+            match e.refinement.and_then(|r| r.confirmation.as_ref()) {
+                Some(c) if at_dt.exceeded() && confirmable(g.quantity) => {
+                    judge(g, confirmed(m, g.quantity, c), e.reference.range, binding)
                 }
-                _ => m,
-            };
-            judge(
-                g,
-                m,
-                e.reference.range,
-                g.family == Family::Correctness || policy.hold_accuracy,
-            )
+                _ => at_dt,
+            }
         })
         .collect()
 }
@@ -981,7 +983,16 @@ fn confirmed(at_dt: Measurement, quantity: Quantity, c: &Confirmation) -> Measur
         not_judged: Some(why),
         ..at_dt.clone()
     };
-    match (&c.failure, c.gates.iter().find(|q| q.quantity == quantity)) {
+    if let Some(why) = &c.run_failure {
+        return Measurement {
+            basis: format!(
+                "{}; confirmed {at}, where the run fails: {why}",
+                at_dt.basis
+            ),
+            ..at_dt
+        };
+    }
+    match (&c.not_made, c.gates.iter().find(|q| q.quantity == quantity)) {
         (Some(why), _) => not_judged(format!(
             "not confirmed at a quarter of the step: {value:.2e} exceeds {limit:.1e} at dt, and {at} {why}"
         )),
@@ -1193,7 +1204,8 @@ mod tests {
         let done = refinement(Some(Confirmation {
             dt: 2.5e-4,
             gates: vec![median],
-            failure: None,
+            run_failure: None,
+            not_made: None,
         }));
         assert!(!unconfirmed(&[window], &done));
     }
@@ -1207,10 +1219,11 @@ mod tests {
             not_judged: None,
         };
         let q = Quantity::ShadowModelError;
-        let with = |gates: Vec<GateResult>, failure: Option<String>| Confirmation {
+        let with = |gates: Vec<GateResult>, not_made: Option<String>| Confirmation {
             dt: 2.5e-4,
             gates,
-            failure,
+            run_failure: None,
+            not_made,
         };
         // Passes at dt/4: judged there, on its value and limit there.
         let m = confirmed(at_dt(), q, &with(vec![result(q, 0.3, 0.9)], None));
@@ -1220,8 +1233,19 @@ mod tests {
         assert_eq!((m.value, m.limit, m.not_judged), (2.0, 1.0, None));
         assert!(m.basis.contains("confirmed at dt/4"), "{}", m.basis);
         // Could not be made there: not judged, never passed.
-        let m = confirmed(at_dt(), q, &with(Vec::new(), Some("the run fails".into())));
-        assert!(m.not_judged.unwrap().contains("the run fails"));
+        let m = confirmed(
+            at_dt(),
+            q,
+            &with(Vec::new(), Some("not on the grid".into())),
+        );
+        assert!(m.not_judged.unwrap().contains("not on the grid"));
+        // The engine's run fails there: the check fails, as the run does.
+        let failing = Confirmation {
+            run_failure: Some("diverged".into()),
+            ..with(Vec::new(), None)
+        };
+        let m = confirmed(at_dt(), q, &failing);
+        assert_eq!((m.value, m.limit, m.not_judged), (2.0, 1.0, None));
         let m = confirmed(at_dt(), q, &with(vec![result(q, f64::NAN, f64::NAN)], None));
         assert!(m.not_judged.unwrap().contains("no such runs"));
     }

@@ -47,9 +47,12 @@ pub fn accuracy(
         dt: twice,
         why: e.to_string(),
     })?;
+    // The figures are the engine's at dt and at 2·dt themselves: a run
+    // that fails at either step is not judged at a quarter of it.
     let settings = Settings {
         refine: false,
         storage,
+        confirm: false,
         ..Settings::default()
     };
     let judged_here;
@@ -84,6 +87,9 @@ impl<'a> Figures<'a> {
     fn of(outcome: &'a EngineOutcome, step_ratio: f64) -> Result<Figures<'a>, String> {
         if let Some(why) = &outcome.failure {
             return Err(format!("the run failed: {why}"));
+        }
+        if let Some(f) = &outcome.failed_at_dt {
+            return Err(format!("the run failed: {}", f.failure));
         }
         let metrics = outcome
             .metrics

@@ -197,7 +197,8 @@ pub fn power(
 /// The largest value/limit of the gates that can fail, and the gate.
 fn margin(outcome: &EngineOutcome) -> (f64, Option<Quantity>) {
     if outcome.failure.is_some() {
-        // A mutant that diverges is caught.
+        // A mutant whose run diverges at dt and at a quarter of it (the
+        // comparison judges it at dt/4 where it runs there) is caught.
         return (f64::INFINITY, None);
     }
     gate_margin(&outcome.gates)

@@ -46,11 +46,14 @@ impl Contexts {
 /// creep can be read; `compare`'s default refines a closed loop over
 /// restarted windows instead, so a closed-loop cell's model-error verdict
 /// may differ from it.
+/// A settings map measures each setting at the cell's own dt: a run that
+/// diverges there is a diverged cell, not judged at a quarter of the step.
 fn settings() -> Settings {
     Settings {
         refine: true,
         steps: Steps::Halving,
         storage: Storage::Memory,
+        confirm: false,
         ..Settings::default()
     }
 }
