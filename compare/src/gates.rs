@@ -520,7 +520,7 @@ pub struct Confirmation {
 /// refinement scales: a loop the step slows settles late. The trajectory's
 /// model error, which catches every power threshold on the built-ins, has
 /// its own asymptotic test and decides at once.
-fn confirmable(quantity: Quantity) -> bool {
+pub fn confirmable(quantity: Quantity) -> bool {
     matches!(
         quantity,
         Quantity::ShadowModelError | Quantity::ShadowMedianModelError | Quantity::FinalHeadingError
