@@ -464,8 +464,9 @@ fn report_covers_every_builtin_on_every_engine() {
 fn a_failed_engine_run_is_marked_and_the_others_go_on() {
     // At dt = 0.04 (MuJoCo's physics step 0.01 s) MuJoCo's wheel contact
     // cannot carry its preload, so its model refuses to build; rapier and
-    // RK4 still run.
-    let o = landfish(&[
+    // RK4 still run. Held to its accuracy at dt, the run at dt must finish:
+    // MuJoCo's run failed, and the comparison exits 3.
+    let args = [
         "compare",
         "--scenario",
         "locked",
@@ -478,7 +479,10 @@ fn a_failed_engine_run_is_marked_and_the_others_go_on() {
         "--json",
         "--engines",
         "analytic,rapier,mujoco",
-    ]);
+    ];
+    let mut held = args.to_vec();
+    held.push("--hold-accuracy");
+    let o = landfish(&held);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     let mujoco = &v["engines"]["mujoco"];
@@ -494,4 +498,23 @@ fn a_failed_engine_run_is_marked_and_the_others_go_on() {
         );
         assert!(v["engines"][engine]["failure"].is_null());
     }
+    // Not held, MuJoCo is judged at a quarter of the step, where its model
+    // builds, and the outcome says what its run at dt did.
+    let o = landfish(&args);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let mujoco = &v["engines"]["mujoco"];
+    assert!(mujoco["failure"].is_null(), "{mujoco}");
+    assert_ne!(mujoco["verdict"], "run_failed");
+    assert_eq!(mujoco["failed_at_dt"]["judged_at"], 0.01);
+    assert!(
+        mujoco["failed_at_dt"]["failure"]
+            .as_str()
+            .unwrap()
+            .contains("the wheel cannot rest on the ground"),
+        "{mujoco}"
+    );
+    assert!(
+        mujoco["summary"].as_str().unwrap().contains("at dt/4"),
+        "{mujoco}"
+    );
 }

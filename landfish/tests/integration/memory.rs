@@ -1,30 +1,41 @@
 //! Memory does not grow with a run's length: the real binary's peak
-//! resident set, from the kernel's accounting of that one child process.
+//! resident set, from the kernel's high-water mark of its own address
+//! space.
 
 use std::process::{Command, Stdio};
+use std::time::Duration;
 
 /// Runs the release binary with `args`, output discarded, and returns its
-/// exit status and peak resident set (bytes).
-// The child is reaped by wait4 below, which std's wait cannot replace: it
-// alone gives that one child's resource usage.
-#[allow(clippy::zombie_processes)]
+/// exit status and peak resident set (bytes): the largest `VmHWM` of its
+/// /proc status while it runs, polled every 2 ms. Not the rusage of
+/// wait4: std spawns by vfork, and at exec Linux folds the high-water mark
+/// of the mm the child shared with this test process into the child's
+/// ru_maxrss, so that figure is this process's peak whenever other tests
+/// here hold more (58 MB measured so, for a run of 7 MB). VmHWM belongs to
+/// the child's own address space after exec and only grows, so the last
+/// poll misses at most what it allocated in its final 2 ms.
 fn peak_rss(args: &[&str]) -> (i32, u64) {
-    let child = Command::new(env!("CARGO_BIN_EXE_landfish"))
+    let mut child = Command::new(env!("CARGO_BIN_EXE_landfish"))
         .args(args)
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
         .expect("the binary starts");
-    let pid = child.id() as libc::pid_t;
-    let mut status = 0;
-    // SAFETY: an all-zero rusage is a valid value for wait4 to fill in.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    // SAFETY: `pid` is our own child, not yet waited for; wait4 reaps it
-    // and fills `status` and `usage`, both valid for writes.
-    let waited = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
-    assert_eq!(waited, pid, "wait4: {}", std::io::Error::last_os_error());
-    // Linux reports ru_maxrss in kilobytes.
-    (libc::WEXITSTATUS(status), usage.ru_maxrss as u64 * 1024)
+    let status_file = format!("/proc/{}/status", child.id());
+    let mut peak = 0;
+    loop {
+        if let Ok(status) = std::fs::read_to_string(&status_file) {
+            let kb = status
+                .lines()
+                .find_map(|l| l.strip_prefix("VmHWM:"))
+                .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok());
+            peak = peak.max(kb.unwrap_or(0) * 1024);
+        }
+        if let Some(status) = child.try_wait().expect("the child can be waited for") {
+            return (status.code().unwrap_or(-1), peak);
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
 }
 
 const MB: u64 = 1_000_000;
