@@ -83,11 +83,16 @@ def outputs(cli, tmp_path_factory) -> dict:
         "comparison.schema.json",
         compare_json(cli, "--scenario", "sine", "--duration", "2", "--sample", "0.001", "--engines", "rapier", "--refinement", "coarse"),
     )
-    # MuJoCo cannot rest the wheel on the ground at a 50 ms step: a failed
-    # engine run beside one that finished.
+    # MuJoCo cannot rest the wheel on the ground at a 50 ms step: held to
+    # its accuracy there, a failed engine run beside one that finished;
+    # not held, judged at a quarter of the step (failed_at_dt).
     out["compare-failed"] = (
         "comparison.schema.json",
-        compare_json(cli, "--scenario", "sine", "--duration", "1", "--dt", "0.05", "--sample", "0.05", "--engines", "mujoco,analytic"),
+        compare_json(cli, "--scenario", "sine", "--duration", "1", "--dt", "0.05", "--sample", "0.05", "--engines", "mujoco,analytic", "--hold-accuracy"),
+    )
+    out["compare-quarter"] = (
+        "comparison.schema.json",
+        compare_json(cli, "--scenario", "sine", "--duration", "1", "--dt", "0.05", "--sample", "0.05", "--engines", "mujoco"),
     )
 
     report = tmp / "report"
@@ -236,6 +241,10 @@ def test_the_outputs_exercise_the_branches(outputs):
         "expected MuJoCo's run at dt = 0.05 s to fail (the failed-run branch of engine_outcome)"
     )
     assert failed["analytic"]["failure"] is None
+    quarter = outputs["compare-quarter"][1]["engines"]["mujoco"]
+    assert quarter["failure"] is None and quarter["failed_at_dt"]["judged_at"] == 0.0125, (
+        "expected MuJoCo to be judged at a quarter of the 50 ms step (the failed_at_dt branch)"
+    )
     assert "power" not in outputs["metrics"][1] and outputs["metrics-power"][1]["power"]
     params = [p for entry in outputs["power"][1]["power"] for p in entry["params"]]
     assert any(p["not_separable_from"] for p in params), "a locked head: i_t and i_h not separable"
