@@ -336,14 +336,19 @@ fn outcome(
     let mut m = metrics::measure(scenario, &trajectory, reference, run.wall_time);
     let shadow = shadow::shadow(scenario, &trajectory, settings.window)?;
     m.shadow = Some((&shadow).into());
-    let at_dt_alone = || {
+    // The gates on the run at dt, with or without a refinement: what the
+    // settling, the borrowed catch and the confirmation each look at.
+    let gates_with = |refinement: Option<&Refinement>| {
         let evidence = Evidence {
             metrics: &m,
             amplification,
             reference: facts,
-            refinement: None,
+            refinement,
         };
-        let gates = gates::evaluate(&under_test.accuracy, scenario, &evidence, settings.policy);
+        gates::evaluate(&under_test.accuracy, scenario, &evidence, settings.policy)
+    };
+    let at_dt_alone = || {
+        let gates = gates_with(None);
         // A failure a step error alone can make is confirmed at a quarter
         // of the step, which needs the refinement: it settles nothing here.
         settled(&gates) && !(settings.confirm && gates::step_error_alone(&gates))
@@ -358,13 +363,7 @@ fn outcome(
         settings,
     };
     let caught = |refinement: &Refinement| {
-        let evidence = Evidence {
-            metrics: &m,
-            amplification,
-            reference: facts,
-            refinement: Some(refinement),
-        };
-        let gates = gates::evaluate(&under_test.accuracy, scenario, &evidence, settings.policy);
+        let gates = gates_with(Some(refinement));
         gates.iter().any(|g| g.binding() && g.exceeded())
             && !(settings.confirm && gates::step_error_alone(&gates))
     };
@@ -390,14 +389,7 @@ fn outcome(
         _ => (None, Vec::new(), None),
     };
     if let Some(r) = refinement.as_mut() {
-        let evidence = Evidence {
-            metrics: &m,
-            amplification,
-            reference: facts,
-            refinement: Some(r),
-        };
-        let gates = gates::evaluate(&under_test.accuracy, scenario, &evidence, settings.policy);
-        if settings.confirm && gates::unconfirmed(&gates, r) {
+        if settings.confirm && gates::unconfirmed(&gates_with(Some(r)), r) {
             r.confirmation = Some(confirm(under_test, scenario, settings)?);
         }
     }
