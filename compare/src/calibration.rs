@@ -103,6 +103,12 @@ pub struct EngineRecord {
     /// run at dt did (records written before the choice existed: none).
     #[serde(default)]
     pub failed_at_dt: Option<String>,
+    /// Whether checks a step error alone can fail failed at dt and the
+    /// engine was judged again at a quarter of the step
+    /// ([`crate::gates::Refinement::confirmation`]): what the quarter step
+    /// costs, and where (records written before it was kept: not).
+    #[serde(default)]
+    pub confirmed_at_a_quarter: bool,
     pub mutants: Vec<MutantRecord>,
 }
 
@@ -139,6 +145,10 @@ pub struct MutantRecord {
     /// at one run of the mutant (records written before it existed: not).
     #[serde(default)]
     pub borrowed: bool,
+    /// Judged again at a quarter of the step, as an engine at its
+    /// defaults is ([`EngineRecord::confirmed_at_a_quarter`]).
+    #[serde(default)]
+    pub confirmed_at_a_quarter: bool,
 }
 
 /// What the study does per scenario.
@@ -253,8 +263,18 @@ fn engine_record(name: &str, outcome: &EngineOutcome) -> EngineRecord {
         persists: None,
         failure: outcome.failure.clone(),
         failed_at_dt: outcome.failed_at_dt.as_ref().map(|f| f.failure.clone()),
+        confirmed_at_a_quarter: confirmed_at_a_quarter(outcome),
         mutants: Vec::new(),
     }
+}
+
+/// Whether the outcome's checks at dt were judged again at a quarter of
+/// the step.
+fn confirmed_at_a_quarter(outcome: &EngineOutcome) -> bool {
+    outcome
+        .refinement
+        .as_ref()
+        .is_some_and(|r| r.confirmation.is_some())
 }
 
 /// Whether a failed check's value persists as the step falls: the same
@@ -346,6 +366,7 @@ fn mutant(
         verdict: None,
         caught_by: None,
         borrowed: false,
+        confirmed_at_a_quarter: false,
     };
     if !record.sensitive {
         return Ok(record);
@@ -365,6 +386,7 @@ fn mutant(
         .refinement
         .as_ref()
         .is_some_and(|r| r.borrowed.is_some());
+    record.confirmed_at_a_quarter = confirmed_at_a_quarter(&outcome);
     let verdict = outcome.verdict();
     record.verdict = Some(verdict);
     record.detected = Some(matches!(verdict, Verdict::Disagrees | Verdict::RunFailed));
@@ -477,6 +499,14 @@ pub struct EngineSummary {
     /// The scenarios whose run at dt failed and that were judged at a
     /// quarter of the step instead, with what the run at dt did.
     pub judged_at_a_quarter: Vec<(String, String)>,
+    /// The scenarios whose checks at dt were judged again at a quarter of
+    /// the step, and how many of the engine's mutants were.
+    pub confirmed_at_a_quarter: Vec<String>,
+    pub mutants_confirmed_at_a_quarter: usize,
+    /// Agreements that rest on a single judged binding check: where little
+    /// else could be judged (a loop that spins up, a limit wider than the
+    /// reference's range).
+    pub agree_on_one_check: usize,
     /// Per check: how often it raised a false alarm, and how often a
     /// finding.
     pub by_check: Vec<(Quantity, usize, usize)>,
@@ -610,6 +640,21 @@ impl Summary {
                                 })
                         })
                         .collect(),
+                    confirmed_at_a_quarter: judged
+                        .iter()
+                        .flat_map(|r| {
+                            r.engines
+                                .iter()
+                                .filter(|e| e.engine == *name && e.confirmed_at_a_quarter)
+                                .map(|_| r.scenario.clone())
+                        })
+                        .collect(),
+                    mutants_confirmed_at_a_quarter: runs
+                        .iter()
+                        .flat_map(|e| e.mutants.iter())
+                        .filter(|m| m.confirmed_at_a_quarter)
+                        .count(),
+                    agree_on_one_check: count(&|e| e.verdict == Verdict::Agrees && e.judged == 1),
                     inconclusive,
                     run_failures,
                     by_check,
@@ -703,6 +748,66 @@ mod tests {
         // Known one-sided 95 % Clopper–Pearson lower bound for 97/100.
         assert!((lo - 0.9240).abs() < 2e-3, "{lo}");
         assert_eq!(Rate::new(5, 5).upper, Some(1.0));
+    }
+
+    /// A record of one engine on one seed, as the study writes it.
+    fn record(seed: u64, engine: EngineRecord) -> Record {
+        Record {
+            seed,
+            set: SeedSet::of(seed),
+            family: Family::of_seed(seed),
+            scenario: format!("s{seed}"),
+            duration: 10.0,
+            reference_failure: None,
+            engines: vec![engine],
+            steps: Steps::Halving,
+            wall_time: 1.0,
+        }
+    }
+
+    fn engine(verdict: Verdict, judged: usize, confirmed: bool) -> EngineRecord {
+        EngineRecord {
+            engine: "e".to_string(),
+            verdict,
+            margin: Some(0.5),
+            closest: None,
+            failed: Vec::new(),
+            judged,
+            not_judged: 0,
+            persists: None,
+            failure: None,
+            failed_at_dt: None,
+            confirmed_at_a_quarter: confirmed,
+            mutants: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn the_summary_counts_the_quarter_step_and_the_agreements_on_one_check() {
+        let mut confirmed_mutant = engine(Verdict::Agrees, 3, false);
+        confirmed_mutant.mutants.push(MutantRecord {
+            size: 0.02,
+            param: "m_t".to_string(),
+            sign: 1.0,
+            sensitive: true,
+            detected: Some(true),
+            verdict: Some(Verdict::Disagrees),
+            caught_by: None,
+            borrowed: false,
+            confirmed_at_a_quarter: true,
+        });
+        let records = [
+            record(0, engine(Verdict::Agrees, 1, true)),
+            record(1, engine(Verdict::Agrees, 1, false)),
+            record(2, engine(Verdict::Disagrees, 1, true)),
+            record(3, confirmed_mutant),
+        ];
+        let summary = Summary::of(&records);
+        let e = &summary.engines[0];
+        assert_eq!(e.confirmed_at_a_quarter, vec!["s0", "s2"]);
+        assert_eq!(e.mutants_confirmed_at_a_quarter, 1);
+        // A disagreement on one check is not an agreement resting on one.
+        assert_eq!(e.agree_on_one_check, 2);
     }
 
     #[test]

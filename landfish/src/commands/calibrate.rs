@@ -354,6 +354,22 @@ pub fn text(s: &Summary) -> String {
             list.join("; ")
         ));
     }
+    for e in &s.engines {
+        let list = if e.confirmed_at_a_quarter.is_empty() {
+            String::new()
+        } else {
+            format!(": {}", e.confirmed_at_a_quarter.join(", "))
+        };
+        out.push_str(&format!(
+            "\n{}: checks at dt judged again at a quarter of the step on {} of {} scenarios{list}; \
+             on {} of its mutants; {} agreements rest on a single judged check\n",
+            e.engine,
+            e.confirmed_at_a_quarter.len(),
+            e.scenarios,
+            e.mutants_confirmed_at_a_quarter,
+            e.agree_on_one_check,
+        ));
+    }
     for e in s.engines.iter().filter(|e| !e.by_check.is_empty()) {
         let list: Vec<String> = e
             .by_check
