@@ -14,7 +14,8 @@
 //! - `--store INPUT=DIR` first copies a run's outputs from DIR into
 //!   docs/results-data/ as INPUT (`report`: a report's directory;
 //!   `calibration-set`, `validation-subset`, `validation-60`,
-//!   `validation-set`, `validation-fresh`: a calibration study's; `fits`:
+//!   `validation-set`, `validation-fresh`, `validation-fresh-360`: a
+//!   calibration study's; `fits`:
 //!   `cargo xtask fit`'s),
 //!   then rewrites;
 //! - `--docs DIR` works on DIR/results.md and DIR/results-data/ instead
@@ -74,19 +75,25 @@ const VALIDATION_FRESH: Input = Input {
     files: STUDY_FILES,
     command: "landfish calibrate --set validation --skip 360 --count 60",
 };
+const VALIDATION_FRESH_360: Input = Input {
+    name: "validation-fresh-360",
+    files: STUDY_FILES,
+    command: "landfish calibrate --set validation --skip 420 --count 360",
+};
 const FITS: Input = Input {
     name: "fits",
     files: &[],
     command: "cargo xtask fit",
 };
 
-const INPUTS: [&Input; 7] = [
+const INPUTS: [&Input; 8] = [
     &REPORT,
     &CALIBRATION_SET,
     &VALIDATION_SUBSET,
     &VALIDATION_60,
     &VALIDATION_SET,
     &VALIDATION_FRESH,
+    &VALIDATION_FRESH_360,
     &FITS,
 ];
 
@@ -98,7 +105,7 @@ struct Table {
     write: fn(&Path, &Input) -> Result<String>,
 }
 
-const TABLES: [Table; 10] = [
+const TABLES: [Table; 11] = [
     Table {
         name: "agreement",
         input: &REPORT,
@@ -142,6 +149,11 @@ const TABLES: [Table; 10] = [
     Table {
         name: "validation-fresh",
         input: &VALIDATION_FRESH,
+        write: calibration::table,
+    },
+    Table {
+        name: "validation-fresh-360",
+        input: &VALIDATION_FRESH_360,
         write: calibration::table,
     },
     Table {
