@@ -362,12 +362,13 @@ pub fn text(s: &Summary) -> String {
         };
         out.push_str(&format!(
             "\n{}: checks at dt judged again at a quarter of the step on {} of {} scenarios{list}; \
-             on {} of its mutants; {} agreements rest on a single judged check\n",
+             on {} of its mutants; agreements on a single judged check: {} of {}\n",
             e.engine,
             e.confirmed_at_a_quarter.len(),
             e.scenarios,
             e.mutants_confirmed_at_a_quarter,
             e.agree_on_one_check,
+            e.agrees,
         ));
     }
     for e in s.engines.iter().filter(|e| !e.by_check.is_empty()) {
