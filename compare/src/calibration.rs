@@ -640,14 +640,9 @@ impl Summary {
                                 })
                         })
                         .collect(),
-                    confirmed_at_a_quarter: judged
-                        .iter()
-                        .flat_map(|r| {
-                            r.engines
-                                .iter()
-                                .filter(|e| e.engine == *name && e.confirmed_at_a_quarter)
-                                .map(|_| r.scenario.clone())
-                        })
+                    confirmed_at_a_quarter: scenarios(name, &|e| e.confirmed_at_a_quarter)
+                        .into_iter()
+                        .map(|(scenario, _)| scenario)
                         .collect(),
                     mutants_confirmed_at_a_quarter: runs
                         .iter()
