@@ -32,6 +32,9 @@ fn peak_rss(args: &[&str]) -> (i32, u64) {
             peak = peak.max(kb.unwrap_or(0) * 1024);
         }
         if let Some(status) = child.try_wait().expect("the child can be waited for") {
+            // No reading is no measurement: a bound held by zero proves
+            // nothing.
+            assert!(peak > 0, "the child's VmHWM was never read");
             return (status.code().unwrap_or(-1), peak);
         }
         std::thread::sleep(Duration::from_millis(2));
