@@ -109,6 +109,12 @@ pub struct EngineRecord {
     /// costs, and where (records written before it was kept: not).
     #[serde(default)]
     pub confirmed_at_a_quarter: bool,
+    /// Whether that confirmation went down to a sixteenth of the step, the
+    /// checks having failed at the quarter again but fallen there like a
+    /// step error ([`crate::gates::goes_further`]); records written before
+    /// it could: not.
+    #[serde(default)]
+    pub confirmed_at_a_sixteenth: bool,
     pub mutants: Vec<MutantRecord>,
 }
 
@@ -146,9 +152,12 @@ pub struct MutantRecord {
     #[serde(default)]
     pub borrowed: bool,
     /// Judged again at a quarter of the step, as an engine at its
-    /// defaults is ([`EngineRecord::confirmed_at_a_quarter`]).
+    /// defaults is ([`EngineRecord::confirmed_at_a_quarter`]), and at a
+    /// sixteenth ([`EngineRecord::confirmed_at_a_sixteenth`]).
     #[serde(default)]
     pub confirmed_at_a_quarter: bool,
+    #[serde(default)]
+    pub confirmed_at_a_sixteenth: bool,
 }
 
 /// What the study does per scenario.
@@ -263,27 +272,32 @@ fn engine_record(name: &str, outcome: &EngineOutcome) -> EngineRecord {
         persists: None,
         failure: outcome.failure.clone(),
         failed_at_dt: outcome.failed_at_dt.as_ref().map(|f| f.failure.clone()),
-        confirmed_at_a_quarter: confirmed_at_a_quarter(outcome),
+        confirmed_at_a_quarter: confirmed_at(outcome, 4),
+        confirmed_at_a_sixteenth: confirmed_at(outcome, 16),
         mutants: Vec::new(),
     }
 }
 
-/// Whether the outcome's checks at dt were judged again at a quarter of
-/// the step.
-fn confirmed_at_a_quarter(outcome: &EngineOutcome) -> bool {
+/// Whether the outcome's checks at dt were judged again at dt/`divisor`
+/// (4 or 16) or finer.
+fn confirmed_at(outcome: &EngineOutcome, divisor: u32) -> bool {
     outcome
         .refinement
         .as_ref()
-        .is_some_and(|r| r.confirmation.is_some())
+        .and_then(|r| r.confirmation.as_ref())
+        .is_some_and(|c| c.divisor() >= divisor)
 }
 
 /// Whether a failed check's value persists as the step falls: the same
 /// comparison at a quarter of the step, where a value that is a step error
 /// left over by the extrapolation falls at least fourfold (a first-order
-/// remainder; a second-order one sixteenfold), and a model error stays. A
-/// failed check persists where its value at dt/4 is at least half its
-/// value at dt: halfway, on a log scale, between staying and the slowest
-/// fall of a step error.
+/// remainder; a second-order one sixteenfold), and a model error stays
+/// ([`crate::gates::fell_like_a_step_error`]).
+///
+/// Where the comparison itself confirmed its failed checks at a finer
+/// step ([`crate::gates::Confirmation`]), its runs there already say it:
+/// the value at the finest step against the one a quarter of the step
+/// above, with no run of the study's own.
 ///
 /// `None` where the reference cannot integrate the scenario at that step
 /// (a loop on the edge of running away): then the disagreement is neither
@@ -294,6 +308,32 @@ fn persists(
     at_dt: &EngineOutcome,
     settings: &Settings,
 ) -> Result<Option<bool>, CompareError> {
+    let failed = || at_dt.gates.iter().filter(|g| g.binding() && g.exceeded());
+    let confirmation = at_dt
+        .refinement
+        .as_ref()
+        .and_then(|r| r.confirmation.as_ref());
+    if let Some(c) = confirmation.filter(|c| c.not_made.is_none()) {
+        if c.run_failure.is_some() {
+            return Ok(Some(true));
+        }
+        // The values a quarter of the step above the finest: at the
+        // coarser confirmation, or at dt (a check confirmed failing keeps
+        // its value at dt).
+        let above = c.coarser.as_deref().map_or(&at_dt.gates, |up| &up.gates);
+        return Ok(Some(failed().any(|f| {
+            let value_at = |gates: &[crate::gates::GateResult]| {
+                gates
+                    .iter()
+                    .find(|g| g.quantity() == f.quantity() && g.judged())
+                    .map(|g| g.value())
+            };
+            match (value_at(above), value_at(&c.gates)) {
+                (Some(coarse), Some(finer)) => !crate::gates::fell_like_a_step_error(coarse, finer),
+                _ => false,
+            }
+        })));
+    }
     // A quarter of the step the outcome was judged at: the scenario's, or
     // the quarter of it where its run at dt failed.
     let mut finer = scenario.clone();
@@ -324,23 +364,13 @@ fn persists(
     if at_dt.failure.is_some() || outcome.failure.is_some() {
         return Ok(Some(outcome.failure.is_some()));
     }
-    Ok(Some(
-        at_dt
+    Ok(Some(failed().any(|failed| {
+        outcome
             .gates
             .iter()
-            .filter(|g| g.binding() && g.exceeded())
-            .any(|failed| {
-                outcome
-                    .gates
-                    .iter()
-                    .find(|g| g.quantity() == failed.quantity() && g.judged())
-                    .is_some_and(|g| {
-                        // A value that is not a number did not fall.
-                        let (finer, coarse) = (g.value(), failed.value());
-                        finer.is_nan() || coarse.is_nan() || finer >= 0.5 * coarse
-                    })
-            }),
-    ))
+            .find(|g| g.quantity() == failed.quantity() && g.judged())
+            .is_some_and(|g| !crate::gates::fell_like_a_step_error(failed.value(), g.value()))
+    })))
 }
 
 fn mutant(
@@ -367,6 +397,7 @@ fn mutant(
         caught_by: None,
         borrowed: false,
         confirmed_at_a_quarter: false,
+        confirmed_at_a_sixteenth: false,
     };
     if !record.sensitive {
         return Ok(record);
@@ -386,7 +417,8 @@ fn mutant(
         .refinement
         .as_ref()
         .is_some_and(|r| r.borrowed.is_some());
-    record.confirmed_at_a_quarter = confirmed_at_a_quarter(&outcome);
+    record.confirmed_at_a_quarter = confirmed_at(&outcome, 4);
+    record.confirmed_at_a_sixteenth = confirmed_at(&outcome, 16);
     let verdict = outcome.verdict();
     record.verdict = Some(verdict);
     record.detected = Some(matches!(verdict, Verdict::Disagrees | Verdict::RunFailed));
@@ -503,6 +535,10 @@ pub struct EngineSummary {
     /// the step, and how many of the engine's mutants were.
     pub confirmed_at_a_quarter: Vec<String>,
     pub mutants_confirmed_at_a_quarter: usize,
+    /// Of those, the ones whose confirmation went down to a sixteenth of
+    /// the step.
+    pub confirmed_at_a_sixteenth: Vec<String>,
+    pub mutants_confirmed_at_a_sixteenth: usize,
     /// Agreements that rest on a single judged binding check: where little
     /// else could be judged (a loop that spins up, a limit wider than the
     /// reference's range).
@@ -605,6 +641,18 @@ impl Summary {
                         }
                     }
                 }
+                let named = |f: &dyn Fn(&EngineRecord) -> bool| -> Vec<String> {
+                    scenarios(name, f)
+                        .into_iter()
+                        .map(|(scenario, _)| scenario)
+                        .collect()
+                };
+                let mutants_where = |f: &dyn Fn(&MutantRecord) -> bool| {
+                    runs.iter()
+                        .flat_map(|e| e.mutants.iter())
+                        .filter(|m| f(m))
+                        .count()
+                };
                 let mut margins: Vec<f64> = runs
                     .iter()
                     .filter(|e| e.verdict == Verdict::Agrees)
@@ -640,15 +688,12 @@ impl Summary {
                                 })
                         })
                         .collect(),
-                    confirmed_at_a_quarter: scenarios(name, &|e| e.confirmed_at_a_quarter)
-                        .into_iter()
-                        .map(|(scenario, _)| scenario)
-                        .collect(),
-                    mutants_confirmed_at_a_quarter: runs
-                        .iter()
-                        .flat_map(|e| e.mutants.iter())
-                        .filter(|m| m.confirmed_at_a_quarter)
-                        .count(),
+                    confirmed_at_a_quarter: named(&|e| e.confirmed_at_a_quarter),
+                    mutants_confirmed_at_a_quarter: mutants_where(&|m| m.confirmed_at_a_quarter),
+                    confirmed_at_a_sixteenth: named(&|e| e.confirmed_at_a_sixteenth),
+                    mutants_confirmed_at_a_sixteenth: mutants_where(&|m| {
+                        m.confirmed_at_a_sixteenth
+                    }),
                     agree_on_one_check: count(&|e| e.verdict == Verdict::Agrees && e.judged == 1),
                     inconclusive,
                     run_failures,
@@ -773,6 +818,7 @@ mod tests {
             failure: None,
             failed_at_dt: None,
             confirmed_at_a_quarter: confirmed,
+            confirmed_at_a_sixteenth: false,
             mutants: Vec::new(),
         }
     }
@@ -790,6 +836,7 @@ mod tests {
             caught_by: None,
             borrowed: false,
             confirmed_at_a_quarter: true,
+            confirmed_at_a_sixteenth: true,
         });
         let records = [
             record(0, engine(Verdict::Agrees, 1, true)),
@@ -801,6 +848,8 @@ mod tests {
         let e = &summary.engines[0];
         assert_eq!(e.confirmed_at_a_quarter, vec!["s0", "s2"]);
         assert_eq!(e.mutants_confirmed_at_a_quarter, 1);
+        assert_eq!(e.mutants_confirmed_at_a_sixteenth, 1);
+        assert!(e.confirmed_at_a_sixteenth.is_empty());
         // A disagreement on one check is not an agreement resting on one.
         assert_eq!(e.agree_on_one_check, 2);
     }

@@ -389,8 +389,9 @@ fn outcome(
         _ => (None, Vec::new(), None),
     };
     if let Some(r) = refinement.as_mut() {
-        if settings.confirm && gates::unconfirmed(&gates_with(Some(r)), r) {
-            r.confirmation = Some(confirm(under_test, scenario, settings)?);
+        let gates = gates_with(Some(r));
+        if settings.confirm && gates::unconfirmed(&gates, r) {
+            r.confirmation = Some(confirm(under_test, scenario, settings, &gates)?);
         }
     }
     trajectory.check()?;
@@ -441,27 +442,43 @@ fn quarter(
 }
 
 /// The confirmation at a quarter of the step of checks a step error alone
-/// can fail ([`gates::Confirmation`]).
+/// can fail ([`gates::Confirmation`]), made a quarter further down where
+/// they failed there again but fell like a step error
+/// ([`gates::goes_further`]). `failed` are the checks at dt.
 fn confirm(
     under_test: &EngineUnderTest,
     scenario: &Scenario,
     settings: &Settings,
+    failed: &[GateResult],
 ) -> Result<gates::Confirmation, CompareError> {
-    let dt = scenario.dt / 4.0;
-    Ok(match quarter(under_test, scenario, settings)? {
-        Ok(outcome) => gates::Confirmation {
-            dt,
-            gates: outcome.gates,
-            run_failure: outcome.failure,
-            not_made: None,
-        },
-        Err(why) => gates::Confirmation {
-            dt,
-            gates: Vec::new(),
-            run_failure: None,
-            not_made: Some(why),
-        },
-    })
+    let mut above = scenario.clone();
+    let mut failed_above = failed.to_vec();
+    let mut coarser = None;
+    loop {
+        let dt = above.dt / 4.0;
+        let c = match quarter(under_test, &above, settings)? {
+            Ok(outcome) => gates::Confirmation {
+                dt,
+                gates: outcome.gates,
+                run_failure: outcome.failure,
+                not_made: None,
+                coarser,
+            },
+            Err(why) => gates::Confirmation {
+                dt,
+                gates: Vec::new(),
+                run_failure: None,
+                not_made: Some(why),
+                coarser,
+            },
+        };
+        if !gates::goes_further(&failed_above, &c) {
+            return Ok(c);
+        }
+        failed_above = c.gates.clone();
+        above.dt = dt;
+        coarser = Some(Box::new(c));
+    }
 }
 
 /// A run that failed at dt (`failure`, or one of its refinement's runs),

@@ -508,6 +508,69 @@ pub struct Confirmation {
     /// not on the sample grid, the reference cannot be integrated there):
     /// the check is then not judged.
     pub not_made: Option<String>,
+    /// The confirmation a quarter of the step above this one, where the
+    /// checks failed again but fell like a step error
+    /// ([`fell_like_a_step_error`]), so that the comparison went a
+    /// quarter further down ([`goes_further`]); `None` at dt/4.
+    pub coarser: Option<Box<Confirmation>>,
+}
+
+impl Confirmation {
+    /// The confirming run's step as a fraction of the scenario's: 4 at
+    /// dt/4, 16 at dt/16.
+    pub fn divisor(&self) -> u32 {
+        4 * self.coarser.as_ref().map_or(1, |c| c.divisor())
+    }
+}
+
+/// How many quarter steps a confirmation goes down at most: dt/4, then
+/// dt/16 where every check that failed at dt/4 fell there like a step
+/// error. Each costs four times the one before (the run at dt/16 and its
+/// refinement take 112 runs' time at dt), so it is made only where the
+/// trend asks for it, and it stops there: a check that still fails at
+/// dt/16 is what the engine does on this scenario at any step a user
+/// would choose, and the study asks whether it fell again
+/// ([`crate::calibration`]).
+pub const CONFIRMATION_QUARTERS: u32 = 2;
+
+/// A value that fell to less than this fraction of its value a quarter of
+/// the step coarser fell like a step error (a first-order error falls to
+/// a quarter, a second-order one to a sixteenth); one that did not
+/// persists. The same cut decides where a confirmation goes a quarter
+/// further down and, in the calibration study, whether a disagreement is a
+/// finding or a false alarm.
+pub const STEP_ERROR_FALL: f64 = 0.5;
+
+/// Whether a check's value fell like a step error from `coarse` to `finer`
+/// over a quarter of the step ([`STEP_ERROR_FALL`]); a value that is not a
+/// number did not fall.
+pub fn fell_like_a_step_error(coarse: f64, finer: f64) -> bool {
+    finer < STEP_ERROR_FALL * coarse
+}
+
+/// Whether a confirmation `c` goes a quarter of the step further down:
+/// the run there was whole, and every binding check that failed at the
+/// step above (`failed_above`, whose values are that step's) failed
+/// there again, each having fallen like a step error. A check that did
+/// not fall persists and decides there.
+pub fn goes_further(failed_above: &[GateResult], c: &Confirmation) -> bool {
+    if c.run_failure.is_some()
+        || c.not_made.is_some()
+        || c.divisor() >= 4u32.pow(CONFIRMATION_QUARTERS)
+    {
+        return false;
+    }
+    let mut again = failed_above
+        .iter()
+        .filter(|g| g.binding() && g.exceeded() && confirmable(g.quantity))
+        .filter_map(|above| {
+            c.gates
+                .iter()
+                .find(|g| g.quantity == above.quantity && g.exceeded())
+                .map(|g| (above.value, g.value))
+        })
+        .peekable();
+    again.peek().is_some() && again.all(|(coarse, finer)| fell_like_a_step_error(coarse, finer))
 }
 
 /// The correctness checks a step error alone can fail at dt, so that a
@@ -973,12 +1036,28 @@ fn shadow_model_error(g: &Gate, e: &Evidence) -> Measurement {
 }
 
 /// A check over its limit at dt, standing on the engine's own runs at a
-/// quarter of the step ([`Confirmation`]): judged there where it could be
-/// made and passed; failed, with its value at dt, where it failed there
-/// too; not judged where it could not be made there.
+/// quarter of the step, or at a sixteenth where it fell there like a step
+/// error without passing ([`Confirmation`]): judged on the finest runs
+/// where they could be made and passed; failed, with its value at dt,
+/// where it failed there too; not judged where they could not be made.
 fn confirmed(at_dt: Measurement, quantity: Quantity, c: &Confirmation) -> Measurement {
     let (value, limit) = (at_dt.value, at_dt.limit);
-    let at = format!("at dt/4 = {:.3e} s", c.dt);
+    let at = format!("at dt/{} = {:.3e} s", c.divisor(), c.dt);
+    // The values it fell through on the way down, coarsest first.
+    let mut above = Vec::new();
+    let mut next = c.coarser.as_deref();
+    while let Some(up) = next {
+        if let Some(q) = up.gates.iter().find(|q| q.quantity == quantity) {
+            above.push(format!("{:.2e} at dt/{}", q.value, up.divisor()));
+        }
+        next = up.coarser.as_deref();
+    }
+    above.reverse();
+    let fell = if above.is_empty() {
+        String::new()
+    } else {
+        format!(", falling like a step error ({})", above.join(", "))
+    };
     let not_judged = |why: String| Measurement {
         not_judged: Some(why),
         ..at_dt.clone()
@@ -986,7 +1065,7 @@ fn confirmed(at_dt: Measurement, quantity: Quantity, c: &Confirmation) -> Measur
     if let Some(why) = &c.run_failure {
         return Measurement {
             basis: format!(
-                "{}; confirmed {at}, where the run fails: {why}",
+                "{}; confirmed {at}{fell}, where the run fails: {why}",
                 at_dt.basis
             ),
             ..at_dt
@@ -994,26 +1073,26 @@ fn confirmed(at_dt: Measurement, quantity: Quantity, c: &Confirmation) -> Measur
     }
     match (&c.not_made, c.gates.iter().find(|q| q.quantity == quantity)) {
         (Some(why), _) => not_judged(format!(
-            "not confirmed at a quarter of the step: {value:.2e} exceeds {limit:.1e} at dt, and {at} {why}"
+            "not confirmed at a finer step: {value:.2e} exceeds {limit:.1e} at dt{fell}, and {at} {why}"
         )),
         (None, Some(q)) if q.passed == Some(true) => Measurement {
             value: q.value,
             limit: q.limit,
             basis: format!(
-                "judged {at}, where the runs at dt ({value:.2e} against {limit:.1e}) failed it: {}",
+                "judged {at}, where the runs at dt ({value:.2e} against {limit:.1e}) failed it{fell}: {}",
                 q.basis
             ),
             not_judged: None,
         },
         (None, Some(q)) if q.passed == Some(false) => Measurement {
             basis: format!(
-                "{}; confirmed {at}: {:.2e} exceeds {:.1e}",
+                "{}; confirmed {at}{fell}: {:.2e} exceeds {:.1e}",
                 at_dt.basis, q.value, q.limit
             ),
             ..at_dt
         },
         (None, q) => not_judged(format!(
-            "not confirmed at a quarter of the step: {value:.2e} exceeds {limit:.1e} at dt, and {at} it is not judged ({})",
+            "not confirmed at a finer step: {value:.2e} exceeds {limit:.1e} at dt{fell}, and {at} it is not judged ({})",
             q.and_then(|q| q.not_judged()).unwrap_or("no such check")
         )),
     }
@@ -1206,6 +1285,7 @@ mod tests {
             gates: vec![median],
             run_failure: None,
             not_made: None,
+            coarser: None,
         }));
         assert!(!unconfirmed(&[window], &done));
     }
@@ -1224,6 +1304,7 @@ mod tests {
             gates,
             run_failure: None,
             not_made,
+            coarser: None,
         };
         // Passes at dt/4: judged there, on its value and limit there.
         let m = confirmed(at_dt(), q, &with(vec![result(q, 0.3, 0.9)], None));
@@ -1248,5 +1329,57 @@ mod tests {
         assert_eq!((m.value, m.limit, m.not_judged), (2.0, 1.0, None));
         let m = confirmed(at_dt(), q, &with(vec![result(q, f64::NAN, f64::NAN)], None));
         assert!(m.not_judged.unwrap().contains("no such runs"));
+    }
+
+    #[test]
+    fn a_check_that_falls_like_a_step_error_without_passing_goes_a_quarter_further() {
+        let q = Quantity::FinalHeadingError;
+        let at_dt = [result(q, 0.33, 0.02)];
+        let at = |gates: Vec<GateResult>, coarser: Option<Confirmation>| Confirmation {
+            dt: 2.5e-4,
+            gates,
+            run_failure: None,
+            not_made: None,
+            coarser: coarser.map(Box::new),
+        };
+        // Fell eightfold and still fails: a step error's trend, not yet in.
+        let quarter = at(vec![result(q, 0.0405, 0.02)], None);
+        assert!(goes_further(&at_dt, &quarter));
+        // Fell by less than half: it persists, and the quarter decides.
+        assert!(!goes_further(&at_dt, &at(vec![result(q, 0.2, 0.02)], None)));
+        // Passed at the quarter: nothing left to confirm.
+        assert!(!goes_further(
+            &at_dt,
+            &at(vec![result(q, 0.01, 0.02)], None)
+        ));
+        // A run that failed there, or none made: no trend to follow.
+        let failed_run = Confirmation {
+            run_failure: Some("diverged".into()),
+            ..at(vec![result(q, 0.0405, 0.02)], None)
+        };
+        assert!(!goes_further(&at_dt, &failed_run));
+        // At a sixteenth it stops, whatever the trend.
+        let sixteenth = at(vec![result(q, 0.005, 0.004)], Some(quarter.clone()));
+        assert_eq!(sixteenth.divisor(), 16);
+        assert!(!goes_further(&quarter.gates, &sixteenth));
+        // Passing at the sixteenth, the check is judged there and says
+        // what it fell through.
+        let passing = at(vec![result(q, 0.01, 0.02)], Some(quarter.clone()));
+        let m = confirmed(
+            Measurement {
+                value: 0.33,
+                limit: 0.02,
+                basis: "at dt".into(),
+                not_judged: None,
+            },
+            q,
+            &passing,
+        );
+        assert_eq!(
+            (m.value, m.limit, m.not_judged.as_deref()),
+            (0.01, 0.02, None)
+        );
+        assert!(m.basis.contains("at dt/16"), "{}", m.basis);
+        assert!(m.basis.contains("4.05e-2 at dt/4"), "{}", m.basis);
     }
 }

@@ -354,19 +354,26 @@ pub fn text(s: &Summary) -> String {
             list.join("; ")
         ));
     }
-    for e in &s.engines {
-        let list = if e.confirmed_at_a_quarter.is_empty() {
+    let listed = |scenarios: &[String]| {
+        if scenarios.is_empty() {
             String::new()
         } else {
-            format!(": {}", e.confirmed_at_a_quarter.join(", "))
-        };
+            format!(" ({})", scenarios.join(", "))
+        }
+    };
+    for e in &s.engines {
         out.push_str(&format!(
-            "\n{}: checks at dt judged again at a quarter of the step on {} of {} scenarios{list}; \
-             on {} of its mutants; agreements on a single judged check: {} of {}\n",
+            "\n{}: checks at dt judged again at a quarter of the step on {} of {} scenarios{}, \
+             down to a sixteenth on {}{}; on {} of its mutants ({} down to a sixteenth); \
+             agreements on a single judged check: {} of {}\n",
             e.engine,
             e.confirmed_at_a_quarter.len(),
             e.scenarios,
+            listed(&e.confirmed_at_a_quarter),
+            e.confirmed_at_a_sixteenth.len(),
+            listed(&e.confirmed_at_a_sixteenth),
             e.mutants_confirmed_at_a_quarter,
+            e.mutants_confirmed_at_a_sixteenth,
             e.agree_on_one_check,
             e.agrees,
         ));
