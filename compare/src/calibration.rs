@@ -14,7 +14,8 @@
 //! as the power search's does.
 //!
 //! Where an engine at its defaults disagrees, the same comparison is made
-//! again at a quarter of the step: a failed check whose value persists
+//! again at a quarter of the step (or read from the comparison's own
+//! confirmation, down to a sixteenth): a failed check whose value persists
 //! there (falls by less than half) is a *finding* (the engine's landfish
 //! differs from the paper's by what the check measured, as dt → 0); one
 //! whose value falls like a step error is a *false alarm*.
@@ -93,8 +94,8 @@ pub struct EngineRecord {
     pub judged: usize,
     pub not_judged: usize,
     /// Where the engine disagrees: whether a failed check's value persists
-    /// at a quarter of the step (a finding) or falls like a step error (a
-    /// false alarm).
+    /// at a finer step (a finding) or falls like a step error (a false
+    /// alarm) ([`persists`]).
     pub persists: Option<bool>,
     /// Why the run failed, where it did.
     pub failure: Option<String>,
@@ -126,7 +127,7 @@ impl EngineRecord {
         self.persists == Some(false)
     }
 
-    /// A disagreement whose value persisted at a quarter of the step, or a
+    /// A disagreement whose value persisted at a finer step, or a
     /// run that failed there too: what the engine does, not its step.
     pub fn finding(&self) -> bool {
         self.persists == Some(true)
@@ -512,11 +513,11 @@ pub struct EngineSummary {
     /// Scenarios the engine was judged on (the reference integrated them).
     pub scenarios: usize,
     pub agrees: usize,
-    /// Disagreements and failed runs that went away at a quarter of the
-    /// step, over the scenarios whose verdict was not inconclusive.
+    /// Disagreements whose failed checks fell like a step error at a
+    /// finer step ([`persists`]), over the scenarios whose verdict was not
+    /// inconclusive.
     pub false_alarms: Rate,
-    /// Disagreements and failed runs that persisted at a quarter of the
-    /// step.
+    /// Disagreements and failed runs that persisted at a finer step.
     pub findings: usize,
     /// Disagreements and failed runs that could not be re-judged at a
     /// quarter of the step (the reference cannot integrate the scenario

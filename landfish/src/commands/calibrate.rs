@@ -222,7 +222,7 @@ pub fn run(args: &CalibrateArgs) -> Result<(), CliError> {
     crate::output::to_stdout(out.as_bytes())?;
     if args.strict && summary.false_alarms() > 0 {
         return Err(CliError::GateFailed(format!(
-            "calibrate: {} false alarms (a correct engine disagreed where the disagreement went away at a quarter of the step)",
+            "calibrate: {} false alarms (a correct engine disagreed where the failed checks fell like a step error at a finer step)",
             summary.false_alarms()
         )));
     }

@@ -14,8 +14,8 @@
 //! - `--store INPUT=DIR` first copies a run's outputs from DIR into
 //!   docs/results-data/ as INPUT (`report`: a report's directory;
 //!   `calibration-set`, `validation-subset`, `validation-60`,
-//!   `validation-set`, `validation-fresh`, `validation-fresh-360`: a
-//!   calibration study's; `fits`:
+//!   `validation-set`, `validation-fresh`, `validation-fresh-360`,
+//!   `validation-fresh-300`: a calibration study's; `fits`:
 //!   `cargo xtask fit`'s),
 //!   then rewrites;
 //! - `--docs DIR` works on DIR/results.md and DIR/results-data/ instead
@@ -80,13 +80,18 @@ const VALIDATION_FRESH_360: Input = Input {
     files: STUDY_FILES,
     command: "landfish calibrate --set validation --skip 420 --count 360",
 };
+const VALIDATION_FRESH_300: Input = Input {
+    name: "validation-fresh-300",
+    files: STUDY_FILES,
+    command: "landfish calibrate --set validation --skip 780 --count 300",
+};
 const FITS: Input = Input {
     name: "fits",
     files: &[],
     command: "cargo xtask fit",
 };
 
-const INPUTS: [&Input; 8] = [
+const INPUTS: [&Input; 9] = [
     &REPORT,
     &CALIBRATION_SET,
     &VALIDATION_SUBSET,
@@ -94,6 +99,7 @@ const INPUTS: [&Input; 8] = [
     &VALIDATION_SET,
     &VALIDATION_FRESH,
     &VALIDATION_FRESH_360,
+    &VALIDATION_FRESH_300,
     &FITS,
 ];
 
@@ -105,7 +111,7 @@ struct Table {
     write: fn(&Path, &Input) -> Result<String>,
 }
 
-const TABLES: [Table; 11] = [
+const TABLES: [Table; 12] = [
     Table {
         name: "agreement",
         input: &REPORT,
@@ -154,6 +160,11 @@ const TABLES: [Table; 11] = [
     Table {
         name: "validation-fresh-360",
         input: &VALIDATION_FRESH_360,
+        write: calibration::table,
+    },
+    Table {
+        name: "validation-fresh-300",
+        input: &VALIDATION_FRESH_300,
         write: calibration::table,
     },
     Table {
