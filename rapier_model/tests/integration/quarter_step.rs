@@ -3,7 +3,7 @@
 //! late at dt is the paper's landfish, and says where it was judged.
 
 use compare::comparison::{Context, EngineOutcome};
-use compare::gates::{GateResult, Quantity};
+use compare::gates::{Confirmation, GateResult, Quantity};
 use compare::{EngineUnderTest, Settings, Storage, Verdict};
 use models::Scenario;
 use rapier_model::{RapierEngine, MULTIBODY_ACCURACY};
@@ -15,9 +15,10 @@ fn rapier() -> EngineUnderTest {
     }
 }
 
-/// A family scenario's rapier judged without the confirmation and with
-/// it: the checks that failed at dt without it, and both outcomes.
-fn judged_with_and_without(name: &str) -> (Scenario, Vec<Quantity>, EngineOutcome, EngineOutcome) {
+/// A family scenario's rapier judged without the confirmation, where only
+/// its final heading fails, and with it, where it agrees: both outcomes,
+/// and the confirmation the agreement stands on.
+fn settles_late(name: &str) -> (Scenario, EngineOutcome, EngineOutcome) {
     let scenario = models::family::named(name).expect("a family scenario");
     let context = Context::new(&scenario, Storage::Auto).expect("the reference runs");
     let unconfirmed = context
@@ -29,16 +30,26 @@ fn judged_with_and_without(name: &str) -> (Scenario, Vec<Quantity>, EngineOutcom
             },
         )
         .expect("it runs");
-    let failed = unconfirmed
+    let failed: Vec<Quantity> = unconfirmed
         .gates
         .iter()
         .filter(|g| g.binding() && g.exceeded())
         .map(|g| g.quantity())
         .collect();
+    assert_eq!(failed, [Quantity::FinalHeadingError]);
     let outcome = context
         .judge(&rapier(), &Settings::default())
         .expect("it runs");
-    (scenario, failed, unconfirmed, outcome)
+    assert_eq!(outcome.verdict(), Verdict::Agrees);
+    (scenario, unconfirmed, outcome)
+}
+
+fn confirmation(outcome: &EngineOutcome) -> &Confirmation {
+    outcome
+        .refinement
+        .as_ref()
+        .and_then(|r| r.confirmation.as_ref())
+        .expect("confirmed at a finer step")
 }
 
 fn final_heading(outcome: &EngineOutcome) -> &GateResult {
@@ -59,17 +70,10 @@ fn final_heading(outcome: &EngineOutcome) -> &GateResult {
 /// fails if the confirmation is not made or not used.
 #[test]
 fn a_loop_that_settles_late_at_dt_is_judged_at_a_quarter_of_it() {
-    let (scenario, failed, unconfirmed, outcome) =
-        judged_with_and_without("family-two-step-fixed-202");
-    assert_eq!(failed, [Quantity::FinalHeadingError]);
-    assert_eq!(outcome.verdict(), Verdict::Agrees);
-    let confirmation = outcome
-        .refinement
-        .as_ref()
-        .and_then(|r| r.confirmation.as_ref())
-        .expect("confirmed at a quarter of the step");
-    assert_eq!(confirmation.dt, scenario.dt / 4.0);
-    assert!(confirmation.coarser.is_none());
+    let (scenario, unconfirmed, outcome) = settles_late("family-two-step-fixed-202");
+    let quarter = confirmation(&outcome);
+    assert_eq!(quarter.dt, scenario.dt / 4.0);
+    assert!(quarter.coarser.is_none());
     let heading = final_heading(&outcome);
     assert_eq!(heading.passed(), Some(true));
     assert!(
@@ -95,15 +99,8 @@ fn a_loop_that_settles_late_at_dt_is_judged_at_a_quarter_of_it() {
 /// comparison stops at the quarter or does not stand on the sixteenth.
 #[test]
 fn a_loop_still_settling_late_at_a_quarter_of_dt_is_judged_at_a_sixteenth() {
-    let (scenario, failed, unconfirmed, outcome) =
-        judged_with_and_without("family-two-step-fixed-1000606");
-    assert_eq!(failed, [Quantity::FinalHeadingError]);
-    assert_eq!(outcome.verdict(), Verdict::Agrees);
-    let sixteenth = outcome
-        .refinement
-        .as_ref()
-        .and_then(|r| r.confirmation.as_ref())
-        .expect("confirmed at a finer step");
+    let (scenario, unconfirmed, outcome) = settles_late("family-two-step-fixed-1000606");
+    let sixteenth = confirmation(&outcome);
     assert_eq!(
         (sixteenth.divisor(), sixteenth.dt),
         (16, scenario.dt / 16.0)
