@@ -95,7 +95,7 @@ pub struct EngineRecord {
     pub not_judged: usize,
     /// Where the engine disagrees: whether a failed check's value persists
     /// at a finer step (a finding) or falls like a step error (a false
-    /// alarm) ([`persists`]).
+    /// alarm), by the study's persistence test.
     pub persists: Option<bool>,
     /// Why the run failed, where it did.
     pub failure: Option<String>,
@@ -514,7 +514,7 @@ pub struct EngineSummary {
     pub scenarios: usize,
     pub agrees: usize,
     /// Disagreements whose failed checks fell like a step error at a
-    /// finer step ([`persists`]), over the scenarios whose verdict was not
+    /// finer step, over the scenarios whose verdict was not
     /// inconclusive.
     pub false_alarms: Rate,
     /// Disagreements and failed runs that persisted at a finer step.
