@@ -528,9 +528,9 @@ impl Confirmation {
 /// error. Each costs four times the one before (the run at dt/16 and its
 /// refinement take 112 runs' time at dt), so it is made only where the
 /// trend asks for it, and it stops there: a check that still fails at
-/// dt/16 is what the engine does on this scenario at any step a user
-/// would choose, and the study asks whether it fell again
-/// ([`crate::calibration`]).
+/// dt/16 fails (whether it fell again there is the calibration study's
+/// question, [`crate::calibration`]); a step error that outlasts dt/16 is
+/// a known limit of this depth.
 pub const CONFIRMATION_QUARTERS: u32 = 2;
 
 /// A value that fell to less than this fraction of its value a quarter of
