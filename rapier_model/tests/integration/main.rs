@@ -9,6 +9,8 @@
 //!   hinge's separation;
 //! - [`multibody_designs`]: the two multibody trees give the same run;
 //! - [`mutants`]: the defaults pass every gate, 2 % parameter mutants fail;
+//! - [`impulse_sweeps`]: rapier-impulse's error at one PGS sweep, which
+//!   does not fall with dt;
 //! - [`borrowed`]: a mutant's failure on its unmutated engine's refinement
 //!   is one on its own;
 //! - [`rapier_defects`]: reproductions of the two rapier 0.36.1 behaviours
@@ -23,6 +25,7 @@ mod borrowed;
 mod closed_loop;
 mod convergence;
 mod diagnostics;
+mod impulse_sweeps;
 mod lyapunov;
 mod multibody_designs;
 mod mutants;
