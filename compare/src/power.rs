@@ -14,10 +14,15 @@
 //! was seen to pass below it. Otherwise it is judged at a probe error of
 //! [`PROBE`], and the statistics of the binding checks, smooth in the
 //! factor, predict the threshold: with m(δ) the largest value/limit ratio
-//! of the binding checks judged, a statistic that grows linearly in δ
-//! crosses 1 at δ/m(δ). The prediction is tested 10 % above it, and refined
-//! until the bracket is within 25 % (at most [`ROUNDS`] evaluations after
-//! the probe), within [`SMALLEST`, `LARGEST`].
+//! of the binding checks judged, its excess over m at [`SMALLEST`] (the
+//! engine's own error) is taken to grow as δ^q, q through the two errors
+//! that bracket the crossing (1 until there are two), and the prediction is
+//! where m reaches 1. It is tested 10 % towards the bracket's far side, and
+//! refined until the bracket is within 25 % (at most [`ROUNDS`]
+//! evaluations after the probe), within [`SMALLEST`, `LARGEST`]; where a
+//! prediction falls outside the bracket, its geometric middle is tried.
+//! The searches that end wider than 25 % are those where the prediction
+//! failed; the report counts them.
 //! The threshold reported is the smallest relative error seen to fail (an
 //! upper bound on the true threshold) beside the largest seen to pass below
 //! it.
@@ -57,6 +62,9 @@ pub const SMALLEST: f64 = 1e-4;
 pub const LARGEST: f64 = 0.5;
 /// Evaluations per parameter and sign after the probe.
 pub const ROUNDS: usize = 4;
+/// A search ends where its smallest failure is within this factor of a
+/// pass below it.
+pub const BRACKET: f64 = 1.25;
 /// The reference moves by less than this (max |ΔJ|, |Δθ|) when a parameter
 /// is scaled by 1.5: the scenario has no sensitivity to it. DOP853 runs at
 /// 1e-12; this is ten times that.
@@ -77,6 +85,10 @@ pub struct Search {
     /// Of them, the failures caught on the unmutated engine's refinement
     /// ([`crate::borrowed`]), at one run of the mutant.
     pub borrowed: usize,
+    /// The search ended with `fails_at` within [`BRACKET`] of `passes_at`:
+    /// false where it ended at the floor, found no failure, or used every
+    /// evaluation with a wider bracket (the threshold's prediction failed).
+    pub bracketed: bool,
 }
 
 /// One parameter's detection power on one engine and scenario.
@@ -283,15 +295,18 @@ fn bisect(
         gate: None,
         evaluations: 0,
         borrowed: 0,
+        bracketed: false,
     };
+    let mut seen = Seen::default();
     let mut delta = SMALLEST;
     for _ in 0..=ROUNDS + 1 {
         let ends_if_fails = found.evaluations == ROUNDS + 1
             || found
                 .passes_at
-                .map_or(delta <= SMALLEST, |p| delta <= 1.25 * p);
+                .map_or(delta <= SMALLEST, |p| delta <= BRACKET * p);
         let (m, gate) = judge(delta, ends_if_fails)?;
         found.evaluations += 1;
+        seen.add(delta, m);
         if m > 1.0 {
             if found.fails_at.is_none_or(|f| delta < f) {
                 found.fails_at = Some(delta);
@@ -300,54 +315,130 @@ fn bisect(
         } else if found.passes_at.is_none_or(|p| delta > p) {
             found.passes_at = Some(delta);
         }
-        let bracketed = match (found.passes_at, found.fails_at) {
-            (Some(p), Some(f)) => f <= 1.25 * p,
+        found.bracketed = matches!(
+            (found.passes_at, found.fails_at),
+            (Some(p), Some(f)) if f <= BRACKET * p
+        );
+        let ended = match (found.passes_at, found.fails_at) {
+            (Some(_), Some(_)) => found.bracketed,
             (None, Some(f)) => f <= SMALLEST,
             (_, None) => delta >= LARGEST,
         };
-        if bracketed {
+        if ended {
             break;
         }
         delta = if found.evaluations == 1 {
             PROBE
         } else {
-            next_delta(delta, m, found.passes_at, found.fails_at)
+            seen.next_delta()
         };
     }
     Ok(found)
 }
 
-/// The next error to judge after `delta` gave `m`: 10 % above where m
-/// crosses 1 if m ∝ δ (or 10 % below, if above is known to fail), never
-/// above a known failure or below a known pass.
-///
-/// Proportionality ignores the engine's own error at δ = 0, and a
-/// straight line through two evaluations does not fit better: with the
-/// error at 2 % far beyond linear growth (rapier on heading-k10, where m
-/// at 2 % is tens), that line predicted thresholds just above the last pass
-/// and the search crept up to its end without a failure below 2 %, where
-/// this rule found 2.7e-4 to 5.5e-4.
-fn next_delta(delta: f64, m: f64, passes_at: Option<f64>, fails_at: Option<f64>) -> f64 {
-    let predicted = if m > 0.0 && m.is_finite() {
-        delta / m
-    } else {
-        delta * 4.0
-    };
-    let next = (predicted * 1.1).clamp(SMALLEST, LARGEST);
-    match (passes_at, fails_at) {
-        // Where 10 % above is the failure already seen, 10 % below, to pass
-        // close to it.
-        (Some(p), Some(f)) if !(next > p && next < f) => {
-            let below = predicted / 1.1;
-            if below > p && below < f {
-                below
-            } else {
-                (p * f).sqrt()
-            }
+/// The statistic m at the floor, at the largest error seen to pass and at
+/// the smallest seen to fail, from which the next error is predicted.
+#[derive(Debug, Default)]
+struct Seen {
+    /// m at [`SMALLEST`]: the engine's own error, with almost none of the
+    /// mutant's. The search goes on only where it passes there.
+    floor: Option<f64>,
+    /// (δ, m) of the largest pass, and of the pass before it.
+    pass: Option<(f64, f64)>,
+    previous_pass: Option<(f64, f64)>,
+    /// (δ, m) of the smallest failure.
+    fail: Option<(f64, f64)>,
+    /// Whether the last evaluation passed.
+    last_passed: bool,
+}
+
+impl Seen {
+    fn add(&mut self, delta: f64, m: f64) {
+        if self.floor.is_none() {
+            self.floor = Some(m);
         }
-        (None, Some(f)) if next >= f => (f / 2.0).max(SMALLEST),
-        (Some(p), None) if next <= p => (p * 2.0).min(LARGEST),
-        _ => next,
+        self.last_passed = m <= 1.0;
+        if m <= 1.0 {
+            if self.pass.is_none_or(|(p, _)| delta > p) {
+                self.previous_pass = self.pass;
+                self.pass = Some((delta, m));
+            }
+        } else if self.fail.is_none_or(|(f, _)| delta < f) {
+            self.fail = Some((delta, m));
+        }
+    }
+
+    /// The mutant's share of m at (δ, m): its excess over the floor's.
+    fn excess(&self, (delta, m): (f64, f64)) -> Option<(f64, f64)> {
+        let g = m - self.floor?;
+        (g > 0.0 && g.is_finite() && delta > SMALLEST).then_some((delta, g))
+    }
+
+    /// The power q of g(δ) ∝ δ^q through two points of the excess, where
+    /// both have one.
+    fn power_through(&self, a: (f64, f64), b: (f64, f64)) -> Option<f64> {
+        let ((da, ga), (db, gb)) = (self.excess(a)?, self.excess(b)?);
+        let q = (gb / ga).ln() / (db / da).ln();
+        (q.is_finite() && q > 0.0).then_some(q)
+    }
+
+    /// The next error to judge: where the excess over the floor, g(δ) =
+    /// m(δ) − m(SMALLEST) ∝ δ^q, reaches 1 − m(SMALLEST), q taken through
+    /// the two points that bracket the crossing (1 where only one of them
+    /// is above the floor), then 10 % towards the far side of the bracket,
+    /// so that a right prediction closes it. Where the prediction falls
+    /// outside the bracket, the bracket's geometric middle.
+    ///
+    /// The excess, not m itself: the engine's own error at δ = 0 (MuJoCo's
+    /// soft wheel, a step error) is an offset that a statistic ∝ δ misses,
+    /// and the search then crept down from above to its end with the
+    /// floor's pass as its only one below. Through the bracket's two
+    /// points, not proportionally: rapier's heading-k10 statistic grows
+    /// far faster than δ, and the exponent follows it.
+    fn next_delta(&self) -> f64 {
+        let floor = self.floor.unwrap_or(0.0);
+        let needed = 1.0 - floor;
+        let reach = |(delta, g): (f64, f64), q: f64| delta * (needed / g).powf(1.0 / q);
+        match (self.pass, self.fail) {
+            (Some((p, _)), Some(fail)) => {
+                let (f, _) = fail;
+                let q = self
+                    .pass
+                    .and_then(|pass| self.power_through(pass, fail))
+                    .unwrap_or(1.0);
+                let predicted = self
+                    .excess(fail)
+                    .map(|g| reach(g, q))
+                    .filter(|&d| d > p && d < f)
+                    .unwrap_or_else(|| (p * f).sqrt());
+                // Towards the side whose end is farther on a log scale.
+                let nudged = if f / predicted < predicted / p {
+                    predicted / 1.1
+                } else {
+                    predicted * 1.1
+                };
+                if nudged > p && nudged < f {
+                    nudged
+                } else {
+                    predicted
+                }
+            }
+            (Some(pass), None) => {
+                let (p, _) = pass;
+                // An exponent below 0.3 from two passes is noise, and its
+                // extrapolation would jump to the largest error at once.
+                let q = self
+                    .previous_pass
+                    .and_then(|before| self.power_through(before, pass))
+                    .filter(|&q| q > 0.3)
+                    .unwrap_or(1.0);
+                let predicted = self.excess(pass).map_or(4.0 * p, |g| reach(g, q));
+                (predicted * 1.1).max(1.1 * p).min(LARGEST)
+            }
+            // The floor failed: the search has ended.
+            (None, Some((f, _))) => (f / 2.0).max(SMALLEST),
+            (None, None) => SMALLEST,
+        }
     }
 }
 
@@ -429,7 +520,7 @@ mod tests {
             let (found, exact) = on_line(0.0, 1.0 / threshold);
             let (p, f) = (found.passes_at.unwrap(), found.fails_at.unwrap());
             assert!(p < exact && exact < f, "{threshold}: {found:?}");
-            assert!(f <= 1.25 * p, "{threshold}: {found:?}");
+            assert!(found.bracketed, "{threshold}: {found:?}");
             assert!(found.evaluations <= ROUNDS + 2, "{found:?}");
         }
     }
@@ -449,6 +540,33 @@ mod tests {
                 assert!(found.fails_at.is_none_or(|f| f > exact), "{found:?}");
             }
         }
+    }
+
+    /// m(δ) = offset + (1 − offset)·(δ/threshold)^q.
+    fn on_power_law(offset: f64, q: f64, threshold: f64) -> Search {
+        bisect(|d, _| Ok((offset + (1.0 - offset) * (d / threshold).powf(q), None))).unwrap()
+    }
+
+    #[test]
+    fn an_offset_or_curved_statistic_is_bracketed_within_a_quarter() {
+        // The engine's own error at δ = 0 (offset) and statistics growing
+        // slower or faster than δ: the excess over the floor's value
+        // predicts the threshold within the six evaluations, unless it
+        // lies within a few times the floor.
+        let mut wide = Vec::new();
+        for offset in [0.0, 0.3, 0.6, 0.9] {
+            for q in [0.5, 1.0, 2.0, 3.0] {
+                for threshold in [1e-3, 2e-3, 5e-3, 1.4e-2, 0.03, 0.07, 0.15, 0.3] {
+                    let found = on_power_law(offset, q, threshold);
+                    let (p, f) = (found.passes_at.unwrap(), found.fails_at.unwrap());
+                    assert!(p < threshold && threshold <= f, "{found:?}");
+                    if !found.bracketed {
+                        wide.push((offset, q, threshold, found));
+                    }
+                }
+            }
+        }
+        assert!(wide.is_empty(), "{wide:#?}");
     }
 
     #[test]

@@ -115,6 +115,9 @@ pub fn power(dir: &Path, input: &Input) -> Result<String> {
     let mut evaluations = 0;
     let mut signs = 0;
     let mut at_floor = 0;
+    // Searches that end with their failure close above a pass; runs made
+    // before the searches recorded it carry no count.
+    let mut bracketed: Option<u64> = None;
     // Runs made before mutants were judged on borrowed refinements first
     // carry no count of them.
     let mut borrowed: Option<u64> = None;
@@ -171,6 +174,9 @@ pub fn power(dir: &Path, input: &Input) -> Result<String> {
                     if side["fails_at"].as_f64() == Some(floor) && side["passes_at"].is_null() {
                         at_floor += 1;
                     }
+                    if let Some(b) = side["bracketed"].as_bool() {
+                        *bracketed.get_or_insert(0) += u64::from(b);
+                    }
                 }
                 match p["threshold"].as_f64() {
                     Some(t) => {
@@ -209,9 +215,20 @@ pub fn power(dir: &Path, input: &Input) -> Result<String> {
     let _ = write!(
         out,
         "\n{evaluations} mutant evaluations; {at_floor} of the {signs} searches (parameter \
-         and sign) end at the smallest factor tried, {}.",
+         and sign) end at the smallest factor tried, {}",
         percent(floor)
     );
+    let others = signs - at_floor;
+    if let Some(bracketed) = bracketed.filter(|_| others > 0) {
+        let _ = write!(
+            out,
+            "; of the other {others}, {bracketed} end bracketed (a failure close above a \
+             pass), and {} do not (the threshold's prediction failed, or nothing up to the \
+             largest error failed)",
+            others - bracketed
+        );
+    }
+    out.push('.');
     if let Some(b) = borrowed {
         let _ = write!(
             out,
@@ -377,6 +394,30 @@ mod tests {
         .unwrap();
         assert!(
             table.contains("3 mutant evaluations; 2 of the 2 searches (parameter and sign) end at the smallest factor tried, 0.010 %. 1 of the evaluations failed on the unmutated engine's refinement, at one run of the mutant.\n"),
+            "{table}"
+        );
+    }
+
+    #[test]
+    fn the_power_table_counts_the_searches_that_end_bracketed_where_recorded() {
+        let bracketed = |fails_at: f64, passes_at: Option<f64>, evaluations: u64, b: bool| {
+            json!({"fails_at": fails_at, "passes_at": passes_at,
+                   "evaluations": evaluations, "bracketed": b})
+        };
+        let table = with_power(json!([{
+            "scenario": "sine", "engine": "mujoco", "undefined": null,
+            "params": [
+                {"param": "m_t", "threshold": 1e-4, "undetectable": false,
+                 "up": bracketed(1e-4, None, 1, false),
+                 "down": bracketed(2e-3, Some(1.8e-3), 4, true)},
+                {"param": "b", "threshold": 3e-3, "undetectable": false,
+                 "up": bracketed(3e-3, Some(1e-4), 6, false),
+                 "down": bracketed(1e-4, None, 1, false)}
+            ]
+        }]))
+        .unwrap();
+        assert!(
+            table.contains("2 of the 4 searches (parameter and sign) end at the smallest factor tried, 0.010 %; of the other 2, 1 end bracketed (a failure close above a pass), and 1 do not"),
             "{table}"
         );
     }
