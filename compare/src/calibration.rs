@@ -296,9 +296,8 @@ fn confirmed_at(outcome: &EngineOutcome, divisor: u32) -> bool {
 /// ([`crate::gates::fell_like_a_step_error`]).
 ///
 /// Where the comparison itself confirmed its failed checks at a finer
-/// step ([`crate::gates::Confirmation`]), its runs there already say it:
-/// the value at the finest step against the one a quarter of the step
-/// above, with no run of the study's own.
+/// step ([`crate::gates::Confirmation`]), its runs there already say it
+/// ([`crate::gates::persisted`]), with no run of the study's own.
 ///
 /// `None` where the reference cannot integrate the scenario at that step
 /// (a loop on the edge of running away): then the disagreement is neither
@@ -309,31 +308,12 @@ fn persists(
     at_dt: &EngineOutcome,
     settings: &Settings,
 ) -> Result<Option<bool>, CompareError> {
-    let failed = || at_dt.gates.iter().filter(|g| g.binding() && g.exceeded());
     let confirmation = at_dt
         .refinement
         .as_ref()
         .and_then(|r| r.confirmation.as_ref());
-    if let Some(c) = confirmation.filter(|c| c.not_made.is_none()) {
-        if c.run_failure.is_some() {
-            return Ok(Some(true));
-        }
-        // The values a quarter of the step above the finest: at the
-        // coarser confirmation, or at dt (a check confirmed failing keeps
-        // its value at dt).
-        let above = c.coarser.as_deref().map_or(&at_dt.gates, |up| &up.gates);
-        return Ok(Some(failed().any(|f| {
-            let value_at = |gates: &[crate::gates::GateResult]| {
-                gates
-                    .iter()
-                    .find(|g| g.quantity() == f.quantity() && g.judged())
-                    .map(|g| g.value())
-            };
-            match (value_at(above), value_at(&c.gates)) {
-                (Some(coarse), Some(finer)) => !crate::gates::fell_like_a_step_error(coarse, finer),
-                _ => false,
-            }
-        })));
+    if let Some(persisted) = confirmation.and_then(|c| crate::gates::persisted(&at_dt.gates, c)) {
+        return Ok(Some(persisted));
     }
     // A quarter of the step the outcome was judged at: the scenario's, or
     // the quarter of it where its run at dt failed.
@@ -365,13 +345,11 @@ fn persists(
     if at_dt.failure.is_some() || outcome.failure.is_some() {
         return Ok(Some(outcome.failure.is_some()));
     }
-    Ok(Some(failed().any(|failed| {
-        outcome
-            .gates
-            .iter()
-            .find(|g| g.quantity() == failed.quantity() && g.judged())
-            .is_some_and(|g| !crate::gates::fell_like_a_step_error(failed.value(), g.value()))
-    })))
+    Ok(Some(crate::gates::persisted_between(
+        &at_dt.gates,
+        &at_dt.gates,
+        &outcome.gates,
+    )))
 }
 
 fn mutant(

@@ -573,6 +573,49 @@ pub fn goes_further(failed_above: &[GateResult], c: &Confirmation) -> bool {
     again.peek().is_some() && again.all(|(coarse, finer)| fell_like_a_step_error(coarse, finer))
 }
 
+/// Whether a disagreement confirmed at a finer step persists there, read
+/// from the confirmation's own runs: its run failed, or a binding check
+/// that failed at dt (`at_dt`, the checks at dt) did not fall like a step
+/// error ([`fell_like_a_step_error`]) from a quarter of the step above the
+/// finest (the coarser confirmation, or dt: a check confirmed failing
+/// keeps its value at dt) to the finest. `None` where the confirmation
+/// could not be made.
+pub fn persisted(at_dt: &[GateResult], c: &Confirmation) -> Option<bool> {
+    if c.not_made.is_some() {
+        return None;
+    }
+    if c.run_failure.is_some() {
+        return Some(true);
+    }
+    let above = c.coarser.as_deref().map_or(at_dt, |up| &up.gates);
+    Some(persisted_between(at_dt, above, &c.gates))
+}
+
+/// Whether a binding check that failed at dt (`at_dt`) did not fall like
+/// a step error from its value in `coarse` to its value in `finer`, a
+/// quarter of the step below; a check not judged in either does not.
+pub fn persisted_between(
+    at_dt: &[GateResult],
+    coarse: &[GateResult],
+    finer: &[GateResult],
+) -> bool {
+    let value_at = |gates: &[GateResult], quantity: Quantity| {
+        gates
+            .iter()
+            .find(|g| g.quantity == quantity && g.judged())
+            .map(|g| g.value)
+    };
+    at_dt
+        .iter()
+        .filter(|g| g.binding() && g.exceeded())
+        .any(
+            |f| match (value_at(coarse, f.quantity), value_at(finer, f.quantity)) {
+                (Some(coarse), Some(finer)) => !fell_like_a_step_error(coarse, finer),
+                _ => false,
+            },
+        )
+}
+
 /// The correctness checks a step error alone can fail at dt, so that a
 /// failure of theirs is confirmed at a quarter of the step
 /// ([`unconfirmed`]). A window error is a maximum (or median) over windows
@@ -1288,6 +1331,43 @@ mod tests {
             coarser: None,
         }));
         assert!(!unconfirmed(&[window], &done));
+    }
+
+    #[test]
+    fn a_confirmed_disagreement_persists_where_its_finest_step_did_not_fall_from_the_one_above() {
+        let q = Quantity::ShadowModelError;
+        let at = |value: f64, coarser: Option<Confirmation>| Confirmation {
+            dt: 2.5e-4,
+            gates: vec![result(q, value, 0.5)],
+            run_failure: None,
+            not_made: None,
+            coarser: coarser.map(Box::new),
+        };
+        let at_dt = [result(q, 2.0, 0.5)];
+        // Confirmed at dt/4: from 2.0 at dt, to 0.6 it fell like a step
+        // error, to 1.5 it did not.
+        assert_eq!(persisted(&at_dt, &at(0.6, None)), Some(false));
+        assert_eq!(persisted(&at_dt, &at(1.5, None)), Some(true));
+        // Confirmed at dt/16 through 0.9 at dt/4: read against 0.9, not
+        // against dt's 2.0, which 0.8 would have fallen from.
+        assert_eq!(persisted(&at_dt, &at(0.8, Some(at(0.9, None)))), Some(true));
+        assert_eq!(
+            persisted(&at_dt, &at(0.2, Some(at(0.9, None)))),
+            Some(false)
+        );
+        // Not judged at the finest step: it does not persist.
+        assert_eq!(persisted(&at_dt, &at(f64::NAN, None)), Some(false));
+        // The run failed there: it persists; not made: no answer.
+        let failed = Confirmation {
+            run_failure: Some("diverged".into()),
+            ..at(0.1, None)
+        };
+        assert_eq!(persisted(&at_dt, &failed), Some(true));
+        let not_made = Confirmation {
+            not_made: Some("not on the grid".into()),
+            ..at(0.1, None)
+        };
+        assert_eq!(persisted(&at_dt, &not_made), None);
     }
 
     #[test]
