@@ -368,14 +368,15 @@ impl Seen {
         }
     }
 
-    /// The mutant's share of m at (δ, m): its excess over the floor's.
+    /// The mutant's share of m at (δ, m) beyond the floor's: (δ − SMALLEST,
+    /// m − m(SMALLEST)), both measured from the floor.
     fn excess(&self, (delta, m): (f64, f64)) -> Option<(f64, f64)> {
         let g = m - self.floor?;
-        (g > 0.0 && g.is_finite() && delta > SMALLEST).then_some((delta, g))
+        (g > 0.0 && g.is_finite() && delta > SMALLEST).then_some((delta - SMALLEST, g))
     }
 
-    /// The power q of g(δ) ∝ δ^q through two points of the excess, where
-    /// both have one.
+    /// The power q of g ∝ (δ − SMALLEST)^q through two points of the
+    /// excess, where both have one.
     fn power_through(&self, a: (f64, f64), b: (f64, f64)) -> Option<f64> {
         let ((da, ga), (db, gb)) = (self.excess(a)?, self.excess(b)?);
         let q = (gb / ga).ln() / (db / da).ln();
@@ -383,7 +384,8 @@ impl Seen {
     }
 
     /// The next error to judge: where the excess over the floor, g(δ) =
-    /// m(δ) − m(SMALLEST) ∝ δ^q, reaches 1 − m(SMALLEST), q taken through
+    /// m(δ) − m(SMALLEST) ∝ (δ − SMALLEST)^q, reaches 1 − m(SMALLEST) (a
+    /// secant through the floor where q = 1), q taken through
     /// the two points that bracket the crossing (1 where only one of them
     /// is above the floor), then 10 % towards the far side of the bracket,
     /// so that a right prediction closes it. Where the prediction falls
@@ -392,13 +394,15 @@ impl Seen {
     /// The excess, not m itself: the engine's own error at δ = 0 (MuJoCo's
     /// soft wheel, a step error) is an offset that a statistic ∝ δ misses,
     /// and the search then crept down from above to its end with the
-    /// floor's pass as its only one below. Through the bracket's two
+    /// floor's pass as its only one below. Measured from the floor, not
+    /// from δ = 0: near the floor m(SMALLEST) holds much of the mutant's
+    /// own effect, and from δ = 0 the prediction fell below the floor. Through the bracket's two
     /// points, not proportionally: rapier's heading-k10 statistic grows
     /// far faster than δ, and the exponent follows it.
     fn next_delta(&self) -> f64 {
         let floor = self.floor.unwrap_or(0.0);
         let needed = 1.0 - floor;
-        let reach = |(delta, g): (f64, f64), q: f64| delta * (needed / g).powf(1.0 / q);
+        let reach = |(x, g): (f64, f64), q: f64| SMALLEST + x * (needed / g).powf(1.0 / q);
         match (self.pass, self.fail) {
             (Some((p, _)), Some(fail)) => {
                 let (f, _) = fail;
@@ -551,12 +555,14 @@ mod tests {
     fn an_offset_or_curved_statistic_is_bracketed_within_a_quarter() {
         // The engine's own error at δ = 0 (offset) and statistics growing
         // slower or faster than δ: the excess over the floor's value
-        // predicts the threshold within the six evaluations, unless it
-        // lies within a few times the floor.
+        // predicts the threshold within the six evaluations, from just
+        // above the floor to just below the largest error.
         let mut wide = Vec::new();
         for offset in [0.0, 0.3, 0.6, 0.9] {
             for q in [0.5, 1.0, 2.0, 3.0] {
-                for threshold in [1e-3, 2e-3, 5e-3, 1.4e-2, 0.03, 0.07, 0.15, 0.3] {
+                for threshold in [
+                    1.2e-4, 2e-4, 3e-4, 1e-3, 2e-3, 5e-3, 1.4e-2, 0.03, 0.07, 0.15, 0.3,
+                ] {
                     let found = on_power_law(offset, q, threshold);
                     let (p, f) = (found.passes_at.unwrap(), found.fails_at.unwrap());
                     assert!(p < threshold && threshold <= f, "{found:?}");
