@@ -593,7 +593,8 @@ pub fn persisted(at_dt: &[GateResult], c: &Confirmation) -> Option<bool> {
 
 /// Whether a binding check that failed at dt (`at_dt`) did not fall like
 /// a step error from its value in `coarse` to its value in `finer`, a
-/// quarter of the step below; a check not judged in either does not.
+/// quarter of the step below; a check not judged in one of them does
+/// not.
 pub fn persisted_between(
     at_dt: &[GateResult],
     coarse: &[GateResult],

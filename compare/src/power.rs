@@ -15,14 +15,18 @@
 //! [`PROBE`], and the statistics of the binding checks, smooth in the
 //! factor, predict the threshold: with m(δ) the largest value/limit ratio
 //! of the binding checks judged, its excess over m at [`SMALLEST`] (the
-//! engine's own error) is taken to grow as δ^q, q through the two errors
-//! that bracket the crossing (1 until there are two), and the prediction is
-//! where m reaches 1. It is tested 10 % towards the bracket's far side, and
-//! refined until the bracket is within 25 % (at most [`ROUNDS`]
-//! evaluations after the probe), within [`SMALLEST`, `LARGEST`]; where a
-//! prediction falls outside the bracket, its geometric middle is tried.
-//! The searches that end wider than 25 % are those where the prediction
-//! failed; the report counts them.
+//! engine's own error plus the mutant's at the floor) is taken to grow as
+//! (δ − [`SMALLEST`])^q, and the prediction is where m reaches 1: q through
+//! the two errors that bracket the crossing once one has failed, through
+//! the two largest passes before that (kept above 0.3), 1 where the points
+//! for it are missing. It is tried 10 % towards the bracket's far side
+//! (with no failure yet, at least 10 % above the last pass; where the
+//! prediction falls outside the bracket, the bracket's geometric middle
+//! is), and the search goes on until the bracket is within [`BRACKET`]
+//! (at most [`ROUNDS`] evaluations after the probe), within [`SMALLEST`,
+//! `LARGEST`]. A search that ends wider than that is one where the
+//! prediction failed; each records whether it ended bracketed, and the
+//! report counts them.
 //! The threshold reported is the smallest relative error seen to fail (an
 //! upper bound on the true threshold) beside the largest seen to pass below
 //! it.
@@ -340,16 +344,14 @@ fn bisect(
 /// the smallest seen to fail, from which the next error is predicted.
 #[derive(Debug, Default)]
 struct Seen {
-    /// m at [`SMALLEST`]: the engine's own error, with almost none of the
-    /// mutant's. The search goes on only where it passes there.
+    /// m at [`SMALLEST`]: the engine's own error plus the mutant's at the
+    /// floor. The search goes on only where it passes there.
     floor: Option<f64>,
     /// (δ, m) of the largest pass, and of the pass before it.
     pass: Option<(f64, f64)>,
     previous_pass: Option<(f64, f64)>,
     /// (δ, m) of the smallest failure.
     fail: Option<(f64, f64)>,
-    /// Whether the last evaluation passed.
-    last_passed: bool,
 }
 
 impl Seen {
@@ -357,14 +359,14 @@ impl Seen {
         if self.floor.is_none() {
             self.floor = Some(m);
         }
-        self.last_passed = m <= 1.0;
-        if m <= 1.0 {
-            if self.pass.is_none_or(|(p, _)| delta > p) {
-                self.previous_pass = self.pass;
-                self.pass = Some((delta, m));
+        // Failing as `bisect` counts it: above 1.
+        if m > 1.0 {
+            if self.fail.is_none_or(|(f, _)| delta < f) {
+                self.fail = Some((delta, m));
             }
-        } else if self.fail.is_none_or(|(f, _)| delta < f) {
-            self.fail = Some((delta, m));
+        } else if self.pass.is_none_or(|(p, _)| delta > p) {
+            self.previous_pass = self.pass;
+            self.pass = Some((delta, m));
         }
     }
 
@@ -385,20 +387,27 @@ impl Seen {
 
     /// The next error to judge: where the excess over the floor, g(δ) =
     /// m(δ) − m(SMALLEST) ∝ (δ − SMALLEST)^q, reaches 1 − m(SMALLEST) (a
-    /// secant through the floor where q = 1), q taken through
-    /// the two points that bracket the crossing (1 where only one of them
-    /// is above the floor), then 10 % towards the far side of the bracket,
-    /// so that a right prediction closes it. Where the prediction falls
-    /// outside the bracket, the bracket's geometric middle.
+    /// secant through the floor where q = 1).
+    ///
+    /// Once a failure is seen, q is taken through the bracket's two ends
+    /// (1 where its lower end is the floor or either end has no finite
+    /// excess), and the prediction, or the bracket's geometric middle
+    /// where it falls outside the bracket, is tried 10 % towards the end
+    /// farther from it on a log scale: where the prediction is right and
+    /// lies within 1.25 / 1.1 of the near end, that closes the bracket.
+    /// Before a failure, q is taken through the two largest passes (kept
+    /// above 0.3, else 1), and the error tried is 10 % above the
+    /// prediction, at least 10 % above the last pass (four times it where
+    /// the pass has no excess) and at most [`LARGEST`].
     ///
     /// The excess, not m itself: the engine's own error at δ = 0 (MuJoCo's
     /// soft wheel, a step error) is an offset that a statistic ∝ δ misses,
     /// and the search then crept down from above to its end with the
     /// floor's pass as its only one below. Measured from the floor, not
     /// from δ = 0: near the floor m(SMALLEST) holds much of the mutant's
-    /// own effect, and from δ = 0 the prediction fell below the floor. Through the bracket's two
-    /// points, not proportionally: rapier's heading-k10 statistic grows
-    /// far faster than δ, and the exponent follows it.
+    /// own effect, and from δ = 0 the prediction fell below the floor.
+    /// Through two points, not proportionally: rapier's heading-k10
+    /// statistic grows far faster than δ, and the exponent follows it.
     fn next_delta(&self) -> f64 {
         let floor = self.floor.unwrap_or(0.0);
         let needed = 1.0 - floor;
@@ -577,8 +586,14 @@ mod tests {
 
     #[test]
     fn an_evaluation_is_told_a_failure_ends_the_search_exactly_where_it_would() {
-        for threshold in [3e-4, 2e-3, 1.4e-2, 0.07, 0.3] {
-            let line = |d: f64| d / threshold;
+        let statistics = [3e-4, 2e-3, 1.4e-2, 0.07, 0.3]
+            .into_iter()
+            .flat_map(|threshold| {
+                [(0.0, 1.0), (0.6, 1.0), (0.3, 2.0), (0.9, 0.5)]
+                    .map(|(offset, q)| (offset, q, threshold))
+            });
+        for (offset, q, threshold) in statistics {
+            let line = |d: f64| offset + (1.0 - offset) * (d / threshold).powf(q);
             let mut told = Vec::new();
             bisect(|d, ends| {
                 told.push(ends);

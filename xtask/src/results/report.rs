@@ -222,10 +222,9 @@ pub fn power(dir: &Path, input: &Input) -> Result<String> {
     if let Some(bracketed) = bracketed.filter(|_| others > 0) {
         let _ = write!(
             out,
-            "; of the other {others}, {bracketed} end bracketed (a failure close above a \
-             pass), and {} do not (the threshold's prediction failed, or nothing up to the \
-             largest error failed)",
-            others - bracketed
+            "; {bracketed} of the other {others} end bracketed, a failure within the search's \
+             closing bracket of a pass below it (the rest: the threshold's prediction failed, \
+             or nothing up to the largest error failed)"
         );
     }
     out.push('.');
@@ -407,7 +406,7 @@ mod tests {
         let table = with_power(json!([{
             "scenario": "sine", "engine": "mujoco", "undefined": null,
             "params": [
-                {"param": "m_t", "threshold": 1e-4, "undetectable": false,
+                {"param": "m_t", "threshold": 2e-3, "undetectable": false,
                  "up": bracketed(1e-4, None, 1, false),
                  "down": bracketed(2e-3, Some(1.8e-3), 4, true)},
                 {"param": "b", "threshold": 3e-3, "undetectable": false,
@@ -417,7 +416,7 @@ mod tests {
         }]))
         .unwrap();
         assert!(
-            table.contains("2 of the 4 searches (parameter and sign) end at the smallest factor tried, 0.010 %; of the other 2, 1 end bracketed (a failure close above a pass), and 1 do not"),
+            table.contains("2 of the 4 searches (parameter and sign) end at the smallest factor tried, 0.010 %; 1 of the other 2 end bracketed, a failure within the search's closing bracket of a pass below it (the rest:"),
             "{table}"
         );
     }
