@@ -1,13 +1,12 @@
 //! rapier-impulse at rapier's default of one PGS sweep per substep leaves
-//! an error that does not fall with dt: on a locked run it is there from
-//! the first sample on, and the model-error check sees it. More sweeps
-//! remove it, which places it in the solver's residual, not in the joint's
-//! model of the landfish.
+//! an error that does not fall with dt on a locked run, and the
+//! model-error check sees it. Four sweeps remove it, which places it in
+//! the solver's residual, not in the joint's model of the landfish.
 //!
 //! The scenario is validation seed 1 000 884 of the calibration study,
-//! where this was found (`docs/results.md`), cut to its first 2 s: the
-//! error is in place by then. It sets no number; it pins what was
-//! measured.
+//! where this was found (`docs/results.md` gives where in the run the
+//! error sits), cut to its first 2 s: the error is in place by then. It
+//! sets no number; it pins what was measured.
 
 use compare::comparison::{Context, EngineOutcome};
 use compare::gates::Quantity;
