@@ -310,15 +310,11 @@ fn bisect(
                 .map_or(delta <= SMALLEST, |p| delta <= BRACKET * p);
         let (m, gate) = judge(delta, ends_if_fails)?;
         found.evaluations += 1;
-        seen.add(delta, m);
-        if m > 1.0 {
-            if found.fails_at.is_none_or(|f| delta < f) {
-                found.fails_at = Some(delta);
-                found.gate = gate;
-            }
-        } else if found.passes_at.is_none_or(|p| delta > p) {
-            found.passes_at = Some(delta);
+        if seen.add(delta, m) {
+            found.gate = gate;
         }
+        found.passes_at = seen.pass.map(|(p, _)| p);
+        found.fails_at = seen.fail.map(|(f, _)| f);
         found.bracketed = matches!(
             (found.passes_at, found.fails_at),
             (Some(p), Some(f)) if f <= BRACKET * p
@@ -341,7 +337,8 @@ fn bisect(
 }
 
 /// The statistic m at the floor, at the largest error seen to pass and at
-/// the smallest seen to fail, from which the next error is predicted.
+/// the smallest seen to fail: the search's bracket, and what the next
+/// error is predicted from.
 #[derive(Debug, Default)]
 struct Seen {
     /// m at [`SMALLEST`]: the engine's own error plus the mutant's at the
@@ -355,18 +352,24 @@ struct Seen {
 }
 
 impl Seen {
-    fn add(&mut self, delta: f64, m: f64) {
+    /// Records m(δ), failing above 1; true where δ is the smallest failure
+    /// so far, whose gate the search reports.
+    fn add(&mut self, delta: f64, m: f64) -> bool {
         if self.floor.is_none() {
             self.floor = Some(m);
         }
-        // Failing as `bisect` counts it: above 1.
         if m > 1.0 {
-            if self.fail.is_none_or(|(f, _)| delta < f) {
+            let smallest = self.fail.is_none_or(|(f, _)| delta < f);
+            if smallest {
                 self.fail = Some((delta, m));
             }
-        } else if self.pass.is_none_or(|(p, _)| delta > p) {
-            self.previous_pass = self.pass;
-            self.pass = Some((delta, m));
+            smallest
+        } else {
+            if self.pass.is_none_or(|(p, _)| delta > p) {
+                self.previous_pass = self.pass;
+                self.pass = Some((delta, m));
+            }
+            false
         }
     }
 
