@@ -354,3 +354,17 @@ fn cargo_with_env(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    /// The stored study's tables name the commands `cargo xtask calibrate`
+    /// runs, so that a change of its sets cannot leave them naming others.
+    #[test]
+    fn the_stored_study_names_the_commands_the_study_runs() {
+        let run: Vec<String> = super::CALIBRATION_STUDY
+            .iter()
+            .map(|(set, count)| format!("landfish calibrate --set {set} --count {count}"))
+            .collect();
+        assert_eq!(run, super::results::STUDY_COMMANDS);
+    }
+}

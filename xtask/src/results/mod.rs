@@ -15,7 +15,8 @@
 //!   docs/results-data/ as INPUT (`report`: a report's directory;
 //!   `calibration-set`, `validation-subset`, `validation-60`,
 //!   `validation-set`, `validation-fresh`, `validation-fresh-360`,
-//!   `validation-fresh-300`: a calibration study's; `fits`:
+//!   `validation-fresh-300`, `study-calibration`, `study-validation`:
+//!   a calibration study's; `fits`:
 //!   `cargo xtask fit`'s),
 //!   then rewrites;
 //! - `--docs DIR` works on DIR/results.md and DIR/results-data/ instead
@@ -50,10 +51,17 @@ const REPORT: Input = Input {
     files: &["metrics.json"],
     command: "cargo xtask report",
 };
+/// The commands of the full study's two sets, as `cargo xtask calibrate`
+/// runs them (`CALIBRATION_STUDY` in main.rs; a test holds the two equal).
+pub const STUDY_COMMANDS: [&str; 2] = [
+    "landfish calibrate --set calibration --count 60",
+    "landfish calibrate --set validation --count 360",
+];
+
 const CALIBRATION_SET: Input = Input {
     name: "calibration-set",
     files: STUDY_FILES,
-    command: "landfish calibrate --set calibration --count 60",
+    command: STUDY_COMMANDS[0],
 };
 const VALIDATION_SUBSET: Input = Input {
     name: "validation-subset",
@@ -68,7 +76,7 @@ const VALIDATION_60: Input = Input {
 const VALIDATION_SET: Input = Input {
     name: "validation-set",
     files: STUDY_FILES,
-    command: "landfish calibrate --set validation --count 360",
+    command: STUDY_COMMANDS[1],
 };
 const VALIDATION_FRESH: Input = Input {
     name: "validation-fresh",
@@ -85,13 +93,28 @@ const VALIDATION_FRESH_300: Input = Input {
     files: STUDY_FILES,
     command: "landfish calibrate --set validation --skip 780 --count 300",
 };
+/// The full study's calibration set, from one `cargo xtask calibrate`
+/// with the validation set below (the sets above are earlier runs of the
+/// same commands, kept for the pages that cite them).
+const STUDY_CALIBRATION: Input = Input {
+    name: "study-calibration",
+    files: STUDY_FILES,
+    command: STUDY_COMMANDS[0],
+};
+/// The full study's validation set, from the same run as
+/// [`STUDY_CALIBRATION`].
+const STUDY_VALIDATION: Input = Input {
+    name: "study-validation",
+    files: STUDY_FILES,
+    command: STUDY_COMMANDS[1],
+};
 const FITS: Input = Input {
     name: "fits",
     files: &[],
     command: "cargo xtask fit",
 };
 
-const INPUTS: [&Input; 9] = [
+const INPUTS: [&Input; 11] = [
     &REPORT,
     &CALIBRATION_SET,
     &VALIDATION_SUBSET,
@@ -100,6 +123,8 @@ const INPUTS: [&Input; 9] = [
     &VALIDATION_FRESH,
     &VALIDATION_FRESH_360,
     &VALIDATION_FRESH_300,
+    &STUDY_CALIBRATION,
+    &STUDY_VALIDATION,
     &FITS,
 ];
 
@@ -111,7 +136,7 @@ struct Table {
     write: fn(&Path, &Input) -> Result<String>,
 }
 
-const TABLES: [Table; 12] = [
+const TABLES: [Table; 14] = [
     Table {
         name: "agreement",
         input: &REPORT,
@@ -165,6 +190,16 @@ const TABLES: [Table; 12] = [
     Table {
         name: "validation-fresh-300",
         input: &VALIDATION_FRESH_300,
+        write: calibration::table,
+    },
+    Table {
+        name: "study-calibration",
+        input: &STUDY_CALIBRATION,
+        write: calibration::table,
+    },
+    Table {
+        name: "study-validation",
+        input: &STUDY_VALIDATION,
         write: calibration::table,
     },
     Table {
