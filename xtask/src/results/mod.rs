@@ -94,8 +94,9 @@ const VALIDATION_FRESH_300: Input = Input {
     command: "landfish calibrate --set validation --skip 780 --count 300",
 };
 /// The full study's calibration set, from one `cargo xtask calibrate`
-/// with the validation set below (the sets above are earlier runs of the
-/// same commands, kept for the pages that cite them).
+/// with the validation set below (`calibration-set` and `validation-set`
+/// are earlier runs of the same commands, kept for the pages that cite
+/// them).
 const STUDY_CALIBRATION: Input = Input {
     name: "study-calibration",
     files: STUDY_FILES,
