@@ -46,6 +46,15 @@ pub struct Input {
 /// What a calibration study leaves that its table is written from.
 const STUDY_FILES: &[&str] = &["calibration.json", "calibration.md"];
 
+/// A calibration study's stored run, made by `command`.
+const fn study(name: &'static str, command: &'static str) -> Input {
+    Input {
+        name,
+        files: STUDY_FILES,
+        command,
+    }
+}
+
 const REPORT: Input = Input {
     name: "report",
     files: &["metrics.json"],
@@ -58,57 +67,36 @@ pub const STUDY_COMMANDS: [&str; 2] = [
     "landfish calibrate --set validation --count 360",
 ];
 
-const CALIBRATION_SET: Input = Input {
-    name: "calibration-set",
-    files: STUDY_FILES,
-    command: STUDY_COMMANDS[0],
-};
-const VALIDATION_SUBSET: Input = Input {
-    name: "validation-subset",
-    files: STUDY_FILES,
-    command: "landfish calibrate --set validation --count 24 --no-mutants",
-};
-const VALIDATION_60: Input = Input {
-    name: "validation-60",
-    files: STUDY_FILES,
-    command: "landfish calibrate --set validation --count 60",
-};
-const VALIDATION_SET: Input = Input {
-    name: "validation-set",
-    files: STUDY_FILES,
-    command: STUDY_COMMANDS[1],
-};
-const VALIDATION_FRESH: Input = Input {
-    name: "validation-fresh",
-    files: STUDY_FILES,
-    command: "landfish calibrate --set validation --skip 360 --count 60",
-};
-const VALIDATION_FRESH_360: Input = Input {
-    name: "validation-fresh-360",
-    files: STUDY_FILES,
-    command: "landfish calibrate --set validation --skip 420 --count 360",
-};
-const VALIDATION_FRESH_300: Input = Input {
-    name: "validation-fresh-300",
-    files: STUDY_FILES,
-    command: "landfish calibrate --set validation --skip 780 --count 300",
-};
+const CALIBRATION_SET: Input = study("calibration-set", STUDY_COMMANDS[0]);
+const VALIDATION_SUBSET: Input = study(
+    "validation-subset",
+    "landfish calibrate --set validation --count 24 --no-mutants",
+);
+const VALIDATION_60: Input = study(
+    "validation-60",
+    "landfish calibrate --set validation --count 60",
+);
+const VALIDATION_SET: Input = study("validation-set", STUDY_COMMANDS[1]);
+const VALIDATION_FRESH: Input = study(
+    "validation-fresh",
+    "landfish calibrate --set validation --skip 360 --count 60",
+);
+const VALIDATION_FRESH_360: Input = study(
+    "validation-fresh-360",
+    "landfish calibrate --set validation --skip 420 --count 360",
+);
+const VALIDATION_FRESH_300: Input = study(
+    "validation-fresh-300",
+    "landfish calibrate --set validation --skip 780 --count 300",
+);
 /// The full study's calibration set, from one `cargo xtask calibrate`
 /// with the validation set below (`calibration-set` and `validation-set`
 /// are earlier runs of the same commands, kept for the pages that cite
 /// them).
-const STUDY_CALIBRATION: Input = Input {
-    name: "study-calibration",
-    files: STUDY_FILES,
-    command: STUDY_COMMANDS[0],
-};
+const STUDY_CALIBRATION: Input = study("study-calibration", STUDY_COMMANDS[0]);
 /// The full study's validation set, from the same run as
 /// [`STUDY_CALIBRATION`].
-const STUDY_VALIDATION: Input = Input {
-    name: "study-validation",
-    files: STUDY_FILES,
-    command: STUDY_COMMANDS[1],
-};
+const STUDY_VALIDATION: Input = study("study-validation", STUDY_COMMANDS[1]);
 const FITS: Input = Input {
     name: "fits",
     files: &[],
